@@ -1,0 +1,150 @@
+// shearbox bench: particle-steps per second on a dense real-size specimen, static and shearing.
+// The packing is prepared quickly with density scaling (x100, time step x10), like the LIGGGHTS
+// peer's preparation; the timed parts then run at the real density with dt = 2e-7 s.
+#include "commands.hpp"
+
+#include "protocol/direct_shear_test.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+
+namespace shearbox::app
+{
+namespace
+{
+struct BenchOptions
+{
+  int threads = 0;
+  bool json = false;
+  std::int64_t steps = 20000;
+  double scale = 1.0;
+  double time_step = 2e-7;
+};
+
+std::size_t resident_bytes()
+{
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0)
+      return std::stoul(line.substr(6)) * 1024;
+  return 0;
+}
+
+struct Timing
+{
+  double seconds = 0.0;
+  double contacts_per_particle = 0.0;
+  double rate = 0.0;
+  std::int64_t neighbour_builds = 0;
+};
+
+template <class F>
+Timing time_steps(DirectShearTest& test, std::int64_t steps, F&& advance)
+{
+  Simulation& sim = test.simulation();
+  const std::int64_t builds = sim.neighbours().build_count();
+  const auto t0 = std::chrono::steady_clock::now();
+  advance(steps);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Timing t;
+  t.seconds = s;
+  t.rate = double(sim.particles().size()) * double(steps) / s;
+  t.contacts_per_particle =
+    2.0 * double(sim.contact_statistics().particle_contacts) / double(sim.particles().size());
+  t.neighbour_builds = sim.neighbours().build_count() - builds;
+  return t;
+}
+
+int run_bench(const BenchOptions& o)
+{
+  Parameters p;
+  p.set("specimen.porosity", 0.40);
+  p.set("specimen.scale", o.scale);
+  p.set("material.friction", 0.3);
+  p.set("material.rolling_friction", 0.25);
+  p.set("test.normal_stress", 100e3);
+  p.set("solver.threads", std::int64_t(o.threads));
+  p.set("solver.density_scale", 100.0);
+  p.set("solver.time_step", 10.0 * o.time_step * o.scale);
+  p.set("specimen.growth_steps", std::int64_t(4000));
+  p.set("specimen.max_equilibrium_steps", std::int64_t(3000));
+  p.set("test.max_consolidation_steps", std::int64_t(8000));
+  const auto t0 = std::chrono::steady_clock::now();
+  DirectShearTest test(p);
+  Simulation& sim = test.simulation();
+  test.generate();
+  test.equilibrate();
+  test.consolidate();
+  // Real density and time step from here on.
+  Particles& particles = sim.particles();
+  for (std::size_t i = 0; i < particles.size(); ++i)
+    particles.set_radius(i, particles.radius[i], p.real("material.density"), 1.0);
+  sim.set_time_step(o.time_step * o.scale);
+  sim.walls()[test.box().cap].velocity = Vec3::Zero();
+  sim.run(3000);
+  const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  const Timing still = time_steps(test, o.steps, [&](std::int64_t n) { sim.run(n); });
+  test.begin_shear();
+  const Timing shear = time_steps(test, o.steps, [&](std::int64_t n) { test.advance(n, true); });
+
+  const double n = double(particles.size());
+  const double porosity = test.measure().porosity;
+  if (o.json)
+  {
+    auto part = [](const Timing& t)
+    {
+      return fmt::format(R"({{"seconds": {:.4f}, "particle_steps_per_second": {:.6g}, "contacts_per_particle": {:.4f}, "neighbour_builds": {}}})",
+                         t.seconds, t.rate, t.contacts_per_particle, t.neighbour_builds);
+    };
+    fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "time_step": {:.4g}, "porosity": {:.4f}, )"
+               R"("contacts_per_particle": {:.4f}, "particle_steps_per_second": {:.6g}, )"
+               R"("engine_bytes_per_particle": {:.1f}, "resident_bytes_per_particle": {:.1f}, )"
+               R"("prepare_seconds": {:.2f}, "static": {}, "shear": {}}})"
+               "\n",
+               particles.size(), o.steps, sim.thread_count(), o.time_step * o.scale, porosity,
+               still.contacts_per_particle, still.rate, double(sim.memory_bytes()) / n,
+               double(resident_bytes()) / n, prep, part(still), part(shear));
+  }
+  else
+  {
+    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, prepared in {:.1f} s\n",
+               particles.size(), porosity, o.time_step * o.scale, sim.thread_count(), prep);
+    fmt::print("static cap : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
+               still.rate, o.steps, still.seconds, still.contacts_per_particle);
+    fmt::print("shearing   : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
+               shear.rate, o.steps, shear.seconds, shear.contacts_per_particle);
+    fmt::print("memory     : {:.0f} bytes/particle in the engine, {:.0f} bytes/particle resident\n",
+               double(sim.memory_bytes()) / n, double(resident_bytes()) / n);
+  }
+  return ok;
+}
+} // namespace
+
+void add_bench_command(CLI::App& app, int& exit_code)
+{
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* cmd = app.add_subcommand("bench", "Measure throughput on a dense real-size packing (static cap and shearing)");
+  cmd->add_option("-j,--threads", o->threads, "Worker threads (0 = all cores)");
+  cmd->add_flag("--json", o->json, "Print one JSON object");
+  cmd->add_option("--steps", o->steps, "Timed steps for each phase")->check(CLI::PositiveNumber);
+  cmd->add_option("--scale", o->scale, "Particle scale factor (1 = real size, ~19 000 spheres)")->check(CLI::Range(1.0, 5.0));
+  cmd->add_option("--dt", o->time_step, "Time step at real size, s (scaled with --scale)")->check(CLI::PositiveNumber);
+  cmd->callback(
+    [o, &exit_code]
+    {
+      try
+      {
+        exit_code = run_bench(*o);
+      }
+      catch (const std::exception& e)
+      {
+        fmt::print(stderr, "error: {}\n", e.what());
+        exit_code = simulation_error;
+      }
+    });
+}
+} // namespace shearbox::app

@@ -1,0 +1,22 @@
+#pragma once
+// One function per subcommand; each registers its options on the CLI11 app and returns the
+// callback's exit code through `exit_code`.
+#include <CLI/CLI.hpp>
+
+namespace shearbox::app
+{
+/// Exit codes shared by the subcommands.
+enum ExitCode
+{
+  ok = 0,
+  config_error = 1,
+  simulation_error = 2,
+  file_error = 3,
+  interrupted = 130
+};
+
+void add_run_command(CLI::App& app, int& exit_code);
+void add_info_command(CLI::App& app, int& exit_code);
+void add_bench_command(CLI::App& app, int& exit_code);
+void add_params_command(CLI::App& app, int& exit_code);
+} // namespace shearbox::app

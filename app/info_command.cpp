@@ -1,0 +1,89 @@
+// shearbox info RESULTS.h5: what a finished (or interrupted) run found and how it was run.
+#include "commands.hpp"
+
+#include "io/results_file.hpp"
+#include "measure/curve_summary.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+namespace shearbox::app
+{
+namespace
+{
+int print_info(const std::string& path, bool all_parameters)
+{
+  RunResult r;
+  try
+  {
+    r = read_results(path);
+  }
+  catch (const ResultsFileError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return file_error;
+  }
+  const RunInfo& i = r.info;
+  const Parameters& p = r.parameters;
+  fmt::print("{}\n", path);
+  fmt::print("  status            {}\n", i.status);
+  fmt::print("  written           {} by shearbox {}\n", i.created, i.shearbox_version);
+  fmt::print("  particles         {} (solid volume {:.4g} mm^3)\n", i.particle_count, i.solid_volume * 1e9);
+  fmt::print("  time step         {:.4g} s ({:.2f} x critical {:.4g} s), {} steps, {:.1f} s wall, {} threads\n",
+             i.time_step, i.critical_time_step > 0 ? i.time_step / i.critical_time_step : 0.0,
+             i.critical_time_step, i.steps, i.wall_seconds, i.threads);
+  if (i.density_scale != 1.0)
+    fmt::print("  DENSITY SCALING   x{:g}\n", i.density_scale);
+  fmt::print("  test              sigma_n target {:.4g} kPa, shear {:.4g} mm at {:.4g} m/s\n",
+             p.real("test.normal_stress") / 1e3, p.real("test.shear_displacement") * 1e3,
+             p.real("test.shear_velocity"));
+  fmt::print("  material          mu {:.3g}, mu_r {:.3g}, wall mu {:.3g}, E* {:.3g} Pa, kn/ks {:.3g}, "
+             "density {:.4g} kg/m^3, damping {:.2g}\n",
+             p.real("material.friction"), p.real("material.rolling_friction"), p.real("material.wall_friction"),
+             p.real("material.emod"), p.real("material.stiffness_ratio"), p.real("material.density"),
+             p.real("material.local_damping"));
+  fmt::print("  specimen          porosity {:.3g}, D {:.4g}-{:.4g} mm x{:g} by {}, seed {}\n",
+             p.real("specimen.porosity"), p.real("specimen.diameter_min") * 1e3,
+             p.real("specimen.diameter_max") * 1e3, p.real("specimen.scale"),
+             p.text("specimen.size_distribution"), p.integer("specimen.seed"));
+  const CurveSummary s = summarize_curve(r.curve);
+  if (s.has_shear)
+  {
+    fmt::print("  specimen height   {:.3f} mm at the start of shear\n", i.specimen_height * 1e3);
+    fmt::print("  peak              tau {:.2f} kPa at {:.2f} mm, tau/sigma_n {:.3f}\n",
+               s.peak_shear_stress / 1e3, s.peak_displacement * 1e3, s.peak_stress_ratio);
+    fmt::print("  residual          tau {:.2f} kPa, tau/sigma_n {:.3f} (last 20 % of the shear)\n",
+               s.residual_shear_stress / 1e3, s.residual_stress_ratio);
+    fmt::print("  mean sigma_n      {:.2f} kPa during shear\n", s.mean_normal_stress / 1e3);
+    fmt::print("  max contraction   {:.4f} mm (at {:.2f} mm)\n", s.max_contraction * 1e3,
+               s.max_contraction_displacement * 1e3);
+    fmt::print("  max dilation      {:.4f} mm; final vertical displacement {:+.4f} mm at {:.2f} mm\n",
+               s.max_dilation * 1e3, s.final_vertical_displacement * 1e3, s.final_shear_displacement * 1e3);
+  }
+  else
+    fmt::print("  (no shear stage recorded)\n");
+  fmt::print("  curve points      {}\n", r.curve.size());
+  fmt::print("  snapshots         {}:", r.snapshots.size());
+  for (const Snapshot& snap : r.snapshots)
+    fmt::print(" {:.2f} mm ({} contacts)", snap.shear_displacement * 1e3, snap.contact_pair.size());
+  fmt::print("\n");
+  if (all_parameters)
+  {
+    fmt::print("  parameters:\n");
+    for (const ParameterSpec& spec : parameter_table())
+      fmt::print("    {:<32} = {} {}\n", spec.key, format_value(p.value(spec.key)), spec.unit == "-" ? "" : spec.unit);
+  }
+  return ok;
+}
+} // namespace
+
+void add_info_command(CLI::App& app, int& exit_code)
+{
+  auto path = std::make_shared<std::string>();
+  auto all = std::make_shared<bool>(false);
+  CLI::App* cmd = app.add_subcommand("info", "Summarize a results file: peak and residual stress, dilation, run parameters");
+  cmd->add_option("RESULTS", *path, "results.h5 written by shearbox run")->required();
+  cmd->add_flag("-a,--all", *all, "Also list every parameter");
+  cmd->callback([path, all, &exit_code] { exit_code = print_info(*path, *all); });
+}
+} // namespace shearbox::app

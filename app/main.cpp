@@ -1,0 +1,26 @@
+// shearbox: DEM simulation of the direct shear test of sand, from the command line.
+#include "commands.hpp"
+
+#include <fmt/format.h>
+
+int main(int argc, char** argv)
+{
+  CLI::App app{fmt::format("shearbox {}: 3D DEM simulation of the direct shear test of sand",
+                           SHEARBOX_VERSION)};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", SHEARBOX_VERSION);
+  int exit_code = 0;
+  shearbox::app::add_run_command(app, exit_code);
+  shearbox::app::add_info_command(app, exit_code);
+  shearbox::app::add_bench_command(app, exit_code);
+  shearbox::app::add_params_command(app, exit_code);
+  try
+  {
+    app.parse(argc, argv);
+  }
+  catch (const CLI::ParseError& e)
+  {
+    return app.exit(e);
+  }
+  return exit_code;
+}

@@ -1,0 +1,35 @@
+#pragma once
+// What a contact law needs to know about one contact, computed once per contact per step and
+// passed by const& to each slot of the law; and the history the law carries between steps.
+#include "model/vec3.hpp"
+
+namespace shearbox
+{
+struct ContactGeometry
+{
+  Vec3 normal;              ///< unit, from j (or the wall) towards i
+  double overlap;           ///< m, > 0 in contact
+  Vec3 relative_velocity;   ///< m/s, velocity of i relative to j at the contact point
+  Vec3 relative_spin;       ///< rad/s, spin of i minus spin of j (0 for a wall)
+  double effective_radius;  ///< m, 1/R = 1/R1 + 1/R2 (R2 = infinity at a wall), eq. (6)
+  double effective_mass;    ///< kg, m1 m2 / (m1 + m2) (m1 at a wall), for dashpots
+  double normal_stiffness;  ///< N/m, k_n
+  double shear_stiffness;   ///< N/m, k_s
+  double dt;                ///< s
+};
+
+/// State carried by a contact from one step to the next. Zero for a new contact.
+struct ContactHistory
+{
+  Vec3 shear_force = Vec3::Zero();    ///< N, linear shear spring force on i (incremental)
+  Vec3 rolling_moment = Vec3::Zero(); ///< N m, rolling resistance moment on i (incremental)
+};
+
+/// Result of a contact law on particle i (particle j, or the wall, gets the opposite).
+struct ContactResult
+{
+  Vec3 force = Vec3::Zero();  ///< N, total contact force on i (normal + shear + dashpots)
+  Vec3 moment = Vec3::Zero(); ///< N m, extra moment on i besides arm x force (rolling)
+  double normal_force = 0.0;  ///< N, linear normal force F_n^l (>= 0)
+};
+} // namespace shearbox

@@ -1,0 +1,416 @@
+#include "engine/simulation.hpp"
+
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <utility>
+
+namespace shearbox
+{
+namespace
+{
+/// PFC local damping on one degree of freedom: F_d = -alpha |F| sign(v).
+inline double damped(double f, double v, double alpha)
+{
+  return v > 0.0 ? f - alpha * std::abs(f) : (v < 0.0 ? f + alpha * std::abs(f) : f);
+}
+
+inline Vec3 damped(const Vec3& f, const Vec3& v, double alpha)
+{
+  return {damped(f.x(), v.x(), alpha), damped(f.y(), v.y(), alpha), damped(f.z(), v.z(), alpha)};
+}
+} // namespace
+
+Simulation::Simulation(Particles particles, std::vector<Wall> walls, ContactLaw particle_law,
+                       ContactLaw wall_law, SimulationSettings settings)
+  : particles_(std::move(particles))
+  , walls_(std::move(walls))
+  , particle_law_(std::move(particle_law))
+  , wall_law_(std::move(wall_law))
+  , settings_(settings)
+  , pool_(std::make_unique<ThreadPool>(settings.threads))
+{
+  for (const Wall& w : walls_)
+    wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
+  thread_max_displacement2_.assign(pool_->size(), 0.0);
+  update_neighbours(); // so measurements are valid before the first step
+}
+
+void Simulation::radii_changed()
+{
+  // Radius growth counts like motion towards the neighbours: fold it into the rebuild test.
+  if (neighbours_.valid() &&
+      neighbours_.needs_rebuild(max_displacement_ + neighbours_.max_radius_growth(particles_), walls_))
+    neighbours_.invalidate();
+}
+
+void Simulation::calm()
+{
+  for (Vec3& v : particles_.velocity)
+    v.setZero();
+  for (Vec3& w : particles_.spin)
+    w.setZero();
+}
+
+void Simulation::run(std::int64_t n)
+{
+  for (std::int64_t k = 0; k < n; ++k)
+    step();
+}
+
+void Simulation::step()
+{
+  update_neighbours();
+  particle_law_.visit([&](const auto& n, const auto& d, const auto& t, const auto& r)
+                      { compute_pair_forces(n, d, t, r); });
+  wall_law_.visit([&](const auto& n, const auto& d, const auto& t, const auto& r)
+                  { update_particles(n, d, t, r); });
+  sum_wall_forces();
+  move_walls();
+  time_ += settings_.time_step;
+  ++steps_;
+}
+
+void Simulation::update_neighbours()
+{
+  const double growth = neighbours_.valid() ? neighbours_.max_radius_growth(particles_) : 0.0;
+  if (!neighbours_.needs_rebuild(max_displacement_ + growth, walls_))
+    return;
+  neighbours_.build(particles_, walls_, settings_.skin, *pool_);
+  // Results are recomputed before use each step; reset them so measurements taken between a
+  // rebuild and the next force pass see no stale contacts.
+  pair_results_.assign(neighbours_.partner.size(), PairResult{});
+  wall_results_.assign(neighbours_.wall_index.size(), WallResult{});
+  max_displacement_ = 0.0;
+}
+
+template <class N, class D, class T, class R>
+void Simulation::compute_pair_forces(const N& normal, const D& damping, const T& tangential,
+                                     const R& rolling)
+{
+  const auto& x = particles_.position;
+  const auto& v = particles_.velocity;
+  const auto& w = particles_.spin;
+  const auto& radius = particles_.radius;
+  const auto& inv_m = particles_.inv_inertial_mass;
+  const double dt = settings_.time_step;
+  const ContactStiffness stiffness = settings_.stiffness;
+  pool_->parallel_for(
+    particles_.size(),
+    [&](std::size_t begin, std::size_t end, unsigned)
+    {
+      for (std::size_t i = begin; i < end; ++i)
+      {
+        const Vec3 xi = x[i];
+        const double ri = radius[i];
+        for (std::uint32_t p = neighbours_.pair_begin[i]; p < neighbours_.pair_begin[i + 1]; ++p)
+        {
+          const std::uint32_t j = neighbours_.partner[p];
+          const Vec3 d = xi - x[j];
+          const double rsum = ri + radius[j];
+          const double dist2 = d.squaredNorm();
+          PairResult& out = pair_results_[p];
+          if (dist2 >= rsum * rsum)
+          {
+            neighbours_.pair_history[p] = ContactHistory{};
+            out = PairResult{};
+            continue;
+          }
+          const double dist = std::sqrt(dist2);
+          ContactGeometry g;
+          g.normal = d / dist;
+          g.overlap = rsum - dist;
+          const Vec3 arm_i = -(ri - 0.5 * g.overlap) * g.normal;
+          const Vec3 arm_j = (radius[j] - 0.5 * g.overlap) * g.normal;
+          g.relative_velocity = v[i] + w[i].cross(arm_i) - v[j] - w[j].cross(arm_j);
+          g.relative_spin = w[i] - w[j];
+          g.effective_radius = ri * radius[j] / rsum;
+          g.effective_mass = 1.0 / (inv_m[i] + inv_m[j]);
+          g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j]);
+          g.shear_stiffness = stiffness.shear(g.normal_stiffness);
+          g.dt = dt;
+          const ContactResult c =
+            evaluate_contact(normal, damping, tangential, rolling, g, neighbours_.pair_history[p]);
+          out.force = c.force;
+          out.torque_i = arm_i.cross(c.force) + c.moment;
+          out.torque_j = arm_j.cross(-c.force) - c.moment;
+          out.normal_force = c.normal_force;
+        }
+      }
+    });
+}
+
+template <class N, class D, class T, class R>
+void Simulation::update_particles(const N& normal, const D& damping, const T& tangential,
+                                  const R& rolling)
+{
+  auto& x = particles_.position;
+  auto& v = particles_.velocity;
+  auto& w = particles_.spin;
+  const double dt = settings_.time_step;
+  const double alpha = settings_.local_damping;
+  const Vec3 gravity = settings_.gravity;
+  const ContactStiffness stiffness = settings_.stiffness;
+  const NeighbourList& nl = neighbours_;
+  pool_->parallel_for(
+    particles_.size(),
+    [&](std::size_t begin, std::size_t end, unsigned thread)
+    {
+      double max_move2 = 0.0;
+      for (std::size_t i = begin; i < end; ++i)
+      {
+        Vec3 f = Vec3::Zero();
+        Vec3 t = Vec3::Zero();
+        for (std::uint32_t p = nl.pair_begin[i]; p < nl.pair_begin[i + 1]; ++p)
+        {
+          f += pair_results_[p].force;
+          t += pair_results_[p].torque_i;
+        }
+        for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
+        {
+          const PairResult& pr = pair_results_[nl.incoming_pair[q]];
+          f -= pr.force;
+          t += pr.torque_j;
+        }
+        const double ri = particles_.radius[i];
+        for (std::uint32_t e = nl.wall_begin[i]; e < nl.wall_begin[i + 1]; ++e)
+        {
+          const std::uint32_t wi = nl.wall_index[e];
+          const Wall& wall = walls_[wi];
+          const Vec3 d = x[i] - wall.closest_point(x[i]);
+          const double dist2 = d.squaredNorm();
+          WallResult& out = wall_results_[e];
+          if (dist2 >= ri * ri)
+          {
+            neighbours_.wall_history[e] = ContactHistory{};
+            out = WallResult{};
+            continue;
+          }
+          const double dist = std::sqrt(dist2);
+          ContactGeometry g;
+          // A centre exactly on the wall plane has no closest-point direction: use the face normal.
+          g.normal = dist > 0.0 ? Vec3(d / dist) : wall_normals_[wi];
+          g.overlap = ri - dist;
+          const Vec3 arm = -(ri - 0.5 * g.overlap) * g.normal;
+          g.relative_velocity = v[i] + w[i].cross(arm) - wall.velocity;
+          g.relative_spin = w[i];
+          g.effective_radius = ri;
+          g.effective_mass = 1.0 / particles_.inv_inertial_mass[i];
+          g.normal_stiffness = stiffness.normal_particle_wall(ri);
+          g.shear_stiffness = stiffness.shear(g.normal_stiffness);
+          g.dt = dt;
+          const ContactResult c =
+            evaluate_contact(normal, damping, tangential, rolling, g, neighbours_.wall_history[e]);
+          out = WallResult{c.force, c.normal_force, g.normal_stiffness};
+          f += c.force;
+          t += arm.cross(c.force) + c.moment;
+        }
+        f += particles_.mass[i] * gravity;
+        particles_.force[i] = f;
+        particles_.torque[i] = t;
+        // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
+        v[i] += damped(f, v[i], alpha) * (particles_.inv_inertial_mass[i] * dt);
+        w[i] += damped(t, w[i], alpha) * (particles_.inv_inertial_moment[i] * dt);
+        x[i] += v[i] * dt;
+        max_move2 = std::max(max_move2, (x[i] - nl.position_at_build(i)).squaredNorm());
+      }
+      thread_max_displacement2_[thread] = max_move2;
+    });
+  double m = 0.0;
+  for (double& d : thread_max_displacement2_)
+    m = std::max(m, std::exchange(d, 0.0));
+  max_displacement_ = std::sqrt(m);
+}
+
+void Simulation::sum_wall_forces()
+{
+  for (Wall& w : walls_)
+  {
+    w.force = Vec3::Zero();
+    w.stiffness_sum = 0.0;
+    w.contact_count = 0;
+  }
+  const NeighbourList& nl = neighbours_;
+  for (std::size_t e = 0; e < nl.wall_index.size(); ++e)
+  {
+    const WallResult& r = wall_results_[e];
+    if (r.normal_stiffness == 0.0)
+      continue;
+    Wall& w = walls_[nl.wall_index[e]];
+    w.force -= r.force;
+    w.stiffness_sum += r.normal_stiffness;
+    ++w.contact_count;
+  }
+}
+
+void Simulation::move_walls()
+{
+  for (Wall& w : walls_)
+    w.origin += w.velocity * settings_.time_step;
+}
+
+ContactStatistics Simulation::contact_statistics() const
+{
+  ContactStatistics s;
+  double force_sum = 0.0;
+  for (const PairResult& r : pair_results_)
+    if (r.normal_force > 0.0)
+    {
+      ++s.particle_contacts;
+      force_sum += r.force.norm();
+    }
+  for (const WallResult& r : wall_results_)
+    if (r.normal_stiffness > 0.0)
+    {
+      ++s.wall_contacts;
+      force_sum += r.force.norm();
+    }
+  const auto contacts = s.particle_contacts + s.wall_contacts;
+  s.mean_contact_force = contacts ? force_sum / double(contacts) : 0.0;
+  double unbalanced = 0.0;
+  for (const Vec3& f : particles_.force)
+    unbalanced += f.norm();
+  s.mean_unbalanced_force = particles_.size() ? unbalanced / double(particles_.size()) : 0.0;
+  return s;
+}
+
+EnergyBudget Simulation::energy() const
+{
+  EnergyBudget e;
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+    e.kinetic += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * inertia * p.spin[i].squaredNorm();
+    e.gravitational -= p.mass[i] * settings_.gravity.dot(p.position[i]);
+  }
+  // Spring energies: F_n^2 / 2k_n + |F_s|^2 / 2k_s + |M_r|^2 / 2k_r.
+  auto spring = [](double fn, const ContactHistory& h, double kn, double ks, double reff)
+  {
+    const double kr = ks * reff * reff;
+    return 0.5 * fn * fn / kn + 0.5 * h.shear_force.squaredNorm() / ks +
+           (kr > 0.0 ? 0.5 * h.rolling_moment.squaredNorm() / kr : 0.0);
+  };
+  const NeighbourList& nl = neighbours_;
+  const ContactStiffness& k = settings_.stiffness;
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    for (std::uint32_t q = nl.pair_begin[i]; q < nl.pair_begin[i + 1]; ++q)
+    {
+      if (pair_results_[q].normal_force <= 0.0)
+        continue;
+      const std::uint32_t j = nl.partner[q];
+      const double kn = k.normal_particle_particle(p.radius[i], p.radius[j]);
+      const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
+      e.elastic += spring(pair_results_[q].normal_force, nl.pair_history[q], kn, k.shear(kn), reff);
+    }
+    for (std::uint32_t q = nl.wall_begin[i]; q < nl.wall_begin[i + 1]; ++q)
+    {
+      if (wall_results_[q].normal_stiffness <= 0.0)
+        continue;
+      const double kn = wall_results_[q].normal_stiffness;
+      e.elastic += spring(wall_results_[q].normal_force, nl.wall_history[q], kn, k.shear(kn), p.radius[i]);
+    }
+  }
+  return e;
+}
+
+std::size_t Simulation::memory_bytes() const
+{
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  const Particles& p = particles_;
+  const NeighbourList& nl = neighbours_;
+  return bytes(p.position) + bytes(p.velocity) + bytes(p.spin) + bytes(p.force) + bytes(p.torque) +
+         bytes(p.radius) + bytes(p.mass) + bytes(p.inv_inertial_mass) + bytes(p.inv_inertial_moment) +
+         bytes(nl.pair_begin) + bytes(nl.partner) + bytes(nl.pair_history) + bytes(nl.incoming_begin) +
+         bytes(nl.incoming_pair) + bytes(nl.wall_begin) + bytes(nl.wall_index) + bytes(nl.wall_history) +
+         bytes(pair_results_) + bytes(wall_results_) + p.size() * (sizeof(Vec3) + sizeof(double)); // at-build copies
+}
+
+double Simulation::max_speed() const
+{
+  double m = 0.0;
+  for (const Vec3& v : particles_.velocity)
+    m = std::max(m, v.squaredNorm());
+  return std::sqrt(m);
+}
+
+void Simulation::check_health(const Vec3& lower, const Vec3& upper) const
+{
+  const Particles& p = particles_;
+  for (std::size_t i = 0; i < p.size(); ++i)
+  {
+    const Vec3& x = p.position[i];
+    if (!x.allFinite() || !p.velocity[i].allFinite() || !p.spin[i].allFinite())
+      throw SimulationError(fmt::format(
+        "the simulation diverged at step {} (t = {:.6g} s): particle {} has a non-finite position "
+        "or velocity. The time step {:.3g} s is probably too large for the contact stiffness "
+        "(k_n up to {:.3g} N/m); lower solver.safety_factor or solver.time_step",
+        steps_, time_, i, settings_.time_step,
+        settings_.stiffness.normal_particle_wall(p.radius[i])));
+    if ((x.array() < lower.array()).any() || (x.array() > upper.array()).any())
+      throw SimulationError(fmt::format(
+        "particle {} escaped the box at step {} (t = {:.6g} s): position ({:.4g}, {:.4g}, {:.4g}) m "
+        "is outside ({:.4g}..{:.4g}, {:.4g}..{:.4g}, {:.4g}..{:.4g}) m. Either the time step "
+        "{:.3g} s is too large for k_n = {:.3g} N/m, or the walls leave an opening (check "
+        "box.gap_wall_length and box.upper_extension)",
+        i, steps_, time_, x.x(), x.y(), x.z(), lower.x(), upper.x(), lower.y(), upper.y(),
+        lower.z(), upper.z(), settings_.time_step,
+        settings_.stiffness.normal_particle_wall(p.radius[i])));
+  }
+}
+
+void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference) const
+{
+  const Particles& p = particles_;
+  s.step = steps_;
+  s.time = time_;
+  s.position = p.position;
+  s.radius = p.radius;
+  s.velocity = p.velocity;
+  s.spin = p.spin;
+  s.displacement.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i)
+    s.displacement[i] = reference.size() == p.size() ? Vec3(p.position[i] - reference[i]) : Vec3::Zero();
+
+  const NeighbourList& nl = neighbours_;
+  s.contact_pair.clear();
+  s.contact_point.clear();
+  s.contact_normal.clear();
+  s.normal_force.clear();
+  s.shear_force.clear();
+  s.rolling_moment.clear();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t q = nl.pair_begin[i]; q < nl.pair_begin[i + 1]; ++q)
+    {
+      const PairResult& r = pair_results_[q];
+      if (r.normal_force <= 0.0)
+        continue;
+      const std::uint32_t j = nl.partner[q];
+      const Vec3 d = p.position[i] - p.position[j];
+      const double dist = d.norm();
+      const Vec3 n = d / dist;
+      const double overlap = p.radius[i] + p.radius[j] - dist;
+      s.contact_pair.push_back({std::int32_t(i), std::int32_t(j)});
+      s.contact_normal.push_back(n);
+      s.contact_point.push_back(p.position[j] + (p.radius[j] - 0.5 * overlap) * n);
+      s.normal_force.push_back(r.normal_force);
+      s.shear_force.push_back(nl.pair_history[q].shear_force);
+      s.rolling_moment.push_back(nl.pair_history[q].rolling_moment);
+    }
+  s.wall_contact.clear();
+  s.wall_normal_force.clear();
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t q = nl.wall_begin[i]; q < nl.wall_begin[i + 1]; ++q)
+      if (wall_results_[q].normal_stiffness > 0.0)
+      {
+        s.wall_contact.push_back({std::int32_t(i), std::int32_t(nl.wall_index[q])});
+        s.wall_normal_force.push_back(wall_results_[q].normal_force);
+      }
+  s.walls.clear();
+  for (const Wall& w : walls_)
+    s.walls.push_back(w.geometry());
+}
+} // namespace shearbox

@@ -1,0 +1,140 @@
+#pragma once
+// The DEM engine: spheres, rigid walls, a contact law and the time loop. One step is a readable
+// sequence of named actions (after MercuryDPM):
+//   update neighbour lists if due -> pair contact forces -> per particle: sum forces, wall
+//   contacts, gravity, local damping, central-difference update -> sum wall forces -> move walls.
+// Everything it computes for a particle depends only on that particle's inputs, and every sum is
+// taken in a fixed order, so results are identical for any thread count.
+#include "contact/contact_law.hpp"
+#include "contact/stiffness.hpp"
+#include "measure/snapshot.hpp"
+#include "model/particles.hpp"
+#include "model/wall.hpp"
+#include "neighbour/neighbour_list.hpp"
+#include "parallel/thread_pool.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace shearbox
+{
+struct SimulationSettings
+{
+  double time_step = 1e-7;       ///< s
+  Vec3 gravity{0.0, 0.0, -9.81}; ///< m/s^2
+  double local_damping = 0.0;    ///< alpha of PFC local damping
+  double skin = 1e-4;            ///< m, Verlet skin
+  ContactStiffness stiffness;
+  unsigned threads = 1;          ///< 0 = all cores
+};
+
+/// Counts and sums over the current contacts (computed on request, serially, in fixed order).
+struct ContactStatistics
+{
+  std::int64_t particle_contacts = 0; ///< particle pairs in touch
+  std::int64_t wall_contacts = 0;
+  double mean_contact_force = 0.0;    ///< N, over all contacts
+  double mean_unbalanced_force = 0.0; ///< N, mean |contact + gravity force| over particles
+  [[nodiscard]] double unbalanced_ratio() const
+  {
+    return mean_contact_force > 0.0 ? mean_unbalanced_force / mean_contact_force : 0.0;
+  }
+};
+
+struct EnergyBudget
+{
+  double kinetic = 0.0;       ///< J, translational + rotational (real masses)
+  double elastic = 0.0;       ///< J, normal, shear and rolling springs
+  double gravitational = 0.0; ///< J, m g . (-x) relative to z = 0
+  [[nodiscard]] double total() const { return kinetic + elastic + gravitational; }
+};
+
+class Simulation
+{
+public:
+  Simulation(Particles particles, std::vector<Wall> walls, ContactLaw particle_law,
+             ContactLaw wall_law, SimulationSettings settings);
+
+  /// Advances one time step.
+  void step();
+  /// Advances n steps.
+  void run(std::int64_t n);
+
+  [[nodiscard]] const Particles& particles() const { return particles_; }
+  /// Mutable access for protocols (radius growth, positions); call invalidate_neighbours() after
+  /// moving particles by more than the skin.
+  Particles& particles() { return particles_; }
+  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
+  std::vector<Wall>& walls() { return walls_; }
+  [[nodiscard]] const SimulationSettings& settings() const { return settings_; }
+  void set_time_step(double dt) { settings_.time_step = dt; }
+  void set_local_damping(double alpha) { settings_.local_damping = alpha; }
+  void set_gravity(const Vec3& g) { settings_.gravity = g; }
+  void set_particle_law(ContactLaw law) { particle_law_ = std::move(law); }
+  /// Sets every velocity and spin to zero (PFC's "calm"): removes the kinetic energy that
+  /// growing particles pump into the packing.
+  void calm();
+  void invalidate_neighbours() { neighbours_.invalidate(); }
+  /// Tells the engine radii changed (mass, inertia already set through Particles::set_radius).
+  void radii_changed();
+
+  [[nodiscard]] double time() const { return time_; }
+  [[nodiscard]] std::int64_t step_count() const { return steps_; }
+  [[nodiscard]] unsigned thread_count() const { return pool_->size(); }
+  [[nodiscard]] const NeighbourList& neighbours() const { return neighbours_; }
+
+  [[nodiscard]] ContactStatistics contact_statistics() const;
+  [[nodiscard]] EnergyBudget energy() const;
+  /// Bytes held by the engine's arrays (particles, neighbour lists, contact results).
+  [[nodiscard]] std::size_t memory_bytes() const;
+  /// The largest particle speed, m/s.
+  [[nodiscard]] double max_speed() const;
+
+  /// Throws SimulationError with a diagnosis if the state is not finite or particles left the
+  /// region [lower, upper].
+  void check_health(const Vec3& lower, const Vec3& upper) const;
+
+  /// Fills the particle, contact and wall parts of a snapshot. `reference` (may be empty) gives
+  /// the positions displacements are measured from.
+  void fill_snapshot(Snapshot& snapshot, const std::vector<Vec3>& reference) const;
+
+private:
+  struct PairResult
+  {
+    Vec3 force = Vec3::Zero(); ///< on i
+    Vec3 torque_i = Vec3::Zero();
+    Vec3 torque_j = Vec3::Zero();
+    double normal_force = 0.0;
+  };
+  struct WallResult
+  {
+    Vec3 force = Vec3::Zero(); ///< on the particle
+    double normal_force = 0.0;
+    double normal_stiffness = 0.0; ///< 0 when not in contact
+  };
+
+  void update_neighbours();
+  template <class N, class D, class T, class R>
+  void compute_pair_forces(const N& n, const D& d, const T& t, const R& r);
+  template <class N, class D, class T, class R>
+  void update_particles(const N& n, const D& d, const T& t, const R& r);
+  void sum_wall_forces();
+  void move_walls();
+
+  Particles particles_;
+  std::vector<Wall> walls_;
+  std::vector<Vec3> wall_normals_;
+  ContactLaw particle_law_;
+  ContactLaw wall_law_;
+  SimulationSettings settings_;
+  std::unique_ptr<ThreadPool> pool_;
+  NeighbourList neighbours_;
+  std::vector<PairResult> pair_results_;
+  std::vector<WallResult> wall_results_;
+  std::vector<double> thread_max_displacement2_;
+  double max_displacement_ = 0.0; ///< since the last neighbour build, from the last step
+  double time_ = 0.0;
+  std::int64_t steps_ = 0;
+};
+} // namespace shearbox

@@ -1,0 +1,20 @@
+#pragma once
+// Stable time step of the explicit central-difference scheme. For each particle the stiffest
+// single contact it can have is a wall contact (k_n = pi R E*); its rotation sees the shear spring
+// (k_s R^2) and the rolling spring (k_r = k_s R^2) of that contact. The critical step is the
+// smallest sqrt(inertia / stiffness) over all particles and both motions; the automatic step is a
+// safety factor times that.
+#include "contact/stiffness.hpp"
+#include "model/particles.hpp"
+
+namespace shearbox
+{
+struct TimeStepEstimate
+{
+  double critical = 0.0;          ///< s, min sqrt(m/k) over particles, translation and rotation
+  double stiffest_normal = 0.0;   ///< N/m, k_n of the contact that sets it
+  double lightest_mass = 0.0;     ///< kg (inertial) of the particle that sets it
+};
+
+TimeStepEstimate estimate_time_step(const Particles& particles, const ContactStiffness& stiffness);
+} // namespace shearbox

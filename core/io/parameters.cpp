@@ -1,0 +1,464 @@
+#include "io/parameters.hpp"
+
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace shearbox
+{
+namespace
+{
+ParameterSpec real(std::string key, double def, std::string unit, std::string doc, double min,
+                   double max, double typical_min = -1e300, double typical_max = 1e300,
+                   std::string unit_hint = {})
+{
+  return ParameterSpec{std::move(key), ParameterType::Real, def, std::move(unit), std::move(doc),
+                       min, max, typical_min, typical_max, {}, std::move(unit_hint)};
+}
+
+ParameterSpec integer(std::string key, std::int64_t def, std::string doc, double min, double max)
+{
+  return ParameterSpec{std::move(key), ParameterType::Integer, def, "-", std::move(doc), min, max,
+                       -1e300, 1e300, {}, {}};
+}
+
+ParameterSpec text(std::string key, std::string def, std::string doc,
+                   std::vector<std::string> choices)
+{
+  return ParameterSpec{std::move(key), ParameterType::Text, std::move(def), "-", std::move(doc),
+                       -1e300, 1e300, -1e300, 1e300, std::move(choices), {}};
+}
+
+std::vector<ParameterSpec> make_table()
+{
+  constexpr double inf = 1e300;
+  const std::string looks_mm = "looks like millimetres: lengths are in metres (1.2 mm = 1.2e-3)";
+  std::vector<ParameterSpec> t;
+  // --- material: Table 2 of Benmebarek & Movahedi Rad (2023) ---
+  t.push_back(real("material.emod", 2e9, "Pa",
+                   "Effective modulus E* of the deformability method: k_n = pi r^2 E* / L", 1.0, inf,
+                   1e6, 1e12, "looks like GPa or MPa: the modulus is in pascals (2 GPa = 2e9)"));
+  t.push_back(real("material.stiffness_ratio", 1.0, "-", "Normal-to-shear stiffness ratio k_n/k_s",
+                   1e-3, 1e3, 0.5, 5.0));
+  t.push_back(real("material.friction", 0.3, "-", "Particle-particle Coulomb friction coefficient mu",
+                   0.0, 100.0, 0.0, 2.0));
+  t.push_back(real("material.rolling_friction", 0.25, "-",
+                   "Rolling resistance coefficient mu_r: |M_r| <= mu_r R_eff F_n", 0.0, 100.0, 0.0,
+                   2.0));
+  t.push_back(real("material.wall_friction", 0.0, "-", "Particle-wall Coulomb friction coefficient",
+                   0.0, 100.0, 0.0, 2.0));
+  t.push_back(real("material.wall_rolling_friction", 0.25, "-",
+                   "Particle-wall rolling resistance coefficient (R_eff = R at a wall)", 0.0, 100.0,
+                   0.0, 2.0));
+  t.push_back(real("material.density", 2600.0, "kg/m^3", "Particle density", 1.0, inf, 100.0,
+                   25000.0, "looks like g/cm^3: density is in kg/m^3 (2.6 g/cm^3 = 2600)"));
+  t.push_back(real("material.local_damping", 0.5, "-",
+                   "PFC local damping alpha: F_d = -alpha |F| sign(v) on each degree of freedom",
+                   0.0, 0.99));
+  t.push_back(real("material.normal_damping", 0.0, "-",
+                   "Normal viscous dashpot, fraction beta_n of critical damping 2 sqrt(m* k_n)", 0.0,
+                   1.0));
+  t.push_back(real("material.shear_damping", 0.0, "-",
+                   "Shear viscous dashpot, fraction beta_s of critical damping (off while sliding)",
+                   0.0, 1.0));
+  // --- contact law slots (see core/contact/law_registry.cpp) ---
+  t.push_back(text("contact.normal", "linear", "Normal force law", {"linear"}));
+  t.push_back(text("contact.damping", "viscous",
+                   "Damping law (viscous dashpots with material.*_damping; 0 disables them)",
+                   {"viscous", "none"}));
+  t.push_back(text("contact.tangential", "coulomb", "Tangential force law", {"coulomb"}));
+  t.push_back(text("contact.rolling", "linear", "Rolling resistance law", {"linear", "none"}));
+  // --- specimen ---
+  t.push_back(real("specimen.porosity", 0.41, "-",
+                   "Target porosity of the generated specimen in the closed box", 0.33, 0.6));
+  t.push_back(real("specimen.diameter_min", 1.2e-3, "m", "Smallest particle diameter (before scale)",
+                   1e-7, inf, 1e-5, 0.05, looks_mm));
+  t.push_back(real("specimen.diameter_max", 2.15e-3, "m", "Largest particle diameter (before scale)",
+                   1e-7, inf, 1e-5, 0.05, looks_mm));
+  t.push_back(text("specimen.size_distribution", "number",
+                   "Diameters uniform by number, or uniform by mass (number density ~ D^-3)",
+                   {"number", "mass"}));
+  t.push_back(real("specimen.scale", 1.0, "-",
+                   "Parallel-gradation scale factor applied to both diameters (x2, x3 up-scaling)",
+                   0.1, 20.0, 1.0, 5.0));
+  t.push_back(integer("specimen.seed", 1, "Random seed of the generation (same seed, same specimen)",
+                      0, 9e18));
+  t.push_back(real("specimen.generation_friction", 0.0, "-",
+                   "Particle friction while the spheres grow; lower values pack denser (the knob "
+                   "for dense, medium and loose specimens)",
+                   0.0, 100.0, 0.0, 2.0));
+  t.push_back(real("specimen.generation_rolling_friction", 0.0, "-",
+                   "Rolling resistance coefficient while the spheres grow", 0.0, 100.0, 0.0, 2.0));
+  t.push_back(real("specimen.generation_porosity", 0.55, "-",
+                   "Porosity of the loose cloud in which the spheres are grown (the box is that much "
+                   "taller at first); must be above specimen.porosity and below jamming",
+                   0.4, 0.9));
+  t.push_back(integer("specimen.growth_steps", 10000,
+                      "Steps over which radii grow from 60 % to full size in the loose cloud", 100,
+                      1e9));
+  t.push_back(real("specimen.deposition_velocity", 0.2, "m/s",
+                   "Largest cap speed while the grown cloud settles under gravity and is pressed "
+                   "to the target stress",
+                   1e-6, 100.0, 1e-3, 10.0));
+  t.push_back(real("specimen.equilibrium_ratio", 1e-3, "-",
+                   "Equilibrium when the mean unbalanced-force ratio falls below this", 1e-9, 1.0));
+  t.push_back(integer("specimen.max_equilibrium_steps", 400000,
+                      "Give up cycling to equilibrium after this many steps", 0, 1e12));
+  // --- box: Section 2.2 ---
+  t.push_back(real("box.length", 0.06, "m", "Box length L along the shear direction x", 1e-6, inf,
+                   1e-3, 2.0, looks_mm));
+  t.push_back(real("box.width", 0.06, "m", "Box width B along y", 1e-6, inf, 1e-3, 2.0, looks_mm));
+  t.push_back(real("box.height", 0.024, "m", "Specimen box height H; split at H/2", 1e-6, inf, 1e-3,
+                   2.0, looks_mm));
+  t.push_back(real("box.upper_extension", 0.006, "m",
+                   "How far the upper box side walls reach above H (room for the cap to rise)", 0.0,
+                   inf, 0.0, 1.0, looks_mm));
+  t.push_back(real("box.gap_wall_length", 0.012, "m",
+                   "Length of the two horizontal walls closing the gap beside the shear plane", 0.0,
+                   inf, 0.0, 1.0, looks_mm));
+  // --- test protocol ---
+  t.push_back(real("test.normal_stress", 160e3, "Pa", "Target normal stress of the servo-controlled cap",
+                   1.0, inf, 1e3, 1e8, "looks like kPa: stresses are in pascals (160 kPa = 160e3)"));
+  t.push_back(real("test.shear_velocity", 0.01, "m/s", "Lower box velocity in +x during shear", 1e-9,
+                   inf, 1e-6, 1.0, "looks like mm/s: velocities are in m/s (10 mm/s = 0.01)"));
+  t.push_back(real("test.shear_displacement", 0.008, "m", "Shear the lower box this far", 0.0, inf,
+                   1e-5, 0.05, looks_mm));
+  t.push_back(ParameterSpec{"test.snapshot_displacements", ParameterType::RealList,
+                            std::vector<double>{0.0, 0.002, 0.004, 0.006, 0.008}, "m",
+                            "Shear displacements at which all particles and contacts are saved", 0.0,
+                            inf, 0.0, 0.05, {}, looks_mm});
+  t.push_back(real("test.servo_relaxation", 0.5, "-",
+                   "Servo gain factor: cap velocity = factor * A * stress error / (sum k_n * dt)",
+                   1e-3, 1.0));
+  t.push_back(real("test.servo_max_velocity", 0.05, "m/s", "Largest cap speed the servo may use",
+                   1e-9, inf, 1e-5, 10.0));
+  t.push_back(real("test.stress_tolerance", 0.01, "-",
+                   "Consolidation ends when |sigma_n - target| / target stays below this", 1e-6,
+                   0.5));
+  t.push_back(integer("test.max_consolidation_steps", 1000000,
+                      "Give up consolidation after this many steps", 100, 1e12));
+  // --- solver ---
+  t.push_back(real("solver.time_step", 0.0, "s", "Time step; 0 = automatic (safety * critical)", 0.0,
+                   1.0, 0.0, 1e-3));
+  t.push_back(real("solver.safety_factor", 0.3, "-",
+                   "Automatic time step = factor * min sqrt(m / k) over particles and contacts",
+                   1e-4, 1.0));
+  t.push_back(real("solver.density_scale", 1.0, "-",
+                   "Inertial mass multiplier (density scaling, 1 = off); gravity uses real mass",
+                   1.0, 1e12));
+  t.push_back(real("solver.gravity", 9.81, "m/s^2", "Gravitational acceleration along -z", 0.0,
+                   1e4));
+  t.push_back(real("solver.skin", 0.0, "m",
+                   "Verlet skin of the neighbour lists; 0 = automatic (0.1 x smallest diameter)",
+                   0.0, inf, 0.0, 0.05, looks_mm));
+  t.push_back(integer("solver.threads", 0, "Worker threads; 0 = all cores", 0, 1024));
+  // --- output ---
+  t.push_back(integer("output.curve_points", 400,
+                      "Number of recorded points over the shear stage (plus every stage change)", 2,
+                      1e8));
+  t.push_back(integer("output.stage_record_interval", 2000,
+                      "Record a point every this many steps during generation and consolidation",
+                      1, 1e12));
+  return t;
+}
+
+bool is_number_type(ParameterType t)
+{
+  return t == ParameterType::Real || t == ParameterType::Integer || t == ParameterType::RealList;
+}
+
+std::string type_name(ParameterType t)
+{
+  switch (t)
+  {
+    case ParameterType::Real: return "a number";
+    case ParameterType::Integer: return "a whole number";
+    case ParameterType::Boolean: return "true or false";
+    case ParameterType::Text: return "a string";
+    case ParameterType::RealList: return "a list of numbers";
+  }
+  return "?";
+}
+
+std::string allowed_text(const ParameterSpec& spec)
+{
+  if (spec.type == ParameterType::Text)
+    return fmt::format("one of: {}", fmt::join(spec.choices, ", "));
+  std::string range;
+  if (spec.min > -1e299 && spec.max < 1e299)
+    range = fmt::format(" between {} and {}", spec.min, spec.max);
+  else if (spec.min > -1e299)
+    range = fmt::format(" >= {}", spec.min);
+  else if (spec.max < 1e299)
+    range = fmt::format(" <= {}", spec.max);
+  const std::string unit = spec.unit == "-" ? "" : fmt::format(" (in {})", spec.unit);
+  return type_name(spec.type) + range + unit;
+}
+
+[[noreturn]] void reject(const ParameterSpec& spec, const std::string& value, const std::string& why)
+{
+  throw ConfigError(fmt::format("{} = {}: {}; allowed: {}", spec.key, value, why, allowed_text(spec)));
+}
+
+void check_range(const ParameterSpec& spec, double x, const std::string& shown)
+{
+  if (!std::isfinite(x))
+    reject(spec, shown, "not a finite number");
+  if (x < spec.min || x > spec.max)
+    reject(spec, shown, "out of range");
+}
+
+/// Converts `value` to the spec's type where that is lossless (an integer written as 2 for a real).
+ParameterValue coerce(const ParameterSpec& spec, const ParameterValue& value)
+{
+  const std::string shown = format_value(value);
+  switch (spec.type)
+  {
+    case ParameterType::Real:
+      if (const auto* d = std::get_if<double>(&value))
+        return (check_range(spec, *d, shown), *d);
+      if (const auto* i = std::get_if<std::int64_t>(&value))
+        return (check_range(spec, double(*i), shown), double(*i));
+      break;
+    case ParameterType::Integer:
+      if (const auto* i = std::get_if<std::int64_t>(&value))
+        return (check_range(spec, double(*i), shown), *i);
+      if (const auto* d = std::get_if<double>(&value); d && std::floor(*d) == *d && std::abs(*d) < 9e18)
+        return (check_range(spec, *d, shown), std::int64_t(*d));
+      break;
+    case ParameterType::Boolean:
+      if (std::holds_alternative<bool>(value))
+        return value;
+      break;
+    case ParameterType::Text:
+      if (const auto* s = std::get_if<std::string>(&value))
+      {
+        if (std::find(spec.choices.begin(), spec.choices.end(), *s) == spec.choices.end())
+          reject(spec, shown, "unknown choice");
+        return value;
+      }
+      break;
+    case ParameterType::RealList:
+      if (const auto* l = std::get_if<std::vector<double>>(&value))
+      {
+        for (double x : *l)
+          check_range(spec, x, shown);
+        return value;
+      }
+      if (const auto* d = std::get_if<double>(&value))
+        return (check_range(spec, *d, shown), std::vector<double>{*d});
+      break;
+  }
+  reject(spec, shown, "wrong type");
+}
+
+std::optional<double> parse_double(const std::string& s)
+{
+  double x = 0;
+  const char* end = s.data() + s.size();
+  auto [ptr, ec] = std::from_chars(s.data(), end, x);
+  if (ec != std::errc() || ptr != end)
+    return std::nullopt;
+  return x;
+}
+
+std::string trim(const std::string& s)
+{
+  const auto b = s.find_first_not_of(" \t");
+  const auto e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+}
+
+const ParameterSpec& spec_or_throw(const std::string& key)
+{
+  if (const ParameterSpec* spec = find_parameter(key))
+    return *spec;
+  // Suggest keys that share the last component, since a wrong section is the usual mistake.
+  const std::string tail = key.substr(key.find('.') == std::string::npos ? 0 : key.find('.') + 1);
+  std::vector<std::string> near;
+  for (const ParameterSpec& s : parameter_table())
+    if (s.key.ends_with("." + tail) || s.key.find(tail) != std::string::npos)
+      near.push_back(s.key);
+  const std::string hint =
+    near.empty() ? "run `shearbox params` for the list" : fmt::format("did you mean {}?", fmt::join(near, " or "));
+  throw ConfigError(fmt::format("unknown parameter '{}'; {}", key, hint));
+}
+} // namespace
+
+const std::vector<ParameterSpec>& parameter_table()
+{
+  static const std::vector<ParameterSpec> table = make_table();
+  return table;
+}
+
+const ParameterSpec* find_parameter(const std::string& key)
+{
+  for (const ParameterSpec& s : parameter_table())
+    if (s.key == key)
+      return &s;
+  return nullptr;
+}
+
+std::string format_value(const ParameterValue& value)
+{
+  return std::visit(
+    [](const auto& v) -> std::string
+    {
+      using T = std::decay_t<decltype(v)>;
+      if constexpr (std::is_same_v<T, std::vector<double>>)
+        return fmt::format("[{}]", fmt::join(v, ", "));
+      else if constexpr (std::is_same_v<T, bool>)
+        return v ? "true" : "false";
+      else
+        return fmt::format("{}", v);
+    },
+    value);
+}
+
+Parameters::Parameters()
+{
+  for (const ParameterSpec& s : parameter_table())
+    values_[s.key] = s.default_value;
+}
+
+void Parameters::set(const std::string& key, const ParameterValue& value)
+{
+  values_[key] = coerce(spec_or_throw(key), value);
+}
+
+void Parameters::set_from_text(const std::string& key, const std::string& raw)
+{
+  const ParameterSpec& spec = spec_or_throw(key);
+  const std::string s = trim(raw);
+  switch (spec.type)
+  {
+    case ParameterType::Real:
+    case ParameterType::Integer:
+      if (auto x = parse_double(s))
+        return set(key, *x);
+      reject(spec, s, "not a number");
+    case ParameterType::Boolean:
+      if (s == "true" || s == "false")
+        return set(key, s == "true");
+      reject(spec, s, "not a boolean");
+    case ParameterType::Text:
+      return set(key, s);
+    case ParameterType::RealList:
+    {
+      std::string body = s;
+      if (!body.empty() && body.front() == '[' && body.back() == ']')
+        body = body.substr(1, body.size() - 2);
+      std::vector<double> list;
+      std::stringstream in(body);
+      for (std::string item; std::getline(in, item, ',');)
+      {
+        if (trim(item).empty())
+          continue;
+        auto x = parse_double(trim(item));
+        if (!x)
+          reject(spec, s, fmt::format("'{}' is not a number", trim(item)));
+        list.push_back(*x);
+      }
+      return set(key, list);
+    }
+  }
+}
+
+const ParameterValue& Parameters::value(const std::string& key) const
+{
+  auto it = values_.find(key);
+  if (it == values_.end())
+    throw ConfigError(fmt::format("unknown parameter '{}'", key));
+  return it->second;
+}
+
+double Parameters::real(const std::string& key) const { return std::get<double>(value(key)); }
+std::int64_t Parameters::integer(const std::string& key) const
+{
+  return std::get<std::int64_t>(value(key));
+}
+bool Parameters::flag(const std::string& key) const { return std::get<bool>(value(key)); }
+const std::string& Parameters::text(const std::string& key) const
+{
+  return std::get<std::string>(value(key));
+}
+const std::vector<double>& Parameters::real_list(const std::string& key) const
+{
+  return std::get<std::vector<double>>(value(key));
+}
+
+void Parameters::validate() const
+{
+  const double scale = real("specimen.scale");
+  const double dmin = real("specimen.diameter_min") * scale;
+  const double dmax = real("specimen.diameter_max") * scale;
+  if (dmin > dmax)
+    throw ConfigError(fmt::format(
+      "specimen.diameter_min = {} is larger than specimen.diameter_max = {}; the minimum must not "
+      "exceed the maximum",
+      real("specimen.diameter_min"), real("specimen.diameter_max")));
+  const double half_height = 0.5 * real("box.height");
+  const double smallest_box = std::min({real("box.length"), real("box.width"), half_height});
+  if (dmax >= smallest_box)
+    throw ConfigError(fmt::format(
+      "the box is too small for the particles: the largest diameter {} m (diameter_max x scale) "
+      "must be smaller than the smallest box dimension (length, width, height/2) = {} m",
+      dmax, smallest_box));
+  const double shear = real("test.shear_displacement");
+  if (shear >= 0.5 * real("box.length"))
+    throw ConfigError(fmt::format("test.shear_displacement = {} m must be less than half of "
+                                  "box.length = {} m",
+                                  shear, real("box.length")));
+  if (real("box.gap_wall_length") < shear + dmax)
+    throw ConfigError(fmt::format(
+      "box.gap_wall_length = {} m must cover the shear displacement plus one particle ({} m), or "
+      "particles fall out of the gap beside the shear plane",
+      real("box.gap_wall_length"), shear + dmax));
+  if (real("box.upper_extension") < 0.5 * dmax)
+    throw ConfigError(fmt::format("box.upper_extension = {} m must be at least half the largest "
+                                  "particle diameter ({} m) so the cap can rise without opening "
+                                  "a gap under the upper box walls",
+                                  real("box.upper_extension"), 0.5 * dmax));
+  if (real("specimen.generation_porosity") <= real("specimen.porosity"))
+    throw ConfigError(fmt::format("specimen.generation_porosity = {} must be larger than "
+                                  "specimen.porosity = {}: the spheres grow in a looser cloud",
+                                  real("specimen.generation_porosity"), real("specimen.porosity")));
+  for (double d : real_list("test.snapshot_displacements"))
+    if (d > shear + 1e-12)
+      throw ConfigError(fmt::format("test.snapshot_displacements contains {} m, beyond "
+                                    "test.shear_displacement = {} m",
+                                    d, shear));
+}
+
+std::vector<std::string> Parameters::unit_warnings() const
+{
+  std::vector<std::string> warnings;
+  for (const ParameterSpec& spec : parameter_table())
+  {
+    if (!is_number_type(spec.type))
+      continue;
+    std::vector<double> xs;
+    if (spec.type == ParameterType::RealList)
+      xs = real_list(spec.key);
+    else
+      xs = {spec.type == ParameterType::Real ? real(spec.key) : double(integer(spec.key))};
+    for (double x : xs)
+      if (x != 0.0 && (x < spec.typical_min || x > spec.typical_max))
+      {
+        const std::string hint =
+          spec.unit_hint.empty() ? std::string("unusual value") : spec.unit_hint;
+        warnings.push_back(fmt::format("{} = {} {} is outside the usual range [{}, {}]: {}", spec.key,
+                                       x, spec.unit, spec.typical_min, spec.typical_max, hint));
+        break;
+      }
+  }
+  return warnings;
+}
+
+} // namespace shearbox

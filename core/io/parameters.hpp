@@ -1,0 +1,80 @@
+#pragma once
+// The single declaration of every run parameter: key, type, default, unit, limits and doc string.
+// This table drives config parsing, validation messages, `--set`, the HDF5 attributes, the
+// generated documentation (`shearbox params`) and, later, the GUI form.
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace shearbox
+{
+enum class ParameterType
+{
+  Real,
+  Integer,
+  Boolean,
+  Text,
+  RealList
+};
+
+using ParameterValue = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
+
+struct ParameterSpec
+{
+  std::string key;  ///< "section.name", as in the TOML file
+  ParameterType type;
+  ParameterValue default_value;
+  std::string unit; ///< SI unit, "-" for dimensionless
+  std::string doc;
+  double min = -1e300;           ///< hard lower limit (inclusive) for numbers and list items
+  double max = 1e300;            ///< hard upper limit (inclusive)
+  double typical_min = -1e300;   ///< outside [typical_min, typical_max] a unit warning is issued
+  double typical_max = 1e300;
+  std::vector<std::string> choices; ///< allowed values of a Text parameter
+  std::string unit_hint;         ///< what a value outside the typical range probably means
+};
+
+/// Every parameter shearbox knows, in documentation order.
+const std::vector<ParameterSpec>& parameter_table();
+
+/// The spec for `key`, or nullptr.
+const ParameterSpec* find_parameter(const std::string& key);
+
+/// Human-readable rendering of a value ("0.3", "[0, 0.002]", "mass").
+std::string format_value(const ParameterValue& value);
+
+/// A complete, validated set of values: starts from the defaults, every change is checked against
+/// the table at once (type, limits, choices), and cross-parameter rules are checked by validate().
+class Parameters
+{
+public:
+  Parameters(); ///< all defaults
+
+  /// Sets `key` from a typed value; throws ConfigError naming key, value and what is allowed.
+  void set(const std::string& key, const ParameterValue& value);
+  /// Sets `key` from text as given on the command line (`--set key=value`).
+  void set_from_text(const std::string& key, const std::string& text);
+
+  [[nodiscard]] double real(const std::string& key) const;
+  [[nodiscard]] std::int64_t integer(const std::string& key) const;
+  [[nodiscard]] bool flag(const std::string& key) const;
+  [[nodiscard]] const std::string& text(const std::string& key) const;
+  [[nodiscard]] const std::vector<double>& real_list(const std::string& key) const;
+  [[nodiscard]] const ParameterValue& value(const std::string& key) const;
+  [[nodiscard]] const std::map<std::string, ParameterValue>& values() const { return values_; }
+
+  /// Checks rules that involve several parameters (d_min <= d_max, box larger than a particle, ...).
+  /// Throws ConfigError with the first violation.
+  void validate() const;
+
+  /// Values outside their typical range, each as a sentence ("test.normal_stress = 160 Pa is ...").
+  [[nodiscard]] std::vector<std::string> unit_warnings() const;
+
+private:
+  std::map<std::string, ParameterValue> values_;
+};
+
+} // namespace shearbox

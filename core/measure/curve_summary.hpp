@@ -1,0 +1,28 @@
+#pragma once
+// The numbers a geotechnical engineer reads off a direct shear curve.
+#include "measure/curve_point.hpp"
+
+#include <vector>
+
+namespace shearbox
+{
+struct CurveSummary
+{
+  bool has_shear = false;
+  double peak_shear_stress = 0.0;   ///< Pa
+  double peak_displacement = 0.0;   ///< m, where the peak occurs
+  double peak_stress_ratio = 0.0;   ///< tau / sigma_n at the peak
+  double residual_shear_stress = 0.0; ///< Pa, mean over the last `residual_fraction` of the shear
+  double residual_stress_ratio = 0.0;
+  double mean_normal_stress = 0.0;  ///< Pa, over the shear stage
+  double max_contraction = 0.0;     ///< m, largest cap descent (>= 0)
+  double max_contraction_displacement = 0.0; ///< m
+  double max_dilation = 0.0;        ///< m, largest cap rise above the start of shear (>= 0)
+  double final_vertical_displacement = 0.0; ///< m
+  double final_shear_displacement = 0.0;    ///< m
+};
+
+/// Summarizes the shear-stage points of `curve`. The residual is the mean over the last
+/// `residual_fraction` of the sheared distance.
+CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residual_fraction = 0.2);
+} // namespace shearbox

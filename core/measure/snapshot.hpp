@@ -1,0 +1,50 @@
+#pragma once
+// An immutable picture of the whole specimen at one instant: what the figures (force chains,
+// displacement vectors) and the GUI render. Built by the engine, never shared with it.
+#include "model/vec3.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+/// A rigid rectangle: corner `origin`, spanned by edges `edge_u` and `edge_v`.
+struct WallGeometry
+{
+  std::string name;
+  Vec3 origin = Vec3::Zero();
+  Vec3 edge_u = Vec3::Zero();
+  Vec3 edge_v = Vec3::Zero();
+};
+
+struct Snapshot
+{
+  std::string stage;            ///< "generation", "equilibration", "consolidation", "shear"
+  std::int64_t step = 0;
+  double time = 0.0;            ///< s
+  double shear_displacement = 0.0; ///< m, lower box displacement since the start of shear
+
+  // Particles, index = particle id.
+  std::vector<Vec3> position;     ///< m
+  std::vector<double> radius;     ///< m
+  std::vector<Vec3> velocity;     ///< m/s
+  std::vector<Vec3> spin;         ///< rad/s
+  std::vector<Vec3> displacement; ///< m, from the particle's position at the start of shear
+
+  // Particle-particle contacts in touch.
+  std::vector<std::array<std::int32_t, 2>> contact_pair; ///< particle ids (i, j)
+  std::vector<Vec3> contact_point;  ///< m
+  std::vector<Vec3> contact_normal; ///< unit, from j to i
+  std::vector<double> normal_force; ///< N, >= 0 (compression)
+  std::vector<Vec3> shear_force;    ///< N, on particle i
+  std::vector<Vec3> rolling_moment; ///< N m, on particle i
+
+  // Particle-wall contacts in touch.
+  std::vector<std::array<std::int32_t, 2>> wall_contact; ///< (particle id, wall index)
+  std::vector<double> wall_normal_force;                  ///< N
+
+  std::vector<WallGeometry> walls;
+};
+} // namespace shearbox

@@ -1,0 +1,65 @@
+#include "parallel/thread_pool.hpp"
+
+namespace shearbox
+{
+ThreadPool::ThreadPool(unsigned threads)
+{
+  if (threads == 0)
+    threads = std::max(1u, std::thread::hardware_concurrency());
+  for (unsigned i = 1; i < threads; ++i)
+    workers_.emplace_back([this, i] { worker_loop(i); });
+}
+
+ThreadPool::~ThreadPool()
+{
+  stopping_.store(true);
+  generation_.fetch_add(1, std::memory_order_release);
+  generation_.notify_all();
+  for (std::thread& w : workers_)
+    w.join();
+}
+
+void ThreadPool::run(const void* ctx, Trampoline call)
+{
+  task_ctx_ = ctx;
+  task_call_ = call;
+  pending_.store(unsigned(workers_.size()), std::memory_order_relaxed);
+  // The release on generation_ publishes task_ctx_/task_call_ to the workers.
+  generation_.fetch_add(1, std::memory_order_seq_cst);
+  if (sleeping_.load(std::memory_order_seq_cst) > 0)
+    generation_.notify_all();
+  call(ctx, 0);
+  // Spin briefly (steps are short), then sleep until the last worker is done.
+  for (int spin = 0; spin < 4096; ++spin)
+    if (pending_.load(std::memory_order_acquire) == 0)
+      return;
+  for (unsigned left = pending_.load(std::memory_order_acquire); left != 0;
+       left = pending_.load(std::memory_order_acquire))
+    pending_.wait(left, std::memory_order_acquire);
+}
+
+void ThreadPool::worker_loop(unsigned index)
+{
+  std::uint64_t seen = 0;
+  for (;;)
+  {
+    std::uint64_t now = generation_.load(std::memory_order_acquire);
+    // Spin for a while (the next step's loop follows within microseconds), then sleep.
+    for (int spin = 0; now == seen && spin < 200000; ++spin)
+      now = generation_.load(std::memory_order_acquire);
+    while (now == seen)
+    {
+      sleeping_.fetch_add(1, std::memory_order_seq_cst);
+      generation_.wait(seen, std::memory_order_seq_cst);
+      sleeping_.fetch_sub(1, std::memory_order_seq_cst);
+      now = generation_.load(std::memory_order_acquire);
+    }
+    seen = now;
+    if (stopping_.load())
+      return;
+    task_call_(task_ctx_, index);
+    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1)
+      pending_.notify_one();
+  }
+}
+} // namespace shearbox

@@ -1,0 +1,60 @@
+#pragma once
+// A fork-join pool of std::threads for the per-step loops. Work is split statically into one
+// contiguous range per thread, so which thread computes an item never changes a result: every
+// item's value depends only on its inputs, and reductions are done in a fixed order by the caller.
+// (std::thread rather than OpenMP so ThreadSanitizer sees every synchronisation.)
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <thread>
+#include <vector>
+
+namespace shearbox
+{
+class ThreadPool
+{
+public:
+  /// `threads` = total threads including the caller; 0 = hardware concurrency.
+  explicit ThreadPool(unsigned threads = 0);
+  ~ThreadPool();
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  [[nodiscard]] unsigned size() const { return unsigned(workers_.size()) + 1; }
+
+  /// Calls fn(begin, end, thread) on a static split of [0, n). Small n runs on the caller alone.
+  template <class F>
+  void parallel_for(std::size_t n, F&& fn)
+  {
+    if (size() == 1 || n < min_parallel)
+    {
+      fn(std::size_t(0), n, 0u);
+      return;
+    }
+    auto body = [&](unsigned t)
+    {
+      const std::size_t begin = n * t / size();
+      const std::size_t end = n * (t + 1) / size();
+      if (begin < end)
+        fn(begin, end, t);
+    };
+    run(&body, [](const void* ctx, unsigned t) { (*static_cast<const decltype(body)*>(ctx))(t); });
+  }
+
+  /// Below this many items the hand-off costs more than it saves.
+  static constexpr std::size_t min_parallel = 2048;
+
+private:
+  using Trampoline = void (*)(const void*, unsigned);
+  void run(const void* ctx, Trampoline call);
+  void worker_loop(unsigned index);
+
+  std::vector<std::thread> workers_;
+  const void* task_ctx_ = nullptr;
+  Trampoline task_call_ = nullptr;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<unsigned> pending_{0};
+  std::atomic<unsigned> sleeping_{0}; ///< workers blocked in wait(): only then is a wake-up needed
+  std::atomic<bool> stopping_{false};
+};
+} // namespace shearbox

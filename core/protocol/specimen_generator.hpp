@@ -1,0 +1,56 @@
+#pragma once
+// Specimen generation at a target porosity: enough spheres for the target solid volume, placed
+// at random in the closed box, reproducible from a seed. Sizes are uniform by number or by mass.
+// Centres are drawn so that the spheres shrunk to `initial_fraction` of their size do not overlap
+// (random sequential addition); the protocol then grows them to full size, where they overlap
+// as much as the porosity demands, and lets the packing relax (radius expansion). Placing them
+// at full size regardless of overlap, as PFC's "ball distribute" does, gives near-coincident
+// pairs whose forces launch particles through the walls.
+#include "model/particles.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+enum class SizeDistribution
+{
+  UniformByNumber, ///< D ~ U[d_min, d_max]
+  UniformByMass    ///< equal mass in every size class: number density ~ D^-3
+};
+
+struct SpecimenSpec
+{
+  double porosity = 0.41;
+  double diameter_min = 1.2e-3; ///< m, already multiplied by the scale factor
+  double diameter_max = 2.15e-3;
+  SizeDistribution distribution = SizeDistribution::UniformByNumber;
+  std::uint64_t seed = 1;
+  Vec3 lower = Vec3::Zero(); ///< box corners the specimen fills
+  Vec3 upper = Vec3::Zero();
+};
+
+/// A deterministic 64-bit generator (splitmix64) so the same seed gives the same specimen on every
+/// platform and library version.
+class SeededRandom
+{
+public:
+  explicit SeededRandom(std::uint64_t seed) : state_(seed) {}
+  std::uint64_t next();
+  double uniform(); ///< [0, 1)
+  double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+private:
+  std::uint64_t state_;
+};
+
+/// Diameters whose total volume first reaches (1 - porosity) * box volume.
+std::vector<double> sample_diameters(const SpecimenSpec& spec, SeededRandom& random);
+
+/// Spheres of `initial_fraction` of their sampled size at random centres inside the box (centres
+/// at least a full radius from each wall, shrunk spheres not overlapping where that can be found
+/// in a bounded number of tries), sorted by position so neighbours are close in memory.
+Particles generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
+                            double initial_fraction);
+} // namespace shearbox

@@ -1,0 +1,11 @@
+find_package(GTest REQUIRED)
+file(GLOB SHEARBOX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(shearbox_tests ${SHEARBOX_TEST_SOURCES})
+target_link_libraries(shearbox_tests PRIVATE shearbox_core GTest::gtest_main)
+target_compile_options(shearbox_tests PRIVATE ${SHEARBOX_WARNINGS})
+target_compile_definitions(shearbox_tests PRIVATE
+  SHEARBOX_BINARY="$<TARGET_FILE:shearbox>"
+  SHEARBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(shearbox_tests shearbox)
+include(GoogleTest)
+gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
