@@ -18,7 +18,8 @@ std::string where(const std::string& origin, const toml::source_region& src)
   return fmt::format("{}:{}", origin, src.begin.line);
 }
 
-ParameterValue to_value(const toml::node& node, const std::string& location, const std::string& key)
+/// The node as a ParameterValue; read_table adds the file and line to the messages.
+ParameterValue to_value(const toml::node& node, const std::string& key)
 {
   if (auto v = node.as_floating_point())
     return v->get();
@@ -38,11 +39,11 @@ ParameterValue to_value(const toml::node& node, const std::string& location, con
       else if (auto i = item.as_integer())
         list.push_back(double(i->get()));
       else
-        throw ConfigError(fmt::format("{}: {} must be a list of numbers", location, key));
+        throw ConfigError(fmt::format("{} must be a list of numbers", key));
     }
     return list;
   }
-  throw ConfigError(fmt::format("{}: {} has a value of a kind shearbox does not read", location, key));
+  throw ConfigError(fmt::format("{} has a value of a kind shearbox does not read", key));
 }
 
 void read_table(const toml::table& table, const std::string& prefix, const std::string& origin,
@@ -59,7 +60,7 @@ void read_table(const toml::table& table, const std::string& prefix, const std::
     }
     try
     {
-      parameters.set(key, to_value(node, location, key));
+      parameters.set(key, to_value(node, key));
     }
     catch (const ConfigError& e)
     {

@@ -49,7 +49,7 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("material.friction", 0.3, "-", "Particle-particle Coulomb friction coefficient mu",
                    0.0, 100.0, 0.0, 2.0));
   t.push_back(real("material.rolling_friction", 0.25, "-",
-                   "Rolling resistance coefficient mu_r: |M_r| <= mu_r R_eff F_n", 0.0, 100.0, 0.0,
+                   "Rolling resistance coefficient mu_r: the rolling moment is capped at mu_r R_eff F_n", 0.0, 100.0, 0.0,
                    2.0));
   t.push_back(real("material.wall_friction", 0.0, "-", "Particle-wall Coulomb friction coefficient",
                    0.0, 100.0, 0.0, 2.0));
@@ -59,7 +59,7 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("material.density", 2600.0, "kg/m^3", "Particle density", 1.0, inf, 100.0,
                    25000.0, "looks like g/cm^3: density is in kg/m^3 (2.6 g/cm^3 = 2600)"));
   t.push_back(real("material.local_damping", 0.5, "-",
-                   "PFC local damping alpha: F_d = -alpha |F| sign(v) on each degree of freedom",
+                   "PFC local damping alpha: F_d = -alpha abs(F) sign(v) on each degree of freedom",
                    0.0, 0.99));
   t.push_back(real("material.normal_damping", 0.0, "-",
                    "Normal viscous dashpot, fraction beta_n of critical damping 2 sqrt(m* k_n)", 0.0,
@@ -89,20 +89,20 @@ std::vector<ParameterSpec> make_table()
                    0.1, 20.0, 1.0, 5.0));
   t.push_back(integer("specimen.seed", 1, "Random seed of the generation (same seed, same specimen)",
                       0, 9e18));
-  t.push_back(real("specimen.generation_friction", 0.0, "-",
+  t.push_back(real("specimen.generation_friction", 0.1, "-",
                    "Particle friction while the spheres grow; lower values pack denser (the knob "
                    "for dense, medium and loose specimens)",
                    0.0, 100.0, 0.0, 2.0));
   t.push_back(real("specimen.generation_rolling_friction", 0.0, "-",
                    "Rolling resistance coefficient while the spheres grow", 0.0, 100.0, 0.0, 2.0));
-  t.push_back(real("specimen.generation_porosity", 0.55, "-",
+  t.push_back(real("specimen.generation_porosity", 0.5, "-",
                    "Porosity of the loose cloud in which the spheres are grown (the box is that much "
                    "taller at first); must be above specimen.porosity and below jamming",
                    0.4, 0.9));
   t.push_back(integer("specimen.growth_steps", 10000,
                       "Steps over which radii grow from 60 % to full size in the loose cloud", 100,
                       1e9));
-  t.push_back(real("specimen.deposition_velocity", 0.2, "m/s",
+  t.push_back(real("specimen.deposition_velocity", 0.5, "m/s",
                    "Largest cap speed while the grown cloud settles under gravity and is pressed "
                    "to the target stress",
                    1e-6, 100.0, 1e-3, 10.0));
@@ -119,7 +119,7 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("box.upper_extension", 0.006, "m",
                    "How far the upper box side walls reach above H (room for the cap to rise)", 0.0,
                    inf, 0.0, 1.0, looks_mm));
-  t.push_back(real("box.gap_wall_length", 0.012, "m",
+  t.push_back(real("box.gap_wall_length", 0.02, "m",
                    "Length of the two horizontal walls closing the gap beside the shear plane", 0.0,
                    inf, 0.0, 1.0, looks_mm));
   // --- test protocol ---
@@ -139,7 +139,7 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("test.servo_max_velocity", 0.05, "m/s", "Largest cap speed the servo may use",
                    1e-9, inf, 1e-5, 10.0));
   t.push_back(real("test.stress_tolerance", 0.01, "-",
-                   "Consolidation ends when |sigma_n - target| / target stays below this", 1e-6,
+                   "Consolidation ends when the relative stress error stays below this", 1e-6,
                    0.5));
   t.push_back(integer("test.max_consolidation_steps", 1000000,
                       "Give up consolidation after this many steps", 100, 1e12));
@@ -217,7 +217,9 @@ void check_range(const ParameterSpec& spec, double x, const std::string& shown)
 /// Converts `value` to the spec's type where that is lossless (an integer written as 2 for a real).
 ParameterValue coerce(const ParameterSpec& spec, const ParameterValue& value)
 {
-  const std::string shown = format_value(value);
+  // Strings are shown quoted, so that "0.3" given for a number does not read like 0.3.
+  const auto* given_text = std::get_if<std::string>(&value);
+  const std::string shown = given_text ? fmt::format("\"{}\"", *given_text) : format_value(value);
   switch (spec.type)
   {
     case ParameterType::Real:
@@ -255,7 +257,9 @@ ParameterValue coerce(const ParameterSpec& spec, const ParameterValue& value)
         return (check_range(spec, *d, shown), std::vector<double>{*d});
       break;
   }
-  reject(spec, shown, "wrong type");
+  // The variant alternatives are declared in ParameterType order.
+  const std::string given = type_name(static_cast<ParameterType>(value.index()));
+  reject(spec, shown, fmt::format("wrong type ({} given)", given));
 }
 
 std::optional<double> parse_double(const std::string& s)
@@ -275,16 +279,49 @@ std::string trim(const std::string& s)
   return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
 }
 
+/// Levenshtein distance: insertions, deletions and substitutions to turn `a` into `b`.
+std::size_t edit_distance(const std::string& a, const std::string& b)
+{
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j)
+    row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+  {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j)
+    {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
 const ParameterSpec& spec_or_throw(const std::string& key)
 {
   if (const ParameterSpec* spec = find_parameter(key))
     return *spec;
   // Suggest keys that share the last component, since a wrong section is the usual mistake.
+  // Then keys that contain it, then names within one or two typing errors (a misspelled name).
   const std::string tail = key.substr(key.find('.') == std::string::npos ? 0 : key.find('.') + 1);
   std::vector<std::string> near;
-  for (const ParameterSpec& s : parameter_table())
-    if (s.key.ends_with("." + tail) || s.key.find(tail) != std::string::npos)
-      near.push_back(s.key);
+  const auto collect = [&near](auto&& matches)
+  {
+    if (near.empty())
+      for (const ParameterSpec& s : parameter_table())
+        if (matches(s.key))
+          near.push_back(s.key);
+  };
+  if (!tail.empty())
+  {
+    collect([&tail](const std::string& k) { return k.ends_with("." + tail); });
+    collect([&tail](const std::string& k) { return k.find(tail) != std::string::npos; });
+  }
+  const std::size_t typos = std::min<std::size_t>(2, tail.size() / 3);
+  collect([&tail, typos](const std::string& k)
+          { return edit_distance(k.substr(k.find('.') + 1), tail) <= typos; });
   const std::string hint =
     near.empty() ? "run `shearbox params` for the list" : fmt::format("did you mean {}?", fmt::join(near, " or "));
   throw ConfigError(fmt::format("unknown parameter '{}'; {}", key, hint));

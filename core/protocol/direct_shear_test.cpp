@@ -194,13 +194,15 @@ void DirectShearTest::generate()
       break;
   }
   sim.calm();
-  sim.set_gravity(gravity);
+  gravity_ = gravity;
 }
 
 void DirectShearTest::equilibrate()
 {
-  // Deposition: the grown cloud settles under gravity while the cap comes down (at most at the
-  // deposition velocity) and presses it to the target stress; still at the generation friction.
+  // Compaction: the cap comes down on the grown cloud (at most at the deposition velocity) and
+  // presses it to the target stress, still without gravity (so the cloud does not have to fall
+  // first) and at the generation friction, which sets how dense it packs. Then gravity and the
+  // material friction are switched on and the packing is cycled to equilibrium.
   stage_ = Equilibration;
   const double target = parameters_.real("specimen.equilibrium_ratio");
   const std::int64_t max_steps = parameters_.integer("specimen.max_equilibrium_steps");
@@ -209,17 +211,23 @@ void DirectShearTest::equilibrate()
   // First pressed to within 5 % of the target at the generation friction (the densification
   // knob), then in equilibrium at the material friction.
   constexpr double near_target = 0.05;
-  bool pressed = false;
+  constexpr int hold = 5;
+  int pressed_checks = 0;
   for (std::int64_t done = 0; done < max_steps; done += poll_interval)
   {
     if (!advance(poll_interval, true))
       break;
-    if (!pressed && std::abs(cap_stress() - servo_.target) < near_target * servo_.target)
+    if (pressed_checks < hold)
     {
-      pressed = true;
-      simulation_->set_particle_law(make_contact_law(parameters_, ContactKind::ParticleParticle));
+      const bool near = std::abs(cap_stress() - servo_.target) < near_target * servo_.target;
+      pressed_checks = near ? pressed_checks + 1 : 0;
+      if (pressed_checks == hold)
+      {
+        simulation_->set_gravity(gravity_);
+        simulation_->set_particle_law(make_contact_law(parameters_, ContactKind::ParticleParticle));
+      }
     }
-    if (pressed && simulation_->contact_statistics().unbalanced_ratio() < target)
+    else if (simulation_->contact_statistics().unbalanced_ratio() < target)
       break;
   }
   servo_ = consolidation_servo;
@@ -305,6 +313,9 @@ bool DirectShearTest::advance(std::int64_t steps, bool servo)
     simulation_->step();
   }
   check_health();
+  if (stage_ != Shearing &&
+      simulation_->step_count() - last_stage_record_ >= parameters_.integer("output.stage_record_interval"))
+    record();
   report();
   return !poll_observer();
 }
@@ -369,6 +380,7 @@ void DirectShearTest::record()
   if (!result_.curve.empty() && result_.curve.back().step == c.step && result_.curve.back().stage == c.stage)
     return;
   result_.curve.push_back(c);
+  last_stage_record_ = c.step;
   if (observer_)
     observer_->on_curve_point(c);
 }

@@ -71,6 +71,7 @@ private:
   RunResult result_;
   Stage stage_ = Generation;
   double solid_volume_ = 0.0;
+  Vec3 gravity_ = Vec3::Zero(); ///< restored once the packing is compacted
   double lower_box_origin_x_ = 0.0; ///< lower floor x at the start of shear
   double cap_height_at_shear_ = 0.0;
   std::vector<Vec3> shear_reference_;
@@ -79,6 +80,7 @@ private:
   std::chrono::steady_clock::time_point started_;
   std::chrono::steady_clock::time_point last_report_;
   std::int64_t last_report_step_ = 0;
+  std::int64_t last_stage_record_ = 0;
   double steps_per_second_ = 0.0;
 };
 } // namespace shearbox

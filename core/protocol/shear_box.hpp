@@ -15,7 +15,7 @@ struct ShearBoxGeometry
   double width = 0.06;           ///< B, along y
   double height = 0.024;         ///< H
   double upper_extension = 0.006; ///< upper side walls reach H + this
-  double gap_wall_length = 0.012;
+  double gap_wall_length = 0.02;
 
   [[nodiscard]] double shear_plane() const { return 0.5 * height; }
 };

@@ -1,0 +1,426 @@
+// The `shearbox` executable as a user runs it: help, params, configuration errors and their exit
+// codes, one short real run with its output files, the overwrite rule and `shearbox info`.
+// Every command runs as a separate process in a fresh temporary directory.
+#include "io/config.hpp"
+#include "io/parameters.hpp"
+#include "io/results_file.hpp"
+#include "measure/curve_point.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <iterator>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace
+{
+namespace fs = std::filesystem;
+
+struct Outcome
+{
+  int exit_code = -1;
+  std::string out; ///< stdout
+  std::string err; ///< stderr
+  double seconds = 0.0;
+};
+
+std::string read_file(const fs::path& path)
+{
+  std::ifstream in(path, std::ios::binary);
+  return { std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>() };
+}
+
+/// Appends a space and `text` in single quotes for /bin/sh to `command`.
+void append_quoted(std::string& command, const std::string& text)
+{
+  command += " '";
+  for (char c : text)
+    command += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  command += '\'';
+}
+
+/// Whether `text` contains every one of `parts`; names the missing one and shows the text if not.
+::testing::AssertionResult mentions(const std::string& text, const std::vector<std::string>& parts)
+{
+  for (const std::string& part : parts)
+    if (text.find(part) == std::string::npos)
+      return ::testing::AssertionFailure() << "'" << part << "' not in:\n" << text;
+  return ::testing::AssertionSuccess();
+}
+
+fs::path config(const std::string& name)
+{
+  return fs::path(SHEARBOX_SOURCE_DIR) / "resources" / "configs" / name;
+}
+
+/// A fresh directory, removed with the object.
+class TempDir
+{
+public:
+  TempDir()
+  {
+    std::random_device random;
+    path_ = fs::temp_directory_path() /
+            ("shearbox_cli_" + std::to_string(random()) + "_" + std::to_string(random()));
+    fs::create_directories(path_);
+  }
+  ~TempDir()
+  {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
+
+private:
+  fs::path path_;
+};
+
+/// Runs `shearbox args...` in `dir` with stdout and stderr captured to files there.
+Outcome shearbox(const fs::path& dir, const std::vector<std::string>& args)
+{
+  const fs::path out = dir / ".stdout", err = dir / ".stderr";
+  std::string command = "cd";
+  append_quoted(command, dir.string());
+  command += " &&";
+  append_quoted(command, SHEARBOX_BINARY);
+  for (const std::string& a : args)
+    append_quoted(command, a);
+  command += " >";
+  append_quoted(command, out.string());
+  command += " 2>";
+  append_quoted(command, err.string());
+  command += " </dev/null";
+  const auto t0 = std::chrono::steady_clock::now();
+  const int status = std::system(command.c_str());
+  Outcome o;
+  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  o.exit_code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  o.out = read_file(out);
+  o.err = read_file(err);
+  fs::remove(out);
+  fs::remove(err);
+  return o;
+}
+
+/// Shown after a failed expectation on an Outcome.
+std::string shown(const Outcome& o)
+{
+  return "exit " + std::to_string(o.exit_code) + "\n--- stdout:\n" + o.out + "\n--- stderr:\n" +
+         o.err;
+}
+
+/// The short real run of the brief: the demo box, 0.5 mm of shear, quick growth, one thread.
+std::vector<std::string> short_run(const std::string& out_dir)
+{
+  return {
+    "run",   config("demo.toml").string(),     "--out",     out_dir,
+    "--set", "test.shear_displacement=0.0005", "--set",     "test.snapshot_displacements=0,0.0005",
+    "--set", "specimen.growth_steps=1000",     "--threads", "1",
+    "-q"
+  };
+}
+
+// ---------------------------------------------------------------------------------------------
+// Help, version and the parameter list
+
+TEST(CliHelp, RunHelpMentionsEveryOptionAndParameter)
+{
+  const TempDir dir;
+  const Outcome o = shearbox(dir.path(), { "run", "--help" });
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_TRUE(
+    mentions(o.out, { "CONFIG", "--out", "--set", "--overwrite", "--threads", "--quiet" }));
+  EXPECT_TRUE(mentions(o.out, { "material.rolling_friction", "Exit status" }));
+  for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
+    EXPECT_TRUE(mentions(o.out, { spec.key })) << spec.key;
+}
+
+TEST(CliHelp, VersionAndMissingSubcommand)
+{
+  const TempDir dir;
+  const Outcome version = shearbox(dir.path(), { "--version" });
+  EXPECT_EQ(version.exit_code, 0) << shown(version);
+  EXPECT_TRUE(mentions(version.out, { SHEARBOX_VERSION }));
+  const Outcome none = shearbox(dir.path(), {});
+  EXPECT_NE(none.exit_code, 0) << shown(none);
+  EXPECT_TRUE(mentions(none.out + none.err, { "subcommand", "--help" }));
+  const Outcome unknown = shearbox(dir.path(), { "frobnicate" });
+  EXPECT_NE(unknown.exit_code, 0) << shown(unknown);
+}
+
+TEST(CliParams, ListsEveryKeyOfTheTable)
+{
+  const TempDir dir;
+  const Outcome o = shearbox(dir.path(), { "params" });
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
+    EXPECT_TRUE(mentions(o.out, { "| `" + spec.key + "` | " + spec.unit + " | " })) << spec.key;
+}
+
+TEST(CliParams, TomlFormatParsesBackToTheDefaults)
+{
+  const TempDir dir;
+  const Outcome o = shearbox(dir.path(), { "params", "--format", "toml" });
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  shearbox::Parameters back;
+  ASSERT_NO_THROW(back = shearbox::parse_config(o.out, "params --format toml")) << o.out;
+  EXPECT_EQ(back.values(), shearbox::Parameters().values());
+  const Outcome bad = shearbox(dir.path(), { "params", "--format", "xml" });
+  EXPECT_NE(bad.exit_code, 0) << shown(bad);
+  EXPECT_TRUE(mentions(bad.err, { "xml" })) << shown(bad);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Configuration errors: exit before any simulation, no output directory created
+
+TEST(CliConfigErrors, MissingConfigFileIsNamed)
+{
+  const TempDir dir;
+  const Outcome o = shearbox(dir.path(), { "run", "absent.toml", "--out", "out" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "absent.toml", "no such file" }));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(CliConfigErrors, BrokenTomlNamesTheLine)
+{
+  const TempDir dir;
+  std::ofstream(dir / "broken.toml") << "[material]\nfriction = 0.3\nrolling_friction = = 2\n";
+  const Outcome o = shearbox(dir.path(), { "run", "broken.toml", "--out", "out" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "broken.toml:3", "TOML syntax error" }));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(CliConfigErrors, UnknownKeyInTheFileNamesKeyAndLine)
+{
+  const TempDir dir;
+  std::ofstream(dir / "typo.toml") << "[material]\nfriction = 0.3\nfrictoin = 0.5\n";
+  const Outcome o = shearbox(dir.path(), { "run", "typo.toml", "--out", "out" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "typo.toml:3", "material.frictoin", "material.friction" }));
+}
+
+TEST(CliConfigErrors, UnknownSetKeyIsNamed)
+{
+  const TempDir dir;
+  const Outcome o =
+    shearbox(dir.path(),
+             { "run", config("demo.toml").string(), "--out", "out", "--set", "material.bogus=1" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "material.bogus", "unknown parameter" }));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(CliConfigErrors, MalformedAndOutOfRangeSetAreRefused)
+{
+  const TempDir dir;
+  const Outcome no_value =
+    shearbox(dir.path(),
+             { "run", config("demo.toml").string(), "--out", "out", "--set", "material.friction" });
+  EXPECT_EQ(no_value.exit_code, 1) << shown(no_value);
+  EXPECT_TRUE(mentions(no_value.err, { "material.friction", "key=value" }));
+  const Outcome range = shearbox(
+    dir.path(),
+    { "run", config("demo.toml").string(), "--out", "out", "--set", "material.local_damping=1.5" });
+  EXPECT_EQ(range.exit_code, 1) << shown(range);
+  EXPECT_TRUE(mentions(range.err, { "material.local_damping", "1.5", "out of range" }));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+TEST(CliConfigErrors, StressInKilopascalsWarnsBeforeTheRunIsRefused)
+{
+  const TempDir dir;
+  // The shear displacement beyond half the box makes validate() refuse the run after the unit
+  // warnings are printed, so nothing is simulated.
+  const Outcome o = shearbox(dir.path(),
+                             { "run",
+                               config("demo.toml").string(),
+                               "--out",
+                               "out",
+                               "--set",
+                               "test.normal_stress=160",
+                               "--set",
+                               "test.shear_displacement=0.02" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "warning: test.normal_stress = 160", "kPa" }));
+  EXPECT_TRUE(mentions(o.err, { "error: test.shear_displacement" }));
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// One short real run, shared by the tests below (once per process)
+
+class CliRun : public ::testing::Test
+{
+protected:
+  static void SetUpTestSuite()
+  {
+    dir_ = new TempDir;
+    first_ = shearbox(dir_->path(), short_run("out"));
+    std::cout << "[          ] short run took " << first_.seconds << " s\n";
+  }
+  static void TearDownTestSuite()
+  {
+    delete dir_;
+    dir_ = nullptr;
+  }
+  void SetUp() override { ASSERT_EQ(first_.exit_code, 0) << shown(first_); }
+
+  static fs::path out() { return dir_->path() / "out"; }
+
+  static TempDir* dir_;
+  static Outcome first_;
+};
+
+TempDir* CliRun::dir_ = nullptr;
+Outcome CliRun::first_;
+
+TEST_F(CliRun, WritesResultsAndCurves)
+{
+  EXPECT_TRUE(fs::is_regular_file(out() / "results.h5"));
+  EXPECT_TRUE(fs::is_regular_file(out() / "curves.csv"));
+  for (const auto& entry : fs::directory_iterator(out()))
+    EXPECT_TRUE(entry.path().filename() == "results.h5" || entry.path().filename() == "curves.csv")
+      << "unexpected file " << entry.path();
+  EXPECT_TRUE(mentions(first_.out, { "results.h5", "particles", "complete", "peak tau" }));
+  EXPECT_LT(first_.seconds, 60.0) << "the short run should take seconds";
+}
+
+TEST_F(CliRun, ResultsFileReadsBackComplete)
+{
+  shearbox::RunResult r;
+  ASSERT_NO_THROW(r = shearbox::read_results(out() / "results.h5"));
+  EXPECT_EQ(r.info.status, "complete");
+  EXPECT_GT(r.info.particle_count, 0);
+  EXPECT_GT(r.info.steps, 0);
+  EXPECT_EQ(r.info.threads, 1);
+  ASSERT_EQ(r.snapshots.size(), 2U);
+  EXPECT_NEAR(r.snapshots[0].shear_displacement, 0.0, 1e-9);
+  EXPECT_NEAR(r.snapshots[1].shear_displacement, 0.0005, 2e-5);
+  for (const shearbox::Snapshot& s : r.snapshots)
+    EXPECT_EQ(s.position.size(), static_cast<std::size_t>(r.info.particle_count));
+  EXPECT_FALSE(r.curve.empty());
+  // The overrides are what the file records.
+  EXPECT_DOUBLE_EQ(r.parameters.real("test.shear_displacement"), 0.0005);
+  EXPECT_EQ(r.parameters.real_list("test.snapshot_displacements"),
+            (std::vector<double>{ 0.0, 0.0005 }));
+  EXPECT_EQ(r.parameters.integer("specimen.growth_steps"), 1000);
+  EXPECT_EQ(r.parameters.integer("solver.threads"), 1);
+  EXPECT_DOUBLE_EQ(r.parameters.real("box.length"), 0.03); // from demo.toml
+}
+
+TEST_F(CliRun, CurvesCsvHasTheDocumentedHeaderAndOneRowPerShearPoint)
+{
+  std::ifstream csv(out() / "curves.csv");
+  std::string header;
+  ASSERT_TRUE(std::getline(csv, header));
+  EXPECT_EQ(
+    header.rfind(
+      "shear_displacement_mm,shear_stress_kPa,normal_stress_kPa,vertical_displacement_mm", 0),
+    0U)
+    << header;
+  const auto columns = std::count(header.begin(), header.end(), ',');
+  std::size_t rows = 0;
+  for (std::string line; std::getline(csv, line);)
+  {
+    ++rows;
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns) << "row " << rows << ": " << line;
+    EXPECT_TRUE(line.ends_with(",shear")) << "row " << rows << ": " << line;
+  }
+  // docs/results_format.md: the CSV holds the shear stage only, every point of it.
+  const shearbox::RunResult r = shearbox::read_results(out() / "results.h5");
+  const auto& stages = shearbox::stage_names();
+  const auto shear = std::find(stages.begin(), stages.end(), "shear") - stages.begin();
+  const auto shear_points =
+    std::count_if(r.curve.begin(),
+                  r.curve.end(),
+                  [shear](const shearbox::CurvePoint& p) { return p.stage == shear; });
+  EXPECT_GT(shear_points, 10);
+  EXPECT_EQ(static_cast<std::ptrdiff_t>(rows), shear_points);
+}
+
+TEST_F(CliRun, RerunWithoutOverwriteIsRefusedAndLeavesTheFilesAlone)
+{
+  const std::string h5 = read_file(out() / "results.h5");
+  const std::string csv = read_file(out() / "curves.csv");
+  const Outcome o = shearbox(dir_->path(), short_run("out"));
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "results.h5", "already exists", "--overwrite" }));
+  EXPECT_EQ(read_file(out() / "results.h5"), h5) << "results.h5 changed";
+  EXPECT_EQ(read_file(out() / "curves.csv"), csv) << "curves.csv changed";
+  EXPECT_LT(o.seconds, 5.0) << "the existing file must be detected before simulating";
+}
+
+TEST_F(CliRun, RerunWithOverwriteReplacesTheFiles)
+{
+  // Works on a copy, so the other tests keep the first run's files.
+  fs::copy(out(), dir_->path() / "copy", fs::copy_options::recursive);
+  std::ofstream(dir_->path() / "copy" / "curves.csv") << "stale\n";
+  std::vector<std::string> args = short_run("copy");
+  args.push_back("--overwrite");
+  const Outcome o = shearbox(dir_->path(), args);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_EQ(shearbox::read_results(dir_->path() / "copy" / "results.h5").info.status, "complete");
+  EXPECT_EQ(read_file(dir_->path() / "copy" / "curves.csv").rfind("shear_displacement_mm,", 0), 0U);
+}
+
+TEST_F(CliRun, InfoPrintsThePeakAndTheParticleCount)
+{
+  const shearbox::RunResult r = shearbox::read_results(out() / "results.h5");
+  const Outcome o = shearbox(dir_->path(), { "info", "out/results.h5" });
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_TRUE(mentions(
+    o.out, { "peak", "complete", std::to_string(r.info.particle_count), "snapshots         2" }));
+  const Outcome all = shearbox(dir_->path(), { "info", "--all", "out/results.h5" });
+  ASSERT_EQ(all.exit_code, 0) << shown(all);
+  for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
+    EXPECT_TRUE(mentions(all.out, { spec.key })) << spec.key;
+}
+
+// ---------------------------------------------------------------------------------------------
+// shearbox info on something that is not a results file
+
+TEST(CliInfo, TextFileIsRefusedClearly)
+{
+  const TempDir dir;
+  std::ofstream(dir / "notes.txt") << "not a results file\n";
+  const Outcome o = shearbox(dir.path(), { "info", "notes.txt" });
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "notes.txt", "not an HDF5 file" }));
+  EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
+  EXPECT_TRUE(o.out.empty()) << o.out;
+}
+
+TEST(CliInfo, MissingFileIsRefusedClearly)
+{
+  const TempDir dir;
+  const Outcome o = shearbox(dir.path(), { "info", "absent.h5" });
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "absent.h5", "no such file" }));
+  EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
+}
+
+TEST(CliInfo, DirectoryIsRefusedClearly)
+{
+  const TempDir dir;
+  const Outcome o = shearbox(dir.path(), { "info", "." });
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "error:" }));
+  EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
+}
+} // namespace

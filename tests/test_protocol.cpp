@@ -1,0 +1,147 @@
+// The direct shear protocol on small specimens: the cap servo reaches and holds the target
+// stress, runs are reproducible from the seed and independent of the thread count, and bad
+// time steps are refused with the stiffness that limits them.
+#include "protocol/direct_shear_test.hpp"
+#include "protocol/specimen_generator.hpp"
+#include "util/error.hpp"
+
+#include <gtest/gtest.h>
+
+using namespace shearbox;
+
+namespace
+{
+/// A 20 x 20 x 24 mm box of real-size grains (about 2 100, enough for the threaded loops).
+Parameters small_box(unsigned threads)
+{
+  Parameters p;
+  p.set("box.length", 0.02);
+  p.set("box.width", 0.02);
+  p.set("specimen.growth_steps", std::int64_t(2000));
+  p.set("test.normal_stress", 100e3);
+  p.set("test.shear_displacement", 0.002);
+  p.set("test.snapshot_displacements", std::vector<double>{0.0, 0.002});
+  p.set("solver.threads", std::int64_t(threads));
+  return p;
+}
+} // namespace
+
+TEST(StressServo, MovesTheCapAgainstTheStressErrorAndClipsItsSpeed)
+{
+  const StressServo servo{100e3, 0.5, 0.05, 0.01};
+  EXPECT_GT(servo.velocity(120e3, 1e-3, 1e7, 1e-7), 0.0); // too much stress: lift
+  EXPECT_LT(servo.velocity(80e3, 1e-3, 1e7, 1e-7), 0.0);  // too little: press
+  EXPECT_DOUBLE_EQ(servo.velocity(100e3, 1e-3, 1e7, 1e-7), 0.0);
+  EXPECT_DOUBLE_EQ(servo.velocity(1e9, 1e-3, 1e7, 1e-7), 0.05);
+  EXPECT_DOUBLE_EQ(servo.velocity(0.0, 1e-3, 0.0, 1e-7), -0.01); // no contact: approach slowly
+  // In the linear range one step removes `relaxation` of the error of a cap on springs sum_k.
+  const double v = servo.velocity(100.1e3, 1e-3, 1e7, 1e-7);
+  EXPECT_NEAR(v * 1e-7 * 1e7 / 1e-3, 0.5 * 0.1e3, 1e-9);
+}
+
+TEST(DirectShearProtocol, ServoReachesAndHoldsTheTargetWithinOnePercent)
+{
+  Parameters p; // the full box with x3 grains (about 700): quick to consolidate
+  p.set("specimen.scale", 3.0);
+  p.set("test.normal_stress", 100e3);
+  p.set("solver.threads", std::int64_t(1));
+  DirectShearTest test(p);
+  test.generate();
+  test.equilibrate();
+  test.consolidate();
+  EXPECT_NEAR(test.cap_stress(), 100e3, 1e3);
+  // Hold: keep the servo on, as during shear, and sample the stress.
+  double worst = 0.0;
+  for (int n = 0; n < 50; ++n)
+  {
+    test.advance(100, true);
+    worst = std::max(worst, std::abs(test.cap_stress() - 100e3) / 100e3);
+  }
+  EXPECT_LT(worst, 0.01);
+  const CurvePoint c = test.measure();
+  EXPECT_LT(c.unbalanced_ratio, 1e-2);
+  EXPECT_GT(c.coordination_number, 3.0);
+  EXPECT_GT(c.porosity, 0.33);
+  EXPECT_LT(c.porosity, 0.50);
+}
+
+TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)
+{
+  auto positions_after = [](unsigned threads, std::int64_t seed)
+  {
+    Parameters p = small_box(threads);
+    p.set("specimen.seed", seed);
+    DirectShearTest test(p);
+    EXPECT_EQ(test.simulation().thread_count(), threads);
+    test.generate();
+    test.advance(1000, true);
+    return test.simulation().particles().position;
+  };
+  const auto one = positions_after(1, 5);
+  const auto again = positions_after(1, 5);
+  const auto two = positions_after(2, 5);
+  const auto other_seed = positions_after(1, 6);
+  ASSERT_GT(one.size(), 2048u);
+  EXPECT_EQ(one, again); // bit for bit
+  EXPECT_EQ(one, two);   // fixed summation order: threads do not change round-off
+  EXPECT_NE(one, other_seed);
+}
+
+TEST(DirectShearProtocol, TooLargeATimeStepIsRefusedNamingTheStiffness)
+{
+  Parameters p = small_box(1);
+  p.set("solver.time_step", 1e-5);
+  try
+  {
+    DirectShearTest test(p);
+    FAIL() << "accepted an unstable time step";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("critical time step"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("k_n"), std::string::npos);
+  }
+}
+
+TEST(DirectShearProtocol, DivergingRunStopsWithADiagnosis)
+{
+  // An absurd stiffness for the step the config forces: the packing blows up during growth.
+  Parameters p = small_box(1);
+  DirectShearTest test(p);
+  test.simulation().set_time_step(test.result().info.critical_time_step * 3.0);
+  EXPECT_THROW(
+    {
+      try
+      {
+        test.generate();
+        test.equilibrate();
+      }
+      catch (const SimulationError& e)
+      {
+        EXPECT_NE(std::string(e.what()).find("time step"), std::string::npos);
+        throw;
+      }
+    },
+    SimulationError);
+}
+
+TEST(SpecimenGenerator, SizesAreUniformByNumberOrByMass)
+{
+  SpecimenSpec spec;
+  spec.upper = Vec3(0.06, 0.06, 0.024);
+  SeededRandom random(1);
+  const std::vector<double> by_number = sample_diameters(spec, random);
+  spec.distribution = SizeDistribution::UniformByMass;
+  const std::vector<double> by_mass = sample_diameters(spec, random);
+  // Counts from the reference study's derivation: ~19 000 by number, ~25 000 by mass.
+  EXPECT_NEAR(double(by_number.size()), 19180.0, 300.0);
+  EXPECT_NEAR(double(by_mass.size()), 24500.0, 400.0);
+  double mean = 0.0;
+  for (double d : by_number)
+  {
+    ASSERT_GE(d, 1.2e-3);
+    ASSERT_LE(d, 2.15e-3);
+    mean += d / double(by_number.size());
+  }
+  EXPECT_NEAR(mean, 1.675e-3, 0.01e-3);
+}
