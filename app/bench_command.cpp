@@ -1,6 +1,6 @@
 // shearbox bench: particle-steps per second on a dense real-size specimen, static and shearing.
-// The packing is prepared quickly with density scaling (x100, time step x10), like the LIGGGHTS
-// peer's preparation; the timed parts then run at the real density with dt = 2e-7 s.
+// The packing is prepared with the protocol's own stages (shortened where a timing allows); the
+// timed parts run at the real density with dt = 2e-7 s.
 #include "commands.hpp"
 
 #include "protocol/direct_shear_test.hpp"
@@ -62,30 +62,32 @@ int run_bench(const BenchOptions& o)
 {
   Parameters p;
   p.set("specimen.porosity", 0.40);
+  p.set("specimen.generation_friction", 0.0); // densest packing, like the peer's
   p.set("specimen.scale", o.scale);
   p.set("material.friction", 0.3);
   p.set("material.rolling_friction", 0.25);
   p.set("test.normal_stress", 100e3);
   p.set("solver.threads", std::int64_t(o.threads));
-  p.set("solver.density_scale", 100.0);
-  p.set("solver.time_step", 10.0 * o.time_step * o.scale);
+  // Quick preparation: a denser cloud (real-size frictionless spheres do not jam at 0.42) and a
+  // fast cap.
+  p.set("specimen.generation_porosity", 0.42);
+  p.set("specimen.deposition_velocity", 1.0);
+  p.set("solver.time_step", o.time_step * o.scale);
   p.set("specimen.growth_steps", std::int64_t(4000));
-  p.set("specimen.max_equilibrium_steps", std::int64_t(3000));
-  p.set("test.max_consolidation_steps", std::int64_t(8000));
+  // A packing good enough to time: stop preparing after a bounded number of steps.
+  p.set("specimen.max_equilibrium_steps", std::int64_t(100000));
+  p.set("test.max_consolidation_steps", std::int64_t(4000));
   const auto t0 = std::chrono::steady_clock::now();
   DirectShearTest test(p);
   Simulation& sim = test.simulation();
   test.generate();
   test.equilibrate();
   test.consolidate();
-  // Real density and time step from here on.
   Particles& particles = sim.particles();
-  for (std::size_t i = 0; i < particles.size(); ++i)
-    particles.set_radius(i, particles.radius[i], p.real("material.density"), 1.0);
-  sim.set_time_step(o.time_step * o.scale);
   sim.walls()[test.box().cap].velocity = Vec3::Zero();
   sim.run(3000);
   const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::int64_t prep_steps = sim.step_count();
 
   const Timing still = time_steps(test, o.steps, [&](std::int64_t n) { sim.run(n); });
   test.begin_shear();
@@ -103,16 +105,16 @@ int run_bench(const BenchOptions& o)
     fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "time_step": {:.4g}, "porosity": {:.4f}, )"
                R"("contacts_per_particle": {:.4f}, "particle_steps_per_second": {:.6g}, )"
                R"("engine_bytes_per_particle": {:.1f}, "resident_bytes_per_particle": {:.1f}, )"
-               R"("prepare_seconds": {:.2f}, "static": {}, "shear": {}}})"
+               R"("prepare_seconds": {:.2f}, "prepare_steps": {}, "static": {}, "shear": {}}})"
                "\n",
                particles.size(), o.steps, sim.thread_count(), o.time_step * o.scale, porosity,
                still.contacts_per_particle, still.rate, double(sim.memory_bytes()) / n,
-               double(resident_bytes()) / n, prep, part(still), part(shear));
+               double(resident_bytes()) / n, prep, prep_steps, part(still), part(shear));
   }
   else
   {
-    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, prepared in {:.1f} s\n",
-               particles.size(), porosity, o.time_step * o.scale, sim.thread_count(), prep);
+    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, prepared in {:.1f} s ({} steps)\n",
+               particles.size(), porosity, o.time_step * o.scale, sim.thread_count(), prep, prep_steps);
     fmt::print("static cap : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
                still.rate, o.steps, still.seconds, still.contacts_per_particle);
     fmt::print("shearing   : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <type_traits>
 #include <utility>
 
 namespace shearbox
@@ -41,9 +42,7 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, ContactLaw 
 void Simulation::radii_changed()
 {
   // Radius growth counts like motion towards the neighbours: fold it into the rebuild test.
-  if (neighbours_.valid() &&
-      neighbours_.needs_rebuild(max_displacement_ + neighbours_.max_radius_growth(particles_), walls_))
-    neighbours_.invalidate();
+  radius_growth_ = neighbours_.valid() ? neighbours_.max_radius_growth(particles_) : 0.0;
 }
 
 void Simulation::calm()
@@ -75,15 +74,16 @@ void Simulation::step()
 
 void Simulation::update_neighbours()
 {
-  const double growth = neighbours_.valid() ? neighbours_.max_radius_growth(particles_) : 0.0;
-  if (!neighbours_.needs_rebuild(max_displacement_ + growth, walls_))
+  if (!neighbours_.needs_rebuild(max_displacement_ + radius_growth_, walls_))
     return;
   neighbours_.build(particles_, walls_, settings_.skin, *pool_);
   // Results are recomputed before use each step; reset them so measurements taken between a
   // rebuild and the next force pass see no stale contacts.
   pair_results_.assign(neighbours_.partner.size(), PairResult{});
+  pair_in_contact_.assign(neighbours_.partner.size(), 0);
   wall_results_.assign(neighbours_.wall_index.size(), WallResult{});
   max_displacement_ = 0.0;
+  radius_growth_ = 0.0;
 }
 
 template <class N, class D, class T, class R>
@@ -111,13 +111,18 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
           const Vec3 d = xi - x[j];
           const double rsum = ri + radius[j];
           const double dist2 = d.squaredNorm();
-          PairResult& out = pair_results_[p];
+          // Most listed pairs are not touching: only a contact that just opened is written to.
           if (dist2 >= rsum * rsum)
           {
-            neighbours_.pair_history[p] = ContactHistory{};
-            out = PairResult{};
+            if (pair_in_contact_[p])
+            {
+              pair_in_contact_[p] = 0;
+              neighbours_.pair_history[p] = ContactHistory{};
+            }
             continue;
           }
+          pair_in_contact_[p] = 1;
+          PairResult& out = pair_results_[p];
           const double dist = std::sqrt(dist2);
           ContactGeometry g;
           g.normal = d / dist;
@@ -127,7 +132,10 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
           g.relative_velocity = v[i] + w[i].cross(arm_i) - v[j] - w[j].cross(arm_j);
           g.relative_spin = w[i] - w[j];
           g.effective_radius = ri * radius[j] / rsum;
-          g.effective_mass = 1.0 / (inv_m[i] + inv_m[j]);
+          if constexpr (std::is_same_v<D, NoDamping>)
+            g.effective_mass = 0.0; // only dashpots need it
+          else
+            g.effective_mass = 1.0 / (inv_m[i] + inv_m[j]);
           g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j]);
           g.shear_stiffness = stiffness.shear(g.normal_stiffness);
           g.dt = dt;
@@ -164,15 +172,19 @@ void Simulation::update_particles(const N& normal, const D& damping, const T& ta
         Vec3 f = Vec3::Zero();
         Vec3 t = Vec3::Zero();
         for (std::uint32_t p = nl.pair_begin[i]; p < nl.pair_begin[i + 1]; ++p)
-        {
-          f += pair_results_[p].force;
-          t += pair_results_[p].torque_i;
-        }
+          if (pair_in_contact_[p])
+          {
+            f += pair_results_[p].force;
+            t += pair_results_[p].torque_i;
+          }
         for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
         {
-          const PairResult& pr = pair_results_[nl.incoming_pair[q]];
-          f -= pr.force;
-          t += pr.torque_j;
+          const std::uint32_t p = nl.incoming_pair[q];
+          if (pair_in_contact_[p])
+          {
+            f -= pair_results_[p].force;
+            t += pair_results_[p].torque_j;
+          }
         }
         const double ri = particles_.radius[i];
         for (std::uint32_t e = nl.wall_begin[i]; e < nl.wall_begin[i + 1]; ++e)
@@ -255,11 +267,11 @@ ContactStatistics Simulation::contact_statistics() const
 {
   ContactStatistics s;
   double force_sum = 0.0;
-  for (const PairResult& r : pair_results_)
-    if (r.normal_force > 0.0)
+  for (std::size_t p = 0; p < pair_results_.size(); ++p)
+    if (pair_in_contact_[p])
     {
       ++s.particle_contacts;
-      force_sum += r.force.norm();
+      force_sum += pair_results_[p].force.norm();
     }
   for (const WallResult& r : wall_results_)
     if (r.normal_stiffness > 0.0)
@@ -299,7 +311,7 @@ EnergyBudget Simulation::energy() const
   {
     for (std::uint32_t q = nl.pair_begin[i]; q < nl.pair_begin[i + 1]; ++q)
     {
-      if (pair_results_[q].normal_force <= 0.0)
+      if (!pair_in_contact_[q])
         continue;
       const std::uint32_t j = nl.partner[q];
       const double kn = k.normal_particle_particle(p.radius[i], p.radius[j]);
@@ -326,7 +338,7 @@ std::size_t Simulation::memory_bytes() const
          bytes(p.radius) + bytes(p.mass) + bytes(p.inv_inertial_mass) + bytes(p.inv_inertial_moment) +
          bytes(nl.pair_begin) + bytes(nl.partner) + bytes(nl.pair_history) + bytes(nl.incoming_begin) +
          bytes(nl.incoming_pair) + bytes(nl.wall_begin) + bytes(nl.wall_index) + bytes(nl.wall_history) +
-         bytes(pair_results_) + bytes(wall_results_) + p.size() * (sizeof(Vec3) + sizeof(double)); // at-build copies
+         bytes(pair_results_) + bytes(pair_in_contact_) + bytes(wall_results_) + p.size() * (sizeof(Vec3) + sizeof(double)); // at-build copies
 }
 
 double Simulation::max_speed() const
@@ -385,9 +397,9 @@ void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference) 
   for (std::size_t i = 0; i < p.size(); ++i)
     for (std::uint32_t q = nl.pair_begin[i]; q < nl.pair_begin[i + 1]; ++q)
     {
-      const PairResult& r = pair_results_[q];
-      if (r.normal_force <= 0.0)
+      if (!pair_in_contact_[q])
         continue;
+      const PairResult& r = pair_results_[q];
       const std::uint32_t j = nl.partner[q];
       const Vec3 d = p.position[i] - p.position[j];
       const double dist = d.norm();

@@ -130,10 +130,12 @@ private:
   SimulationSettings settings_;
   std::unique_ptr<ThreadPool> pool_;
   NeighbourList neighbours_;
-  std::vector<PairResult> pair_results_;
+  std::vector<PairResult> pair_results_;     ///< valid where pair_in_contact_ is set
+  std::vector<std::uint8_t> pair_in_contact_; ///< per listed pair: touching in the last step
   std::vector<WallResult> wall_results_;
   std::vector<double> thread_max_displacement2_;
   double max_displacement_ = 0.0; ///< since the last neighbour build, from the last step
+  double radius_growth_ = 0.0;    ///< largest radius increase since the last neighbour build
   double time_ = 0.0;
   std::int64_t steps_ = 0;
 };

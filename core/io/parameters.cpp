@@ -155,7 +155,7 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("solver.gravity", 9.81, "m/s^2", "Gravitational acceleration along -z", 0.0,
                    1e4));
   t.push_back(real("solver.skin", 0.0, "m",
-                   "Verlet skin of the neighbour lists; 0 = automatic (0.1 x smallest diameter)",
+                   "Verlet skin of the neighbour lists; 0 = automatic (0.05 x smallest diameter)",
                    0.0, inf, 0.0, 0.05, looks_mm));
   t.push_back(integer("solver.threads", 0, "Worker threads; 0 = all cores", 0, 1024));
   // --- output ---

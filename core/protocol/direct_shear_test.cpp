@@ -79,7 +79,7 @@ DirectShearTest::DirectShearTest(const Parameters& parameters, RunObserver* obse
   settings.stiffness = {p.real("material.emod"), p.real("material.stiffness_ratio")};
   settings.gravity = Vec3(0, 0, -p.real("solver.gravity"));
   settings.local_damping = p.real("material.local_damping");
-  settings.skin = p.real("solver.skin") > 0 ? p.real("solver.skin") : 0.1 * spec.diameter_min;
+  settings.skin = p.real("solver.skin") > 0 ? p.real("solver.skin") : 0.05 * spec.diameter_min;
   settings.threads = unsigned(p.integer("solver.threads"));
 
   const TimeStepEstimate estimate = estimate_time_step(full_size, settings.stiffness);
@@ -194,15 +194,15 @@ void DirectShearTest::generate()
       break;
   }
   sim.calm();
-  gravity_ = gravity;
+  sim.set_gravity(gravity);
 }
 
 void DirectShearTest::equilibrate()
 {
-  // Compaction: the cap comes down on the grown cloud (at most at the deposition velocity) and
-  // presses it to the target stress, still without gravity (so the cloud does not have to fall
-  // first) and at the generation friction, which sets how dense it packs. Then gravity and the
-  // material friction are switched on and the packing is cycled to equilibrium.
+  // Deposition: the grown cloud settles under gravity while the cap comes down (at most at the
+  // deposition velocity) and presses it to the target stress, at the generation friction, which
+  // sets how dense it packs. Then the material friction is switched on and the packing is cycled
+  // to equilibrium.
   stage_ = Equilibration;
   const double target = parameters_.real("specimen.equilibrium_ratio");
   const std::int64_t max_steps = parameters_.integer("specimen.max_equilibrium_steps");
@@ -222,10 +222,7 @@ void DirectShearTest::equilibrate()
       const bool near = std::abs(cap_stress() - servo_.target) < near_target * servo_.target;
       pressed_checks = near ? pressed_checks + 1 : 0;
       if (pressed_checks == hold)
-      {
-        simulation_->set_gravity(gravity_);
         simulation_->set_particle_law(make_contact_law(parameters_, ContactKind::ParticleParticle));
-      }
     }
     else if (simulation_->contact_statistics().unbalanced_ratio() < target)
       break;
@@ -337,6 +334,15 @@ double DirectShearTest::shear_displacement() const
   return stage_ == Shearing ? simulation_->walls()[0].origin.x() - lower_box_origin_x_ : 0.0;
 }
 
+double DirectShearTest::shear_stress() const
+{
+  // eq. (2): horizontal force on the upper box (its side and gap walls, and the cap it holds).
+  const std::vector<Wall>& walls = simulation_->walls();
+  return (ShearBox::assembly_force(walls, WallAssembly::UpperBox).x() +
+          ShearBox::assembly_force(walls, WallAssembly::Cap).x()) /
+         shear_area();
+}
+
 double DirectShearTest::cap_stress() const
 {
   return simulation_->walls()[box_.cap].force.z() / shear_area();
@@ -355,9 +361,7 @@ CurvePoint DirectShearTest::measure() const
   c.stage = int(stage_);
   c.shear_displacement = shear_displacement();
   c.normal_stress = cap_stress();
-  // eq. (2): horizontal force on the upper box (its side and gap walls, and the cap it holds).
-  c.shear_stress = (ShearBox::assembly_force(walls, WallAssembly::UpperBox).x() +
-                    ShearBox::assembly_force(walls, WallAssembly::Cap).x()) / area;
+  c.shear_stress = shear_stress();
   c.lower_box_shear_stress = -ShearBox::assembly_force(walls, WallAssembly::LowerBox).x() / area;
   c.cap_height = cap_z;
   if (stage_ == Shearing)
@@ -457,8 +461,7 @@ void DirectShearTest::report(bool force)
   p.shear_displacement = shear_displacement();
   p.target_displacement = parameters_.real("test.shear_displacement");
   p.normal_stress = cap_stress();
-  p.shear_stress = (ShearBox::assembly_force(sim.walls(), WallAssembly::UpperBox).x() +
-                    ShearBox::assembly_force(sim.walls(), WallAssembly::Cap).x()) / shear_area();
+  p.shear_stress = shear_stress();
   p.steps_per_second = steps_per_second_;
   if (stage_ == Shearing && steps_per_second_ > 0)
     p.eta_seconds = (p.target_displacement - p.shear_displacement) /

@@ -1,8 +1,9 @@
 #pragma once
 // The direct shear test of Benmebarek & Movahedi Rad (2023), Section 2.2, as named stages:
-//   generate (random spheres at the target porosity, radius expansion) -> equilibrate (cycle
-//   with local damping to a small unbalanced-force ratio) -> consolidate (servo the cap to the
-//   target normal stress) -> shear (lower box at constant velocity, servo on, record).
+//   generate (spheres for the target porosity grown in a loose cloud) -> equilibrate (cap presses
+//   the cloud to the target stress, then gravity and material friction on, cycle to a small
+//   unbalanced-force ratio) -> consolidate (servo holds the target normal stress) -> shear
+//   (lower box at constant velocity, servo on, record).
 #include "engine/simulation.hpp"
 #include "io/parameters.hpp"
 #include "io/results_file.hpp"
@@ -46,7 +47,10 @@ public:
   /// Cross-section of the shear plane corrected for the displacement: B (L - d).
   [[nodiscard]] double shear_area() const;
   [[nodiscard]] double shear_displacement() const;
+  /// sigma_n, eq. (1): cap force over the corrected area.
   [[nodiscard]] double cap_stress() const;
+  /// tau, eq. (2): horizontal force on the upper box over the corrected area.
+  [[nodiscard]] double shear_stress() const;
 
 private:
   enum Stage
@@ -71,7 +75,6 @@ private:
   RunResult result_;
   Stage stage_ = Generation;
   double solid_volume_ = 0.0;
-  Vec3 gravity_ = Vec3::Zero(); ///< restored once the packing is compacted
   double lower_box_origin_x_ = 0.0; ///< lower floor x at the start of shear
   double cap_height_at_shear_ = 0.0;
   std::vector<Vec3> shear_reference_;
