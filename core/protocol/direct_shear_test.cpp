@@ -169,10 +169,10 @@ void DirectShearTest::generate()
   const double density = parameters_.real("material.density");
   const double density_scale = parameters_.real("solver.density_scale");
   constexpr std::int64_t growth_interval = 10;
-  // Radius expansion in a cloud looser than any jammed packing, with the cap held above it:
-  // the spheres only push their neighbours aside, no collective motion is needed, and calming
-  // the velocities after each increment keeps the growth from heating the cloud. Gravity waits:
-  // the whole cloud would otherwise settle into a bed that then has to expand as one.
+  // Radius expansion in a cloud looser than any jammed packing, with the cap held above it: the
+  // spheres only push their neighbours aside and no collective motion is needed. Gravity waits
+  // until they are full size: growing under gravity, they would first settle into a bed that
+  // then has to expand as a whole, fast enough to launch its top layer.
   Parameters generation = parameters_;
   generation.set("material.friction", parameters_.real("specimen.generation_friction"));
   generation.set("material.rolling_friction", parameters_.real("specimen.generation_rolling_friction"));
@@ -213,7 +213,8 @@ void DirectShearTest::equilibrate()
   constexpr double near_target = 0.05;
   constexpr int hold = 5;
   int pressed_checks = 0;
-  for (std::int64_t done = 0; done < max_steps; done += poll_interval)
+  bool converged = false;
+  for (std::int64_t done = 0; done < max_steps && !converged; done += poll_interval)
   {
     if (!advance(poll_interval, true))
       break;
@@ -224,9 +225,14 @@ void DirectShearTest::equilibrate()
       if (pressed_checks == hold)
         simulation_->set_particle_law(make_contact_law(parameters_, ContactKind::ParticleParticle));
     }
-    else if (simulation_->contact_statistics().unbalanced_ratio() < target)
-      break;
+    else
+      converged = simulation_->contact_statistics().unbalanced_ratio() < target;
   }
+  if (!converged && !stopped_ && observer_)
+    observer_->on_message(fmt::format(
+      "warning: equilibration stopped after {} steps without reaching an unbalanced-force ratio "
+      "of {:g} (sigma_n = {:.4g} kPa); raise specimen.max_equilibrium_steps if this matters",
+      max_steps, target, cap_stress() / 1e3));
   servo_ = consolidation_servo;
   simulation_->set_particle_law(make_contact_law(parameters_, ContactKind::ParticleParticle));
   record();
