@@ -12,42 +12,22 @@
 using namespace shearbox;
 namespace fs = std::filesystem;
 
-namespace
+// One test, so that CTest (one process per test) runs the four-minute simulation only once.
+TEST(UpscaledCalibration, ShearsToEightMillimetresLikeADenseSand)
 {
-class UpscaledCalibration : public ::testing::Test
-{
-protected:
-  static void SetUpTestSuite()
-  {
-    dir = fs::temp_directory_path() / ("shearbox_x3_" + std::to_string(::getpid()));
-    fs::create_directories(dir);
-    const std::string command = std::string(SHEARBOX_BINARY) + " run " + SHEARBOX_SOURCE_DIR +
-                                "/resources/configs/calibration_160kPa_x3.toml --out " +
-                                dir.string() + " -q -j 1 > " + (dir / "log.txt").string() + " 2>&1";
-    exit_status = std::system(command.c_str());
-    if (exit_status == 0)
-      result = read_results(dir / "results.h5");
-  }
-  static void TearDownTestSuite() { fs::remove_all(dir); }
-
-  static std::vector<const CurvePoint*> shear_points()
-  {
-    std::vector<const CurvePoint*> points;
-    for (const CurvePoint& c : result.curve)
-      if (c.stage == 3)
-        points.push_back(&c);
-    return points;
-  }
-
-  static inline fs::path dir;
-  static inline int exit_status = -1;
-  static inline RunResult result;
-};
-} // namespace
-
-TEST_F(UpscaledCalibration, RunsToEightMillimetresAndWritesEverything)
-{
+  const fs::path dir = fs::temp_directory_path() / ("shearbox_x3_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string command = std::string(SHEARBOX_BINARY) + " run " + SHEARBOX_SOURCE_DIR +
+                              "/resources/configs/calibration_160kPa_x3.toml --out " +
+                              dir.string() + " -q -j 1 > " + (dir / "log.txt").string() + " 2>&1";
+  const int exit_status = std::system(command.c_str());
   ASSERT_EQ(exit_status, 0) << std::ifstream(dir / "log.txt").rdbuf();
+  const RunResult result = read_results(dir / "results.h5");
+  std::vector<const CurvePoint*> shear;
+  for (const CurvePoint& c : result.curve)
+    if (c.stage == 3)
+      shear.push_back(&c);
+
   EXPECT_EQ(result.info.status, "complete");
   EXPECT_GT(result.info.particle_count, 600);
   EXPECT_TRUE(fs::exists(dir / "curves.csv"));
@@ -57,19 +37,13 @@ TEST_F(UpscaledCalibration, RunsToEightMillimetresAndWritesEverything)
     EXPECT_NEAR(result.snapshots[k].shear_displacement, 0.002 * double(k), 1e-6);
     EXPECT_GT(result.snapshots[k].contact_pair.size(), result.info.particle_count); // a packing
   }
-  EXPECT_NEAR(shear_points().back()->shear_displacement, 0.008, 1e-9);
-}
+  EXPECT_NEAR(shear.back()->shear_displacement, 0.008, 1e-9);
 
-TEST_F(UpscaledCalibration, ServoHoldsTheNormalStressDuringShear)
-{
-  ASSERT_EQ(exit_status, 0);
-  for (const CurvePoint* c : shear_points())
-    ASSERT_NEAR(c->normal_stress, 160e3, 0.03 * 160e3) << "at " << c->shear_displacement * 1e3 << " mm";
-}
+  // The servo holds the normal stress during shear.
+  for (const CurvePoint* c : shear)
+    EXPECT_NEAR(c->normal_stress, 160e3, 0.03 * 160e3) << "at " << c->shear_displacement * 1e3 << " mm";
 
-TEST_F(UpscaledCalibration, ShearsWithAPeakStressRatioOfASandAndDilates)
-{
-  ASSERT_EQ(exit_status, 0);
+  // A peak stress ratio of a sand, then softening, and dilation.
   const CurveSummary s = summarize_curve(result.curve);
   std::cout << "peak tau/sigma_n " << s.peak_stress_ratio << " at " << s.peak_displacement * 1e3
             << " mm, residual " << s.residual_stress_ratio << ", max contraction "
@@ -83,23 +57,21 @@ TEST_F(UpscaledCalibration, ShearsWithAPeakStressRatioOfASandAndDilates)
   EXPECT_GT(s.final_vertical_displacement, 0.3e-3);
   // The two measures of the shear force (upper box, lower box reaction) agree on average.
   double upper = 0, lower = 0;
-  for (const CurvePoint* c : shear_points())
+  for (const CurvePoint* c : shear)
   {
     upper += c->shear_stress;
     lower += c->lower_box_shear_stress;
   }
   EXPECT_NEAR(lower / upper, 1.0, 0.1);
-}
 
-TEST_F(UpscaledCalibration, InfoSummarizesTheResult)
-{
-  ASSERT_EQ(exit_status, 0);
+  // `shearbox info` summarizes it.
   const fs::path out = dir / "info.txt";
-  const std::string command =
+  const std::string info_command =
     std::string(SHEARBOX_BINARY) + " info " + (dir / "results.h5").string() + " > " + out.string();
-  ASSERT_EQ(std::system(command.c_str()), 0);
+  ASSERT_EQ(std::system(info_command.c_str()), 0);
   std::stringstream text;
   text << std::ifstream(out).rdbuf();
   EXPECT_NE(text.str().find("peak"), std::string::npos);
   EXPECT_NE(text.str().find("complete"), std::string::npos);
+  fs::remove_all(dir);
 }

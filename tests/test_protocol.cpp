@@ -105,10 +105,10 @@ TEST(DirectShearProtocol, TooLargeATimeStepIsRefusedNamingTheStiffness)
 
 TEST(DirectShearProtocol, DivergingRunStopsWithADiagnosis)
 {
-  // An absurd stiffness for the step the config forces: the packing blows up during growth.
+  // Ten times the critical step (beyond 2 sqrt(m/k) for every motion): the packing blows up.
   Parameters p = small_box(1);
   DirectShearTest test(p);
-  test.simulation().set_time_step(test.result().info.critical_time_step * 3.0);
+  test.simulation().set_time_step(test.result().info.critical_time_step * 10.0);
   EXPECT_THROW(
     {
       try

@@ -13,8 +13,13 @@ struct ContactStiffness
 
   [[nodiscard]] double normal_particle_particle(double r1, double r2) const
   {
+    return normal_particle_particle(r1, r2, 1.0 / (r1 + r2));
+  }
+  /// The same with 1 / (R1 + R2) given, since the force loop needs it for R_eff as well.
+  [[nodiscard]] double normal_particle_particle(double r1, double r2, double inv_sum) const
+  {
     const double r = std::min(r1, r2);
-    return std::numbers::pi * r * r * emod / (r1 + r2);
+    return std::numbers::pi * r * r * emod * inv_sum;
   }
   [[nodiscard]] double normal_particle_wall(double r1) const
   {

@@ -33,12 +33,17 @@ struct TangentialCoulomb
   static void rotate_into_plane(const Vec3& normal, Vec3& v)
   {
     const double before2 = v.squaredNorm();
-    if (before2 == 0.0)
-      return;
-    v -= v.dot(normal) * normal;
-    const double after2 = v.squaredNorm();
-    if (after2 > 0.0)
-      v *= std::sqrt(before2 / after2);
+    const double off_plane = v.dot(normal);
+    v -= off_plane * normal;
+    // Restoring the length changes it by (off_plane / |v|)^2 / 2; in a quasi-static step the plane
+    // turns by micro-radians and that is below round-off, so the sqrt is only paid when it counts.
+    const double removed2 = off_plane * off_plane;
+    if (removed2 > 1e-10 * before2)
+    {
+      const double after2 = before2 - removed2;
+      if (after2 > 0.0)
+        v *= std::sqrt(before2 / after2);
+    }
   }
 };
 } // namespace shearbox

@@ -131,12 +131,13 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
           const Vec3 arm_j = (radius[j] - 0.5 * g.overlap) * g.normal;
           g.relative_velocity = v[i] + w[i].cross(arm_i) - v[j] - w[j].cross(arm_j);
           g.relative_spin = w[i] - w[j];
-          g.effective_radius = ri * radius[j] / rsum;
+          const double inv_rsum = 1.0 / rsum; // shared by R_eff and k_n = pi r^2 E* / (R1 + R2)
+          g.effective_radius = ri * radius[j] * inv_rsum;
           if constexpr (std::is_same_v<D, NoDamping>)
             g.effective_mass = 0.0; // only dashpots need it
           else
             g.effective_mass = 1.0 / (inv_m[i] + inv_m[j]);
-          g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j]);
+          g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j], inv_rsum);
           g.shear_stiffness = stiffness.shear(g.normal_stiffness);
           g.dt = dt;
           const ContactResult c =
