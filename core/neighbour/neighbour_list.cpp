@@ -93,6 +93,48 @@ void carry_history(const std::uint32_t* old_key, const ContactHistory* old_histo
     new_history[b] = (a < old_count && old_key[a] == new_key[b]) ? old_history[a] : ContactHistory{};
   }
 }
+
+/// Rebuilds one CSR list with its contact history: candidates(i, emit) emits the keys (partner
+/// particle or wall) of item i. Counted, then filled, in parallel over items; each item's keys
+/// are sorted so the history of entries present before and after is found by a merge.
+template <class Candidates>
+void rebuild_with_history(std::size_t n, ThreadPool& pool, Candidates&& candidates,
+                          std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& key,
+                          std::vector<ContactHistory>& history)
+{
+  std::vector<std::uint32_t> new_begin(n + 1, 0);
+  pool.parallel_for(n,
+                    [&](std::size_t b, std::size_t e, unsigned)
+                    {
+                      for (std::size_t i = b; i < e; ++i)
+                      {
+                        std::uint32_t count = 0;
+                        candidates(i, [&](std::uint32_t) { ++count; });
+                        new_begin[i + 1] = count;
+                      }
+                    });
+  std::partial_sum(new_begin.begin(), new_begin.end(), new_begin.begin());
+  std::vector<std::uint32_t> new_key(new_begin[n]);
+  std::vector<ContactHistory> new_history(new_begin[n]);
+  const bool had_list = begin.size() == n + 1;
+  pool.parallel_for(n,
+                    [&](std::size_t b, std::size_t e, unsigned)
+                    {
+                      for (std::size_t i = b; i < e; ++i)
+                      {
+                        std::uint32_t* out = new_key.data() + new_begin[i];
+                        std::uint32_t k = 0;
+                        candidates(i, [&](std::uint32_t j) { out[k++] = j; });
+                        std::sort(out, out + k);
+                        if (had_list)
+                          carry_history(key.data() + begin[i], history.data() + begin[i],
+                                        begin[i + 1] - begin[i], out, new_history.data() + new_begin[i], k);
+                      }
+                    });
+  begin = std::move(new_begin);
+  key = std::move(new_key);
+  history = std::move(new_history);
+}
 } // namespace
 
 void NeighbourList::build(const Particles& particles, const std::vector<Wall>& walls, double skin,
@@ -125,45 +167,18 @@ void NeighbourList::build_pairs(const Particles& particles, ThreadPool& pool)
     return j > i && (x[i] - x[j]).squaredNorm() < reach * reach;
   };
 
-  std::vector<std::uint32_t> begin(n + 1, 0);
-  pool.parallel_for(n,
-                    [&](std::size_t b, std::size_t e, unsigned)
-                    {
-                      for (std::size_t i = b; i < e; ++i)
-                      {
-                        std::uint32_t count = 0;
-                        grid.for_each_near(std::uint32_t(i),
-                                           [&](std::uint32_t j) { count += near(std::uint32_t(i), j); });
-                        begin[i + 1] = count;
-                      }
-                    });
-  std::partial_sum(begin.begin(), begin.end(), begin.begin());
-
-  std::vector<std::uint32_t> new_partner(begin[n]);
-  std::vector<ContactHistory> new_history(begin[n]);
-  pool.parallel_for(n,
-                    [&](std::size_t b, std::size_t e, unsigned)
-                    {
-                      for (std::size_t i = b; i < e; ++i)
-                      {
-                        std::uint32_t* out = new_partner.data() + begin[i];
-                        std::uint32_t k = 0;
-                        grid.for_each_near(std::uint32_t(i),
-                                           [&](std::uint32_t j)
-                                           {
-                                             if (near(std::uint32_t(i), j))
-                                               out[k++] = j;
-                                           });
-                        std::sort(out, out + k);
-                        if (i + 1 < pair_begin.size())
-                          carry_history(partner.data() + pair_begin[i], pair_history.data() + pair_begin[i],
-                                        pair_begin[i + 1] - pair_begin[i], out,
-                                        new_history.data() + begin[i], k);
-                      }
-                    });
-  pair_begin = std::move(begin);
-  partner = std::move(new_partner);
-  pair_history = std::move(new_history);
+  rebuild_with_history(
+    n, pool,
+    [&](std::size_t i, auto&& emit)
+    {
+      grid.for_each_near(std::uint32_t(i),
+                         [&](std::uint32_t j)
+                         {
+                           if (near(std::uint32_t(i), j))
+                             emit(j);
+                         });
+    },
+    pair_begin, partner, pair_history);
 
   // Incoming pairs per particle, in pair order so the force sums have a fixed order.
   incoming_begin.assign(n + 1, 0);
@@ -179,46 +194,20 @@ void NeighbourList::build_pairs(const Particles& particles, ThreadPool& pool)
 void NeighbourList::build_walls(const Particles& particles, const std::vector<Wall>& walls,
                                 ThreadPool& pool)
 {
-  const std::size_t n = particles.size();
-  std::vector<std::uint32_t> begin(n + 1, 0);
   auto near = [&](std::size_t i, const Wall& w)
   {
     const double reach = particles.radius[i] + skin_;
     return (particles.position[i] - w.closest_point(particles.position[i])).squaredNorm() < reach * reach;
   };
-  pool.parallel_for(n,
-                    [&](std::size_t b, std::size_t e, unsigned)
-                    {
-                      for (std::size_t i = b; i < e; ++i)
-                      {
-                        std::uint32_t count = 0;
-                        for (const Wall& w : walls)
-                          count += near(i, w);
-                        begin[i + 1] = count;
-                      }
-                    });
-  std::partial_sum(begin.begin(), begin.end(), begin.begin());
-  std::vector<std::uint32_t> new_index(begin[n]);
-  std::vector<ContactHistory> new_history(begin[n]);
-  pool.parallel_for(n,
-                    [&](std::size_t b, std::size_t e, unsigned)
-                    {
-                      for (std::size_t i = b; i < e; ++i)
-                      {
-                        std::uint32_t* out = new_index.data() + begin[i];
-                        std::uint32_t k = 0;
-                        for (std::uint32_t w = 0; w < walls.size(); ++w)
-                          if (near(i, walls[w]))
-                            out[k++] = w;
-                        if (i + 1 < wall_begin.size())
-                          carry_history(wall_index.data() + wall_begin[i], wall_history.data() + wall_begin[i],
-                                        wall_begin[i + 1] - wall_begin[i], out,
-                                        new_history.data() + begin[i], k);
-                      }
-                    });
-  wall_begin = std::move(begin);
-  wall_index = std::move(new_index);
-  wall_history = std::move(new_history);
+  rebuild_with_history(
+    particles.size(), pool,
+    [&](std::size_t i, auto&& emit)
+    {
+      for (std::uint32_t w = 0; w < walls.size(); ++w)
+        if (near(i, walls[w]))
+          emit(w);
+    },
+    wall_begin, wall_index, wall_history);
 }
 
 double NeighbourList::max_displacement2(const Particles& particles, std::size_t begin,
