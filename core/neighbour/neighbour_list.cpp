@@ -210,15 +210,6 @@ void NeighbourList::build_walls(const Particles& particles, const std::vector<Wa
     wall_begin, wall_index, wall_history);
 }
 
-double NeighbourList::max_displacement2(const Particles& particles, std::size_t begin,
-                                        std::size_t end) const
-{
-  double m = 0.0;
-  for (std::size_t i = begin; i < end; ++i)
-    m = std::max(m, (particles.position[i] - position_at_build_[i]).squaredNorm());
-  return m;
-}
-
 double NeighbourList::max_radius_growth(const Particles& particles) const
 {
   double g = 0.0;

@@ -32,9 +32,6 @@ public:
   void build(const Particles& particles, const std::vector<Wall>& walls, double skin,
              ThreadPool& pool);
 
-  /// Largest squared displacement since the build of particles [begin, end).
-  [[nodiscard]] double max_displacement2(const Particles& particles, std::size_t begin,
-                                         std::size_t end) const;
   /// Whether the lists may miss a contact, given the largest particle displacement since build.
   [[nodiscard]] bool needs_rebuild(double max_particle_displacement,
                                    const std::vector<Wall>& walls) const;
