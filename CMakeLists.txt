@@ -11,6 +11,7 @@ endif()
 option(SHEARBOX_BUILD_TESTS "Build the test suite" ON)
 option(SHEARBOX_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(SHEARBOX_TSAN "Build with ThreadSanitizer" OFF)
+option(SHEARBOX_BUILD_UI "Build the figure export (VTK, OSMesa) and the desktop app (Qt)" ON)
 
 # Our own code compiles without warnings; third-party headers are included as system headers.
 set(SHEARBOX_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
@@ -30,7 +31,20 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
+if(SHEARBOX_BUILD_UI)
+  find_package(VTK 9.1 REQUIRED COMPONENTS
+    CommonCore CommonDataModel CommonColor FiltersSources FiltersCore FiltersGeneral
+    RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation RenderingContext2D
+    RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle GUISupportQt IOImage IOXML)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  find_package(ZLIB REQUIRED)
+  find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL Test)
+endif()
+
 add_subdirectory(core)
+if(SHEARBOX_BUILD_UI)
+  add_subdirectory(ui)
+endif()
 add_subdirectory(app)
 
 if(SHEARBOX_BUILD_TESTS)

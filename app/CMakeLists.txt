@@ -1,5 +1,16 @@
-# The command-line program: thin subcommands over shearbox_core.
+# The command-line program: thin subcommands over shearbox_core (and, with the UI, the headless
+# figure export and a launcher for the desktop app).
 add_executable(shearbox main.cpp run_command.cpp info_command.cpp bench_command.cpp
   params_command.cpp terminal_progress.cpp)
 target_link_libraries(shearbox PRIVATE shearbox_core CLI11::CLI11)
 target_compile_options(shearbox PRIVATE ${SHEARBOX_WARNINGS})
+if(SHEARBOX_BUILD_UI)
+  target_sources(shearbox PRIVATE figure_command.cpp export_command.cpp gui_command.cpp
+    osmesa_gl_hooks.cpp)
+  # OSMesa first: VTK's direct GL calls must bind to it, not to libGL (black images otherwise).
+  target_link_libraries(shearbox PRIVATE PkgConfig::OSMESA shearbox_figure ${CMAKE_DL_LIBS})
+  target_compile_definitions(shearbox PRIVATE SHEARBOX_HAVE_UI)
+  # The GL hooks must be visible to the shared libraries that look them up.
+  set_target_properties(shearbox PROPERTIES ENABLE_EXPORTS ON)
+  vtk_module_autoinit(TARGETS shearbox MODULES ${VTK_LIBRARIES})
+endif()

@@ -9,3 +9,12 @@ target_compile_definitions(shearbox_tests PRIVATE
 add_dependencies(shearbox_tests shearbox)
 include(GoogleTest)
 gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+
+# Figure export, ParaView export and scene tests (VTK, real `shearbox figure` processes).
+if(SHEARBOX_BUILD_UI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/figure/CMakeLists.txt)
+  add_subdirectory(figure)
+endif()
+# Desktop app tests (QTest, a real window under xvfb-run).
+if(SHEARBOX_BUILD_UI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/gui/CMakeLists.txt)
+  add_subdirectory(gui)
+endif()

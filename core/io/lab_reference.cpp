@@ -1,0 +1,139 @@
+#include "io/lab_reference.hpp"
+
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace shearbox
+{
+namespace
+{
+std::vector<std::string> split_csv(const std::string& line)
+{
+  std::vector<std::string> fields;
+  std::stringstream stream(line);
+  std::string field;
+  while (std::getline(stream, field, ','))
+  {
+    const auto first = field.find_first_not_of(" \t\r");
+    const auto last = field.find_last_not_of(" \t\r");
+    fields.push_back(first == std::string::npos ? "" : field.substr(first, last - first + 1));
+  }
+  return fields;
+}
+
+/// A CSV table: the header's column names and the rows as numbers.
+struct Table
+{
+  std::map<std::string, std::size_t> column;
+  std::vector<std::vector<double>> rows;
+};
+
+Table read_table(const std::filesystem::path& path)
+{
+  std::ifstream in(path);
+  if (!in)
+    throw ConfigError(fmt::format("cannot open lab data file '{}'", path.string()));
+  Table table;
+  std::string line;
+  std::size_t line_number = 0;
+  while (std::getline(in, line))
+  {
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
+      continue;
+    const auto fields = split_csv(line);
+    if (table.column.empty())
+    {
+      for (std::size_t k = 0; k < fields.size(); ++k)
+        table.column[fields[k]] = k;
+      continue;
+    }
+    std::vector<double> row;
+    for (const auto& f : fields)
+    {
+      std::size_t used = 0;
+      double value = 0.0;
+      try
+      {
+        value = std::stod(f, &used);
+      }
+      catch (const std::exception&)
+      {
+        used = 0;
+      }
+      if (used != f.size() || f.empty() || !std::isfinite(value))
+        throw ConfigError(fmt::format("{}:{}: '{}' is not a finite number", path.string(),
+                                      line_number, f));
+      row.push_back(value);
+    }
+    if (row.size() != table.column.size())
+      throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(),
+                                    line_number, row.size(), table.column.size()));
+    table.rows.push_back(std::move(row));
+  }
+  if (table.column.empty())
+    throw ConfigError(fmt::format("lab data file '{}' is empty", path.string()));
+  return table;
+}
+
+std::size_t require_column(const Table& table, const std::string& name,
+                           const std::filesystem::path& path)
+{
+  const auto found = table.column.find(name);
+  if (found == table.column.end())
+    throw ConfigError(fmt::format("lab data file '{}' has no column '{}'", path.string(), name));
+  return found->second;
+}
+} // namespace
+
+std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path)
+{
+  const Table table = read_table(path);
+  const auto sigma = require_column(table, "normal_stress_kPa", path);
+  const auto tau = require_column(table, "peak_shear_stress_kPa", path);
+  std::vector<LabPeak> envelope;
+  for (const auto& row : table.rows)
+    envelope.push_back({1e3 * row[sigma], 1e3 * row[tau]});
+  return envelope;
+}
+
+std::filesystem::path default_lab_envelope_path()
+{
+  return std::filesystem::path(SHEARBOX_RESOURCE_DIR) / "reference" / "lab_envelope.csv";
+}
+
+std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double normal_stress)
+{
+  for (const auto& peak : envelope)
+    if (std::abs(peak.normal_stress - normal_stress) <= 0.02 * std::abs(peak.normal_stress))
+      return peak;
+  return std::nullopt;
+}
+
+LabCurve read_lab_curve(const std::filesystem::path& path)
+{
+  const Table table = read_table(path);
+  const auto x = require_column(table, "shear_displacement_mm", path);
+  const auto tau = require_column(table, "shear_stress_kPa", path);
+  const auto dz = table.column.find("vertical_displacement_mm");
+  LabCurve curve;
+  curve.label = path.stem().string();
+  for (const auto& row : table.rows)
+  {
+    curve.shear_displacement.push_back(1e-3 * row[x]);
+    curve.shear_stress.push_back(1e3 * row[tau]);
+    if (dz != table.column.end())
+      curve.vertical_displacement.push_back(1e-3 * row[dz->second]);
+  }
+  if (curve.shear_displacement.empty())
+    throw ConfigError(fmt::format("lab data file '{}' has no data rows", path.string()));
+  return curve;
+}
+} // namespace shearbox

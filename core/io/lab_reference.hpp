@@ -1,0 +1,36 @@
+#pragma once
+// Laboratory reference data to compare a simulation with: the peak-strength envelope of the
+// reference study (resources/reference/lab_envelope.csv) and user-supplied lab curves (CSV with
+// shear_displacement_mm, shear_stress_kPa and optionally vertical_displacement_mm columns).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+struct LabPeak
+{
+  double normal_stress = 0.0;      ///< Pa
+  double peak_shear_stress = 0.0;  ///< Pa
+};
+
+struct LabCurve
+{
+  std::string label;
+  std::vector<double> shear_displacement;    ///< m
+  std::vector<double> shear_stress;          ///< Pa
+  std::vector<double> vertical_displacement; ///< m, empty when the file has no such column
+};
+
+/// Reads normal_stress_kPa,peak_shear_stress_kPa rows. Throws ConfigError naming the file and line.
+std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path);
+/// The envelope shipped with shearbox (resources/reference/lab_envelope.csv).
+std::filesystem::path default_lab_envelope_path();
+/// The lab peak measured at `normal_stress` (within 2 %), if the envelope has one.
+std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double normal_stress);
+
+/// Reads a lab curve; the label is the file's stem. Throws ConfigError naming the file, the line
+/// and the problem (missing column, not a number, NaN).
+LabCurve read_lab_curve(const std::filesystem::path& path);
+} // namespace shearbox

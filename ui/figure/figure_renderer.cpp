@@ -1,0 +1,214 @@
+#include "figure/figure_renderer.hpp"
+
+#include "figure/png_file.hpp"
+#include "figure/snapshot_selection.hpp"
+#include "headless/offscreen_window.hpp"
+#include "io/results_file.hpp"
+#include "scene/curve_plots.hpp"
+#include "scene/force_chain_layer.hpp"
+#include "scene/specimen_scene.hpp"
+
+#include <vtkContextActor.h>
+#include <vtkContextScene.h>
+#include <vtkRenderer.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <memory>
+
+namespace shearbox::figure
+{
+namespace
+{
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start)
+{
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+/// Body text in pixels: 9 pt at the requested dpi, else a fraction of the panel height.
+int body_font(const FigureRequest& request, int panel_height)
+{
+  if (request.dpi > 0)
+    return std::max(8, static_cast<int>(std::lround(9.0 * request.dpi / 72.0)));
+  return std::max(10, panel_height / 40);
+}
+
+fs::path output_path(const FigureRequest& request)
+{
+  if (!request.out.empty())
+    return request.out;
+  const fs::path first = request.results.front();
+  return (first.has_parent_path() ? first.parent_path() : fs::path(".")) /
+         (std::string(figure_kind_name(request.kind)) + ".png");
+}
+
+void check_request(const FigureRequest& request)
+{
+  if (request.results.empty())
+    throw FigureError("no results file given");
+  if (request.kind != FigureKind::Curves && request.results.size() != 1)
+    throw FigureError(fmt::format("--kind {} draws one results file, {} were given (only curves "
+                                  "overlays several)",
+                                  figure_kind_name(request.kind), request.results.size()));
+  if (request.width < 16 || request.height < 16 || request.width > 16384 || request.height > 16384)
+    throw FigureError(fmt::format("--size {}x{} is outside 16..16384 pixels per side",
+                                  request.width, request.height));
+  if (request.dpi < 0 || request.dpi > 2400)
+    throw FigureError(fmt::format("--dpi {} is outside 0..2400", request.dpi));
+  if (request.slab && !(request.slab->y_max > request.slab->y_min))
+    throw FigureError(fmt::format("--slab {:g},{:g}: the second value must be larger",
+                                  1e3 * request.slab->y_min, 1e3 * request.slab->y_max));
+  if (request.scale < 0 || !std::isfinite(request.scale))
+    throw FigureError(fmt::format("--scale {:g} must be a positive number", request.scale));
+  const fs::path out = output_path(request);
+  if (fs::exists(out) && !request.overwrite)
+    throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it", out.string()));
+}
+
+scene::SceneOptions options_for(const FigureRequest& request)
+{
+  scene::SceneOptions options;
+  options.slab = request.slab;
+  switch (request.kind)
+  {
+  case FigureKind::ForceChains:
+    options.particles = false;
+    options.force_chains = true;
+    options.force_threshold = request.force_threshold;
+    break;
+  case FigureKind::Displacement:
+    options.particles = false;
+    options.displacement_vectors = true;
+    options.displacement_scale = request.scale > 0 ? request.scale : 1.0;
+    break;
+  case FigureKind::Particles:
+    options.colour_by = request.colour;
+    break;
+  case FigureKind::Curves:
+    break;
+  }
+  return options;
+}
+
+/// Columns and rows for `n` panels: one row up to three, then as square as possible.
+std::pair<int, int> grid_for(int n)
+{
+  if (n <= 3)
+    return {n, 1};
+  const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) + 0.5 - 1e-9));
+  return {std::min(columns, 3), (n + 2) / 3};
+}
+} // namespace
+
+FigureReport render_figure(const FigureRequest& request)
+{
+  check_request(request);
+  FigureReport report;
+  report.written = output_path(request);
+
+  auto clock = Clock::now();
+  std::vector<RunResult> results;
+  for (const auto& path : request.results)
+    results.push_back(read_results(path));
+  report.read_seconds = seconds_since(clock);
+
+  clock = Clock::now();
+  headless::OffscreenWindow window(request.width, request.height);
+  report.backend = window.description();
+
+  // Scenes must outlive the render.
+  std::vector<std::unique_ptr<scene::SpecimenScene>> scenes;
+  std::unique_ptr<scene::CurvePlots> plots;
+  vtkSmartPointer<vtkRenderer> chart_renderer;
+
+  if (request.kind == FigureKind::Curves)
+  {
+    std::vector<scene::PlotRun> runs;
+    for (std::size_t r = 0; r < results.size(); ++r)
+    {
+      const double sigma = results[r].parameters.real("test.normal_stress");
+      std::string label = request.results[r].parent_path().filename().string();
+      if (label.empty())
+        label = request.results[r].stem().string();
+      runs.push_back({fmt::format("{} ({:g} kPa)", label, 1e-3 * sigma), results[r].curve, sigma});
+      if (scene::shear_stage(results[r].curve).empty())
+        throw FigureError(fmt::format("'{}' has no recorded shear stage to plot",
+                                      request.results[r].string()));
+    }
+    std::vector<LabCurve> lab;
+    for (const auto& path : request.lab_curves)
+      lab.push_back(read_lab_curve(path));
+    std::vector<LabPeak> envelope;
+    if (fs::exists(default_lab_envelope_path()))
+      envelope = read_lab_envelope(default_lab_envelope_path());
+    plots = std::make_unique<scene::CurvePlots>();
+    plots->show(runs, lab, envelope, request.axis);
+    plots->set_font_size(body_font(request, request.height));
+    auto actor = vtkSmartPointer<vtkContextActor>::New();
+    actor->GetScene()->AddItem(plots->item());
+    chart_renderer = vtkSmartPointer<vtkRenderer>::New();
+    chart_renderer->SetBackground(1, 1, 1);
+    chart_renderer->AddActor(actor);
+    window.window()->AddRenderer(chart_renderer);
+    report.panels = 1;
+  }
+  else
+  {
+    const auto chosen = select_snapshots(
+      results.front().snapshots,
+      request.kind == FigureKind::Displacement && request.at.empty()
+        ? std::vector<double>{results.front().snapshots.empty()
+                                ? 0.0
+                                : results.front().snapshots.back().shear_displacement}
+        : request.at,
+      request.results.front().string());
+    scene::SceneOptions options = options_for(request);
+    if (request.kind == FigureKind::ForceChains)
+    {
+      // One force scale for every panel so the pictures compare (as in the paper's Fig. 6).
+      double largest = 0.0;
+      for (const auto* s : chosen)
+        largest = std::max(largest, scene::ForceChainLayer::largest_force(*s));
+      options.force_scale = request.scale > 0 ? request.scale : largest;
+      report.force_scale = options.force_scale;
+    }
+    // A white backdrop under the panels (an empty grid cell would stay black).
+    chart_renderer = vtkSmartPointer<vtkRenderer>::New();
+    chart_renderer->SetBackground(1, 1, 1);
+    window.window()->AddRenderer(chart_renderer);
+    const auto [columns, rows] = grid_for(static_cast<int>(chosen.size()));
+    const int panel_height = request.height / rows;
+    for (std::size_t p = 0; p < chosen.size(); ++p)
+    {
+      const int column = static_cast<int>(p) % columns;
+      const int row = static_cast<int>(p) / columns;
+      auto scene = std::make_unique<scene::SpecimenScene>();
+      scene->renderer()->SetViewport(static_cast<double>(column) / columns,
+                                     1.0 - static_cast<double>(row + 1) / rows,
+                                     static_cast<double>(column + 1) / columns,
+                                     1.0 - static_cast<double>(row) / rows);
+      options.title = fmt::format("x = {:.1f} mm", 1e3 * chosen[p]->shear_displacement);
+      scene->set_font_size(body_font(request, panel_height));
+      window.window()->AddRenderer(scene->renderer());
+      scene->show(*chosen[p], options);
+      scene->reset_camera(request.view);
+      report.displacements.push_back(chosen[p]->shear_displacement);
+      scenes.push_back(std::move(scene));
+    }
+    report.panels = static_cast<int>(chosen.size());
+  }
+  auto image = window.render();
+  report.render_seconds = seconds_since(clock);
+
+  clock = Clock::now();
+  write_png(image, report.written, request.dpi, request.overwrite);
+  report.write_seconds = seconds_since(clock);
+  return report;
+}
+} // namespace shearbox::figure

@@ -1,0 +1,94 @@
+#include "figure/png_file.hpp"
+
+#include "figure/figure_request.hpp"
+
+#include <vtkPNGWriter.h>
+#include <vtkSmartPointer.h>
+#include <zlib.h>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <array>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+namespace shearbox::figure
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+void put_u32(std::vector<unsigned char>& out, std::uint32_t v)
+{
+  for (int shift = 24; shift >= 0; shift -= 8)
+    out.push_back(static_cast<unsigned char>(v >> shift));
+}
+
+/// Inserts a pHYs chunk (pixels per metre) right after the IHDR chunk of a PNG file.
+void add_resolution(const fs::path& path, int dpi)
+{
+  std::vector<unsigned char> png;
+  {
+    std::ifstream in(path, std::ios::binary);
+    png.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  constexpr std::size_t ihdr_end = 8 + 4 + 4 + 13 + 4; // signature, length, type, data, CRC
+  if (png.size() < ihdr_end)
+    throw FigureError(fmt::format("'{}' is not a PNG file written by VTK", path.string()));
+  const auto per_metre = static_cast<std::uint32_t>(dpi / 0.0254 + 0.5);
+  std::vector<unsigned char> chunk;
+  put_u32(chunk, 9);
+  for (char c : {'p', 'H', 'Y', 's'})
+    chunk.push_back(static_cast<unsigned char>(c));
+  put_u32(chunk, per_metre);
+  put_u32(chunk, per_metre);
+  chunk.push_back(1); // unit: metre
+  const auto crc = crc32(0L, chunk.data() + 4, static_cast<uInt>(chunk.size() - 4));
+  put_u32(chunk, static_cast<std::uint32_t>(crc));
+  png.insert(png.begin() + ihdr_end, chunk.begin(), chunk.end());
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  if (!out)
+    throw FigureError(fmt::format("cannot write '{}'", path.string()));
+}
+} // namespace
+
+void write_png(vtkImageData* image, const fs::path& path, int dpi, bool overwrite)
+{
+  if (fs::exists(path) && !overwrite)
+    throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it",
+                                  path.string()));
+  const fs::path directory = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (!fs::is_directory(directory))
+    throw FigureError(fmt::format("directory '{}' does not exist", directory.string()));
+  const fs::path temp = directory / fmt::format(".{}.tmp-{}", path.filename().string(), getpid());
+  auto writer = vtkSmartPointer<vtkPNGWriter>::New();
+  writer->SetInputData(image);
+  writer->SetFileName(temp.c_str());
+  writer->Write();
+  std::error_code error;
+  if (writer->GetErrorCode() != 0 || !fs::exists(temp) || fs::file_size(temp, error) == 0)
+  {
+    fs::remove(temp, error);
+    throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
+  }
+  try
+  {
+    if (dpi > 0)
+      add_resolution(temp, dpi);
+  }
+  catch (...)
+  {
+    fs::remove(temp, error);
+    throw;
+  }
+  fs::rename(temp, path, error);
+  if (error)
+  {
+    fs::remove(temp, error);
+    throw FigureError(fmt::format("cannot move the image into '{}'", path.string()));
+  }
+}
+} // namespace shearbox::figure

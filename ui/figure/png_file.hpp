@@ -1,0 +1,13 @@
+#pragma once
+// Writing a picture as PNG without ever leaving a half-written or replacing an existing file
+// unasked: temp file beside the target, then rename. An optional resolution goes in a pHYs chunk
+// so that "300 dpi" survives into publishing tools.
+#include <vtkImageData.h>
+
+#include <filesystem>
+
+namespace shearbox::figure
+{
+/// Throws FigureError if `path` exists and !overwrite, or if writing fails.
+void write_png(vtkImageData* image, const std::filesystem::path& path, int dpi, bool overwrite);
+} // namespace shearbox::figure

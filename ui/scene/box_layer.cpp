@@ -1,0 +1,75 @@
+#include "scene/box_layer.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkPoints.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+
+#include <algorithm>
+
+namespace shearbox::scene
+{
+BoxLayer::BoxLayer()
+  : panel_data_(vtkSmartPointer<vtkPolyData>::New()), outline_data_(vtkSmartPointer<vtkPolyData>::New()),
+    panels_(vtkSmartPointer<vtkActor>::New()), outline_(vtkSmartPointer<vtkActor>::New())
+{
+  auto panel_mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  panel_mapper->SetInputData(panel_data_);
+  panels_->SetMapper(panel_mapper);
+  panels_->GetProperty()->SetColor(0.55, 0.65, 0.75);
+  panels_->GetProperty()->SetOpacity(0.10);
+  panels_->GetProperty()->LightingOff();
+  auto outline_mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+  outline_mapper->SetInputData(outline_data_);
+  outline_->SetMapper(outline_mapper);
+  outline_->GetProperty()->SetColor(0.2, 0.2, 0.25);
+  outline_->GetProperty()->SetLineWidth(1.5);
+  outline_->GetProperty()->LightingOff();
+}
+
+void BoxLayer::update(const Snapshot& s, const SceneOptions& options)
+{
+  panels_->SetVisibility(options.walls);
+  outline_->SetVisibility(options.walls);
+  if (!options.walls)
+    return;
+  // The upper box walls reach far above the specimen; draw them up to a little above the cap.
+  double cap = -1e300, floor = 1e300;
+  for (const auto& w : s.walls)
+  {
+    if (w.name == "cap")
+      cap = w.origin.z();
+    floor = std::min(floor, w.origin.z());
+  }
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto quads = vtkSmartPointer<vtkCellArray>::New();
+  auto loops = vtkSmartPointer<vtkCellArray>::New();
+  for (const auto& w : s.walls)
+  {
+    if (w.name.rfind("gap_", 0) == 0)
+      continue; // the plates closing the gap reach far beyond the box: leave them out of pictures
+    Vec3 u = w.edge_u, v = w.edge_v;
+    if (w.name.rfind("upper_", 0) == 0 && cap > floor)
+    {
+      const double top = cap + 0.08 * (cap - floor);
+      for (Vec3* edge : {&u, &v})
+        if (edge->z() > 0 && w.origin.z() + edge->z() > top)
+          *edge *= (top - w.origin.z()) / edge->z();
+    }
+    const Vec3 corners[4] = {w.origin, w.origin + u, w.origin + u + v, w.origin + v};
+    vtkIdType ids[5];
+    for (int k = 0; k < 4; ++k)
+      ids[k] = points->InsertNextPoint(corners[k].data());
+    ids[4] = ids[0];
+    quads->InsertNextCell(4, ids);
+    loops->InsertNextCell(5, ids);
+  }
+  panel_data_->Initialize();
+  panel_data_->SetPoints(points);
+  panel_data_->SetPolys(quads);
+  outline_data_->Initialize();
+  outline_data_->SetPoints(points);
+  outline_data_->SetLines(loops);
+}
+} // namespace shearbox::scene

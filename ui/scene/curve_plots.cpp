@@ -1,0 +1,148 @@
+#include "scene/curve_plots.hpp"
+
+#include <vtkAxis.h>
+#include <vtkChartLegend.h>
+#include <vtkFloatArray.h>
+#include <vtkPen.h>
+#include <vtkPlot.h>
+#include <vtkTable.h>
+#include <vtkTextProperty.h>
+#include <vtkVector.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+
+namespace shearbox::scene
+{
+namespace
+{
+constexpr std::array<std::array<unsigned char, 3>, 6> palette = {{
+  {31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14}, {23, 190, 207}}};
+
+void add_line(vtkChartXY* chart, const std::string& label, const std::vector<double>& x,
+              const std::vector<double>& y, const std::array<unsigned char, 3>& colour, bool dashed)
+{
+  auto table = vtkSmartPointer<vtkTable>::New();
+  auto xs = vtkSmartPointer<vtkFloatArray>::New();
+  xs->SetName("x");
+  auto ys = vtkSmartPointer<vtkFloatArray>::New();
+  ys->SetName(label.c_str());
+  table->AddColumn(xs);
+  table->AddColumn(ys);
+  table->SetNumberOfRows(static_cast<vtkIdType>(x.size()));
+  for (std::size_t k = 0; k < x.size(); ++k)
+  {
+    table->SetValue(static_cast<vtkIdType>(k), 0, x[k]);
+    table->SetValue(static_cast<vtkIdType>(k), 1, y[k]);
+  }
+  vtkPlot* line = chart->AddPlot(vtkChart::LINE);
+  line->SetInputData(table, 0, 1);
+  line->SetColor(colour[0], colour[1], colour[2], 255);
+  line->SetWidth(dashed ? 1.5f : 2.0f);
+  line->SetLabel(label);
+  if (dashed)
+    line->GetPen()->SetLineType(vtkPen::DASH_LINE);
+}
+
+void style(vtkChartXY* chart, const char* x_title, const char* y_title)
+{
+  chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(x_title);
+  chart->GetAxis(vtkAxis::LEFT)->SetTitle(y_title);
+  chart->SetShowLegend(true);
+  chart->GetLegend()->SetHorizontalAlignment(vtkChartLegend::RIGHT);
+  chart->GetLegend()->SetVerticalAlignment(vtkChartLegend::BOTTOM);
+}
+} // namespace
+
+std::vector<CurvePoint> shear_stage(const std::vector<CurvePoint>& curve)
+{
+  const auto& names = stage_names();
+  const int shear = static_cast<int>(std::find(names.begin(), names.end(), "shear") - names.begin());
+  std::vector<CurvePoint> points;
+  for (const auto& p : curve)
+    if (p.stage == shear)
+      points.push_back(p);
+  return points;
+}
+
+CurvePlots::CurvePlots() : matrix_(vtkSmartPointer<vtkChartMatrix>::New())
+{
+  matrix_->SetSize(vtkVector2i(2, 1));
+  matrix_->SetGutter(vtkVector2f(90.0f, 30.0f));
+  stress_ = vtkChartXY::SafeDownCast(matrix_->GetChart(vtkVector2i(0, 0)));
+  dilation_ = vtkChartXY::SafeDownCast(matrix_->GetChart(vtkVector2i(1, 0)));
+  set_font_size(14);
+}
+
+void CurvePlots::set_font_size(int body)
+{
+  // Room for the axis titles outside the plot areas.
+  matrix_->SetBorders(4 * body, 4 * body, body, 3 * body);
+  for (vtkChartXY* chart : {stress_, dilation_})
+  {
+    for (int a : {vtkAxis::BOTTOM, vtkAxis::LEFT})
+    {
+      chart->GetAxis(a)->GetTitleProperties()->SetFontSize(body + 2);
+      chart->GetAxis(a)->GetLabelProperties()->SetFontSize(body);
+    }
+    chart->GetLegend()->GetLabelProperties()->SetFontSize(body);
+    chart->GetTitleProperties()->SetFontSize(body + 3);
+  }
+}
+
+void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCurve>& lab_curves,
+                      const std::vector<LabPeak>& lab_envelope, CurveAxis axis)
+{
+  stress_->ClearPlots();
+  dilation_->ClearPlots();
+  const bool strain = axis == CurveAxis::Strain;
+  style(stress_, strain ? "shear strain (%)" : "horizontal displacement (mm)", "shear stress (kPa)");
+  style(dilation_, strain ? "shear strain (%)" : "horizontal displacement (mm)",
+        strain ? "volumetric strain (%, + dilation)" : "vertical displacement (mm, + dilation)");
+  stress_->SetTitle("Shear stress");
+  dilation_->SetTitle("Dilation");
+
+  for (std::size_t r = 0; r < runs.size(); ++r)
+  {
+    const auto points = shear_stage(runs[r].curve);
+    std::vector<double> x, tau, dz;
+    for (const auto& p : points)
+    {
+      x.push_back(strain ? 100.0 * p.shear_strain : 1e3 * p.shear_displacement);
+      tau.push_back(1e-3 * p.shear_stress);
+      dz.push_back(strain ? 100.0 * p.volumetric_strain : 1e3 * p.vertical_displacement);
+    }
+    const auto& colour = palette[r % palette.size()];
+    add_line(stress_, runs[r].label, x, tau, colour, false);
+    add_line(dilation_, runs[r].label, x, dz, colour, false);
+
+    // The lab peak at this run's normal stress, as a dashed level.
+    if (const auto peak = lab_peak_at(lab_envelope, runs[r].normal_stress); peak && !x.empty())
+      add_line(stress_, fmt::format("lab peak at {:g} kPa", 1e-3 * peak->normal_stress),
+               {0.0, x.back()}, {1e-3 * peak->peak_shear_stress, 1e-3 * peak->peak_shear_stress},
+               colour, true);
+  }
+  for (std::size_t c = 0; c < lab_curves.size(); ++c)
+  {
+    const auto& lab = lab_curves[c];
+    const auto& colour = palette[(runs.size() + c) % palette.size()];
+    std::vector<double> x, tau, dz;
+    for (std::size_t k = 0; k < lab.shear_displacement.size(); ++k)
+    {
+      x.push_back(1e3 * lab.shear_displacement[k]); // lab curves are given against displacement
+      tau.push_back(1e-3 * lab.shear_stress[k]);
+    }
+    add_line(stress_, "lab: " + lab.label, x, tau, colour, true);
+    if (lab.vertical_displacement.size() == lab.shear_displacement.size())
+    {
+      for (double v : lab.vertical_displacement)
+        dz.push_back(1e3 * v);
+      add_line(dilation_, "lab: " + lab.label, x, dz, colour, true);
+    }
+  }
+  for (vtkChartXY* chart : {stress_, dilation_})
+    chart->RecalculateBounds();
+}
+} // namespace shearbox::scene

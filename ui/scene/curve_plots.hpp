@@ -1,0 +1,52 @@
+#pragma once
+// The stress-displacement and dilation curves (the paper's Fig. 5) as two VTK charts side by side:
+// shear stress and vertical displacement against horizontal displacement (or shear strain), for
+// one or several runs, with lab data overlaid. The same charts serve the GUI's live plots and
+// `shearbox figure --kind curves`.
+#include "io/lab_reference.hpp"
+#include "measure/curve_point.hpp"
+
+#include <vtkChartMatrix.h>
+#include <vtkChartXY.h>
+#include <vtkSmartPointer.h>
+
+#include <string>
+#include <vector>
+
+namespace shearbox::scene
+{
+struct PlotRun
+{
+  std::string label;
+  std::vector<CurvePoint> curve; ///< every stage; only the shear stage is drawn
+  double normal_stress = 0.0;    ///< Pa, target, to find the matching lab peak
+};
+
+enum class CurveAxis
+{
+  Displacement, ///< horizontal displacement (mm)
+  Strain        ///< shear strain and volumetric strain (%)
+};
+
+class CurvePlots
+{
+public:
+  CurvePlots();
+  void show(const std::vector<PlotRun>& runs, const std::vector<LabCurve>& lab_curves,
+            const std::vector<LabPeak>& lab_envelope, CurveAxis axis);
+  /// Tick-label and legend text in pixels; titles are a little larger.
+  void set_font_size(int body);
+
+  [[nodiscard]] vtkChartMatrix* item() const { return matrix_; }
+  [[nodiscard]] vtkChartXY* stress_chart() const { return stress_; }
+  [[nodiscard]] vtkChartXY* dilation_chart() const { return dilation_; }
+
+private:
+  vtkSmartPointer<vtkChartMatrix> matrix_;
+  vtkChartXY* stress_ = nullptr;   // owned by matrix_
+  vtkChartXY* dilation_ = nullptr; // owned by matrix_
+};
+
+/// The shear-stage points of a curve.
+std::vector<CurvePoint> shear_stage(const std::vector<CurvePoint>& curve);
+} // namespace shearbox::scene

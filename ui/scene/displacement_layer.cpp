@@ -1,0 +1,86 @@
+#include "scene/displacement_layer.hpp"
+
+#include "scene/colour_maps.hpp"
+#include "scene/slab_filter.hpp"
+
+#include <vtkArrowSource.h>
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkGlyph3DMapper.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace shearbox::scene
+{
+DisplacementLayer::DisplacementLayer()
+  : data_(vtkSmartPointer<vtkPolyData>::New()), actor_(vtkSmartPointer<vtkActor>::New()),
+    colour_map_(diverging_colour_map())
+{
+  auto arrow = vtkSmartPointer<vtkArrowSource>::New();
+  arrow->SetTipResolution(8);
+  arrow->SetShaftResolution(6);
+  arrow->SetTipLength(0.3);
+  arrow->SetTipRadius(0.12);
+  arrow->SetShaftRadius(0.04);
+  auto mapper = vtkSmartPointer<vtkGlyph3DMapper>::New();
+  mapper->SetInputData(data_);
+  mapper->SetSourceConnection(arrow->GetOutputPort());
+  mapper->SetOrientationArray("vector");
+  mapper->SetOrientationModeToDirection();
+  mapper->SetScaleArray("length");
+  mapper->SetScaleModeToScaleByMagnitude();
+  mapper->SetLookupTable(colour_map_);
+  mapper->SetScalarModeToUsePointFieldData();
+  mapper->SelectColorArray("vertical_mm");
+  mapper->SetColorModeToMapScalars();
+  mapper->ScalarVisibilityOn();
+  actor_->SetMapper(mapper);
+}
+
+void DisplacementLayer::update(const Snapshot& s, const SceneOptions& options)
+{
+  actor_->SetVisibility(options.displacement_vectors);
+  if (!options.displacement_vectors)
+    return;
+  const auto kept = particles_in_slab(s, options.slab);
+  const bool have = s.displacement.size() == s.position.size();
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto vector = vtkSmartPointer<vtkFloatArray>::New();
+  vector->SetName("vector");
+  vector->SetNumberOfComponents(3);
+  auto length = vtkSmartPointer<vtkFloatArray>::New();
+  length->SetName("length");
+  auto vertical = vtkSmartPointer<vtkFloatArray>::New();
+  vertical->SetName("vertical_mm");
+  auto vertices = vtkSmartPointer<vtkCellArray>::New();
+  double extent = 0.0;
+  for (std::size_t i : kept)
+  {
+    const Vec3 d = have ? s.displacement[i] : Vec3::Zero();
+    const double magnitude = d.norm();
+    if (magnitude <= 0.0)
+      continue;
+    const Vec3 start = s.position[i] - d; // position at the reference
+    const vtkIdType id = points->InsertNextPoint(start.data());
+    vector->InsertNextTuple3(d.x(), d.y(), d.z());
+    length->InsertNextValue(static_cast<float>(options.displacement_scale * magnitude));
+    vertical->InsertNextValue(static_cast<float>(1e3 * d.z()));
+    extent = std::max(extent, std::abs(1e3 * d.z()));
+    vertices->InsertNextCell(1, &id);
+  }
+  data_->Initialize();
+  data_->SetPoints(points);
+  data_->SetVerts(vertices);
+  data_->GetPointData()->AddArray(vector);
+  data_->GetPointData()->AddArray(length);
+  data_->GetPointData()->AddArray(vertical);
+  if (extent <= 0.0)
+    extent = 1e-6;
+  colour_map_->SetTableRange(-extent, extent);
+  actor_->GetMapper()->SetScalarRange(-extent, extent);
+}
+} // namespace shearbox::scene

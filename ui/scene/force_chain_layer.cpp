@@ -1,0 +1,202 @@
+#include "scene/force_chain_layer.hpp"
+
+#include "scene/colour_maps.hpp"
+#include "scene/slab_filter.hpp"
+
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkOpenGLStickMapper.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkProperty.h>
+#include <vtkTextProperty.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace shearbox::scene
+{
+namespace
+{
+vtkSmartPointer<vtkActor> stick_actor(vtkPolyData* data, vtkLookupTable* colours)
+{
+  auto mapper = vtkSmartPointer<vtkOpenGLStickMapper>::New();
+  mapper->SetInputData(data);
+  mapper->SetScaleArray("scale");
+  mapper->SetOrientationArray("orientation");
+  mapper->SetSelectionIdArray("selection_id");
+  mapper->SetLookupTable(colours);
+  mapper->SetScalarModeToUsePointData();
+  mapper->SetColorModeToMapScalars();
+  mapper->ScalarVisibilityOn();
+  auto actor = vtkSmartPointer<vtkActor>::New();
+  actor->SetMapper(mapper);
+  return actor;
+}
+
+/// Fills `data` with one stick per segment: centre point, unit orientation, (length, r, r) scale.
+struct StickBuilder
+{
+  vtkSmartPointer<vtkPoints> points = vtkSmartPointer<vtkPoints>::New();
+  vtkSmartPointer<vtkFloatArray> orientation = vtkSmartPointer<vtkFloatArray>::New();
+  vtkSmartPointer<vtkFloatArray> scale = vtkSmartPointer<vtkFloatArray>::New();
+  vtkSmartPointer<vtkFloatArray> force = vtkSmartPointer<vtkFloatArray>::New();
+  vtkSmartPointer<vtkIdTypeArray> ids = vtkSmartPointer<vtkIdTypeArray>::New();
+  vtkSmartPointer<vtkCellArray> vertices = vtkSmartPointer<vtkCellArray>::New();
+
+  StickBuilder()
+  {
+    points->SetDataTypeToDouble();
+    orientation->SetName("orientation");
+    orientation->SetNumberOfComponents(3);
+    scale->SetName("scale");
+    scale->SetNumberOfComponents(3);
+    force->SetName("normal_force");
+    ids->SetName("selection_id");
+  }
+  void add(const Vec3& a, const Vec3& b, double radius, double f)
+  {
+    const Vec3 centre = 0.5 * (a + b);
+    const Vec3 axis = b - a;
+    const double length = axis.norm();
+    const Vec3 unit = length > 0 ? Vec3(axis / length) : Vec3(1, 0, 0);
+    const vtkIdType id = points->InsertNextPoint(centre.data());
+    orientation->InsertNextTuple3(unit.x(), unit.y(), unit.z());
+    scale->InsertNextTuple3(length, radius, radius);
+    force->InsertNextValue(static_cast<float>(f));
+    ids->InsertNextValue(id);
+    vertices->InsertNextCell(1, &id);
+  }
+  void into(vtkPolyData* data) const
+  {
+    data->Initialize();
+    data->SetPoints(points);
+    data->SetVerts(vertices);
+    data->GetPointData()->AddArray(orientation);
+    data->GetPointData()->AddArray(scale);
+    data->GetPointData()->AddArray(ids);
+    data->GetPointData()->SetScalars(force);
+  }
+};
+
+struct Bounds
+{
+  Vec3 low = Vec3::Constant(1e300);
+  Vec3 high = Vec3::Constant(-1e300);
+  void add(const Vec3& p)
+  {
+    low = low.cwiseMin(p);
+    high = high.cwiseMax(p);
+  }
+};
+
+Bounds box_bounds(const Snapshot& s)
+{
+  Bounds b;
+  for (const auto& w : s.walls)
+  {
+    if (w.name.rfind("gap_", 0) == 0)
+      continue; // the gap-closing plates stick out of the box
+    for (const Vec3& corner :
+         {w.origin, Vec3(w.origin + w.edge_u), Vec3(w.origin + w.edge_v), Vec3(w.origin + w.edge_u + w.edge_v)})
+      b.add(corner);
+  }
+  if (s.walls.empty())
+    for (std::size_t i = 0; i < s.position.size(); ++i)
+    {
+      b.add(s.position[i] - Vec3::Constant(s.radius[i]));
+      b.add(s.position[i] + Vec3::Constant(s.radius[i]));
+    }
+  return b;
+}
+} // namespace
+
+ForceChainLayer::ForceChainLayer()
+  : data_(vtkSmartPointer<vtkPolyData>::New()), legend_data_(vtkSmartPointer<vtkPolyData>::New()),
+    legend_text_(vtkSmartPointer<vtkTextActor>::New()), colour_map_(sequential_colour_map())
+{
+  actor_ = stick_actor(data_, colour_map_);
+  legend_actor_ = stick_actor(legend_data_, colour_map_);
+  legend_text_->GetPositionCoordinate()->SetCoordinateSystemToWorld();
+  legend_text_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+  legend_text_->GetTextProperty()->SetVerticalJustificationToCentered();
+}
+
+double ForceChainLayer::largest_force(const Snapshot& s)
+{
+  double largest = 0.0;
+  for (double f : s.normal_force)
+    largest = std::max(largest, f);
+  return largest;
+}
+
+double ForceChainLayer::legend_force(double scale)
+{
+  if (!(scale > 0))
+    return 1.0;
+  const double target = 0.5 * scale;
+  const double decade = std::pow(10.0, std::floor(std::log10(target)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * decade <= target)
+      return m * decade;
+  return decade;
+}
+
+double ForceChainLayer::width_of(double force) const
+{
+  return full_width_ * std::clamp(force / force_scale_, 0.0, 1.0);
+}
+
+void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
+{
+  const bool visible = options.force_chains;
+  actor_->SetVisibility(visible);
+  legend_actor_->SetVisibility(visible && options.legend);
+  legend_text_->SetVisibility(visible && options.legend);
+  if (!visible)
+    return;
+
+  force_scale_ = options.force_scale > 0 ? options.force_scale : largest_force(s);
+  if (!(force_scale_ > 0))
+    force_scale_ = 1.0;
+  if (options.chain_width > 0)
+    full_width_ = options.chain_width;
+  else
+  {
+    const double sum = std::accumulate(s.radius.begin(), s.radius.end(), 0.0);
+    full_width_ = s.radius.empty() ? 1e-3 : sum / static_cast<double>(s.radius.size());
+  }
+
+  StickBuilder sticks;
+  for (std::size_t c : contacts_in_slab(s, options.slab))
+  {
+    const double f = s.normal_force[c];
+    if (f <= 0.0 || f < options.force_threshold)
+      continue;
+    const auto& pair = s.contact_pair[c];
+    sticks.add(s.position[static_cast<std::size_t>(pair[0])],
+               s.position[static_cast<std::size_t>(pair[1])], 0.5 * width_of(f), f);
+  }
+  sticks.into(data_);
+  colour_map_->SetTableRange(0.0, force_scale_);
+  actor_->GetMapper()->SetScalarRange(0.0, force_scale_);
+  legend_actor_->GetMapper()->SetScalarRange(0.0, force_scale_);
+
+  // Legend: one cylinder of a round force below the box, at the same scale as the chains.
+  const Bounds box = box_bounds(s);
+  const double legend = legend_force(force_scale_);
+  const double size = (box.high - box.low).x();
+  const double z = box.low.z() - 0.08 * size;
+  const Vec3 start(box.low.x(), box.low.y(), z);
+  const Vec3 end(box.low.x() + 0.15 * size, box.low.y(), z);
+  StickBuilder legend_stick;
+  legend_stick.add(start, end, 0.5 * width_of(legend), legend);
+  legend_stick.into(legend_data_);
+  legend_text_->SetInput(fmt::format("chain width: {:g} N", legend).c_str());
+  legend_text_->GetPositionCoordinate()->SetValue(end.x() + 0.02 * size, end.y(), z);
+}
+} // namespace shearbox::scene

@@ -1,0 +1,48 @@
+#pragma once
+// Force chains (the paper's Fig. 6): one cylinder per particle-particle contact between the two
+// centres, width and colour proportional to the normal force, drawn through cylinder imposters
+// (vtkOpenGLStickMapper). The force scale is an option so that pictures at several shear
+// displacements share it; a legend cylinder of a round force is drawn below the box.
+#include "measure/snapshot.hpp"
+#include "scene/scene_options.hpp"
+
+#include <vtkActor.h>
+#include <vtkLookupTable.h>
+#include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
+
+namespace shearbox::scene
+{
+class ForceChainLayer
+{
+public:
+  ForceChainLayer();
+  void update(const Snapshot& snapshot, const SceneOptions& options);
+
+  [[nodiscard]] vtkActor* actor() const { return actor_; }
+  [[nodiscard]] vtkActor* legend_actor() const { return legend_actor_; }
+  [[nodiscard]] vtkTextActor* legend_text() const { return legend_text_; }
+  [[nodiscard]] vtkLookupTable* colour_map() const { return colour_map_; }
+  [[nodiscard]] vtkIdType drawn() const { return data_->GetNumberOfPoints(); }
+  /// N drawn at full width in the last update.
+  [[nodiscard]] double force_scale() const { return force_scale_; }
+  /// m: drawn width of a chain carrying `force` in the last update.
+  [[nodiscard]] double width_of(double force) const;
+
+  /// The largest normal force of a snapshot (N), e.g. to share one scale across panels.
+  static double largest_force(const Snapshot& snapshot);
+  /// A round force (1, 2 or 5 x 10^k N) near half of `scale`, for the legend.
+  static double legend_force(double scale);
+
+private:
+  vtkSmartPointer<vtkPolyData> data_;
+  vtkSmartPointer<vtkActor> actor_;
+  vtkSmartPointer<vtkPolyData> legend_data_;
+  vtkSmartPointer<vtkActor> legend_actor_;
+  vtkSmartPointer<vtkTextActor> legend_text_;
+  vtkSmartPointer<vtkLookupTable> colour_map_;
+  double force_scale_ = 1.0;
+  double full_width_ = 1.0;
+};
+} // namespace shearbox::scene

@@ -1,0 +1,150 @@
+#include "scene/specimen_scene.hpp"
+
+#include <vtkCamera.h>
+#include <vtkTextProperty.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace shearbox::scene
+{
+SpecimenScene::SpecimenScene()
+  : renderer_(vtkSmartPointer<vtkRenderer>::New()), colour_bar_(vtkSmartPointer<vtkScalarBarActor>::New()),
+    title_(vtkSmartPointer<vtkTextActor>::New())
+{
+  renderer_->SetBackground(1.0, 1.0, 1.0);
+  renderer_->AddActor(particles_.actor());
+  renderer_->AddActor(chains_.actor());
+  renderer_->AddActor(chains_.legend_actor());
+  renderer_->AddActor2D(chains_.legend_text());
+  renderer_->AddActor(displacements_.actor());
+  renderer_->AddActor(box_.outline());
+  renderer_->AddActor(box_.panels());
+
+  // Horizontal, under the box on the right; the force-chain legend sits under it on the left.
+  colour_bar_->SetOrientationToHorizontal();
+  colour_bar_->SetNumberOfLabels(5);
+  colour_bar_->SetLabelFormat("%-#6.3g");
+  colour_bar_->SetBarRatio(0.3);
+  colour_bar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  colour_bar_->SetTextPositionToPrecedeScalarBar(); // labels under the bar, title above
+  colour_bar_->GetPositionCoordinate()->SetValue(0.52, 0.03);
+  colour_bar_->SetWidth(0.44);
+  colour_bar_->SetHeight(0.13);
+  colour_bar_->UnconstrainedFontSizeOn();
+  for (auto* text : {colour_bar_->GetTitleTextProperty(), colour_bar_->GetLabelTextProperty()})
+  {
+    text->SetColor(0.1, 0.1, 0.1);
+    text->ItalicOff();
+    text->BoldOff();
+    text->ShadowOff();
+  }
+  renderer_->AddActor2D(colour_bar_);
+
+  title_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+  title_->GetTextProperty()->SetJustificationToCentered();
+  title_->GetTextProperty()->SetVerticalJustificationToTop();
+  title_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  title_->GetPositionCoordinate()->SetValue(0.5, 0.97);
+  renderer_->AddActor2D(title_);
+  set_font_size(16);
+}
+
+void SpecimenScene::set_font_size(int body)
+{
+  colour_bar_->GetTitleTextProperty()->SetFontSize(body);
+  colour_bar_->GetLabelTextProperty()->SetFontSize(body);
+  title_->GetTextProperty()->SetFontSize(body * 7 / 5);
+  chains_.legend_text()->GetTextProperty()->SetFontSize(body);
+}
+
+void SpecimenScene::show(const Snapshot& snapshot, const SceneOptions& options)
+{
+  particles_.update(snapshot, options);
+  chains_.update(snapshot, options);
+  displacements_.update(snapshot, options);
+  box_.update(snapshot, options);
+
+  // The colour bar explains the most prominent layer.
+  vtkScalarsToColors* colours = nullptr;
+  std::string bar_title;
+  if (options.force_chains)
+  {
+    colours = chains_.colour_map();
+    bar_title = "normal force (N)";
+  }
+  else if (options.displacement_vectors)
+  {
+    colours = displacements_.colour_map();
+    bar_title = "vertical displacement (mm)";
+  }
+  else if (options.particles)
+  {
+    colours = particles_.colour_map();
+    bar_title = info(options.colour_by).title;
+  }
+  colour_bar_->SetVisibility(options.colour_bar && colours != nullptr);
+  if (colours)
+  {
+    colour_bar_->SetLookupTable(colours);
+    colour_bar_->SetTitle(bar_title.c_str());
+  }
+  title_->SetInput(options.title.c_str());
+  title_->SetVisibility(!options.title.empty());
+
+  // Frame the box (its walls, without the gap plates) or else the particles.
+  Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
+  for (const auto& w : snapshot.walls)
+  {
+    if (w.name.rfind("gap_", 0) == 0 || w.name.rfind("upper_", 0) == 0)
+      continue; // upper walls reach far above the specimen
+    for (const Vec3& c : {w.origin, Vec3(w.origin + w.edge_u + w.edge_v)})
+    {
+      low = low.cwiseMin(c);
+      high = high.cwiseMax(c);
+    }
+  }
+  for (std::size_t i = 0; i < snapshot.position.size(); ++i)
+  {
+    low = low.cwiseMin(snapshot.position[i] - Vec3::Constant(snapshot.radius[i]));
+    high = high.cwiseMax(snapshot.position[i] + Vec3::Constant(snapshot.radius[i]));
+  }
+  if (high.x() >= low.x())
+  {
+    centre_ = 0.5 * (low + high);
+    size_ = (high - low).cwiseMax(Vec3::Constant(1e-9));
+  }
+}
+
+void SpecimenScene::reset_camera(ViewDirection direction)
+{
+  auto* camera = renderer_->GetActiveCamera();
+  const double span = size_.norm();
+  camera->SetFocalPoint(centre_.data());
+  camera->SetViewUp(0, 0, 1);
+  if (direction == ViewDirection::Front)
+  {
+    const Vec3 eye = centre_ - Vec3(0, 3.0 * span, 0);
+    camera->SetPosition(eye.data());
+    camera->ParallelProjectionOn();
+    // Fit the box with room below it for the legend and the colour bar.
+    double aspect[2] = {1.0, 1.0};
+    renderer_->GetAspect(aspect);
+    const double half_height = 0.5 * size_.z() * 1.55;
+    const double half_width = 0.5 * size_.x() * 1.15;
+    camera->SetParallelScale(std::max(half_height, half_width / std::max(aspect[0], 1e-6)));
+    const Vec3 shifted = centre_ - Vec3(0, 0, 0.2 * size_.z());
+    camera->SetFocalPoint(shifted.data());
+    const Vec3 shifted_eye = shifted - Vec3(0, 3.0 * span, 0);
+    camera->SetPosition(shifted_eye.data());
+  }
+  else
+  {
+    const Vec3 eye = centre_ + span * Vec3(-1.1, -1.9, 1.0);
+    camera->SetPosition(eye.data());
+    camera->ParallelProjectionOff();
+    camera->SetViewAngle(30.0);
+  }
+  renderer_->ResetCameraClippingRange();
+}
+} // namespace shearbox::scene
