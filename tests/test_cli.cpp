@@ -5,6 +5,7 @@
 #include "io/parameters.hpp"
 #include "io/results_file.hpp"
 #include "measure/curve_point.hpp"
+#include "cli_process.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,102 +26,11 @@
 namespace
 {
 namespace fs = std::filesystem;
-
-struct Outcome
-{
-  int exit_code = -1;
-  std::string out; ///< stdout
-  std::string err; ///< stderr
-  double seconds = 0.0;
-};
-
-std::string read_file(const fs::path& path)
-{
-  std::ifstream in(path, std::ios::binary);
-  return { std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>() };
-}
-
-/// Appends a space and `text` in single quotes for /bin/sh to `command`.
-void append_quoted(std::string& command, const std::string& text)
-{
-  command += " '";
-  for (char c : text)
-    command += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  command += '\'';
-}
-
-/// Whether `text` contains every one of `parts`; names the missing one and shows the text if not.
-::testing::AssertionResult mentions(const std::string& text, const std::vector<std::string>& parts)
-{
-  for (const std::string& part : parts)
-    if (text.find(part) == std::string::npos)
-      return ::testing::AssertionFailure() << "'" << part << "' not in:\n" << text;
-  return ::testing::AssertionSuccess();
-}
+using namespace shearbox::test_support;
 
 fs::path config(const std::string& name)
 {
   return fs::path(SHEARBOX_SOURCE_DIR) / "resources" / "configs" / name;
-}
-
-/// A fresh directory, removed with the object.
-class TempDir
-{
-public:
-  TempDir()
-  {
-    std::random_device random;
-    path_ = fs::temp_directory_path() /
-            ("shearbox_cli_" + std::to_string(random()) + "_" + std::to_string(random()));
-    fs::create_directories(path_);
-  }
-  ~TempDir()
-  {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-
-  [[nodiscard]] const fs::path& path() const { return path_; }
-  [[nodiscard]] fs::path operator/(const std::string& name) const { return path_ / name; }
-
-private:
-  fs::path path_;
-};
-
-/// Runs `shearbox args...` in `dir` with stdout and stderr captured to files there.
-Outcome shearbox(const fs::path& dir, const std::vector<std::string>& args)
-{
-  const fs::path out = dir / ".stdout", err = dir / ".stderr";
-  std::string command = "cd";
-  append_quoted(command, dir.string());
-  command += " &&";
-  append_quoted(command, SHEARBOX_BINARY);
-  for (const std::string& a : args)
-    append_quoted(command, a);
-  command += " >";
-  append_quoted(command, out.string());
-  command += " 2>";
-  append_quoted(command, err.string());
-  command += " </dev/null";
-  const auto t0 = std::chrono::steady_clock::now();
-  const int status = std::system(command.c_str());
-  Outcome o;
-  o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  o.exit_code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  o.out = read_file(out);
-  o.err = read_file(err);
-  fs::remove(out);
-  fs::remove(err);
-  return o;
-}
-
-/// Shown after a failed expectation on an Outcome.
-std::string shown(const Outcome& o)
-{
-  return "exit " + std::to_string(o.exit_code) + "\n--- stdout:\n" + o.out + "\n--- stderr:\n" +
-         o.err;
 }
 
 /// The short real run of the brief: the demo box, 0.5 mm of shear, quick growth, one thread.
@@ -140,7 +50,7 @@ std::vector<std::string> short_run(const std::string& out_dir)
 TEST(CliHelp, RunHelpMentionsEveryOptionAndParameter)
 {
   const TempDir dir;
-  const Outcome o = shearbox(dir.path(), { "run", "--help" });
+  const Outcome o = run_shearbox(dir.path(), { "run", "--help" });
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   EXPECT_TRUE(
     mentions(o.out, { "CONFIG", "--out", "--set", "--overwrite", "--threads", "--quiet" }));
@@ -152,20 +62,20 @@ TEST(CliHelp, RunHelpMentionsEveryOptionAndParameter)
 TEST(CliHelp, VersionAndMissingSubcommand)
 {
   const TempDir dir;
-  const Outcome version = shearbox(dir.path(), { "--version" });
+  const Outcome version = run_shearbox(dir.path(), { "--version" });
   EXPECT_EQ(version.exit_code, 0) << shown(version);
   EXPECT_TRUE(mentions(version.out, { SHEARBOX_VERSION }));
-  const Outcome none = shearbox(dir.path(), {});
+  const Outcome none = run_shearbox(dir.path(), {});
   EXPECT_NE(none.exit_code, 0) << shown(none);
   EXPECT_TRUE(mentions(none.out + none.err, { "subcommand", "--help" }));
-  const Outcome unknown = shearbox(dir.path(), { "frobnicate" });
+  const Outcome unknown = run_shearbox(dir.path(), { "frobnicate" });
   EXPECT_NE(unknown.exit_code, 0) << shown(unknown);
 }
 
 TEST(CliParams, ListsEveryKeyOfTheTable)
 {
   const TempDir dir;
-  const Outcome o = shearbox(dir.path(), { "params" });
+  const Outcome o = run_shearbox(dir.path(), { "params" });
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
     EXPECT_TRUE(mentions(o.out, { "| `" + spec.key + "` | " + spec.unit + " | " })) << spec.key;
@@ -174,12 +84,12 @@ TEST(CliParams, ListsEveryKeyOfTheTable)
 TEST(CliParams, TomlFormatParsesBackToTheDefaults)
 {
   const TempDir dir;
-  const Outcome o = shearbox(dir.path(), { "params", "--format", "toml" });
+  const Outcome o = run_shearbox(dir.path(), { "params", "--format", "toml" });
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   shearbox::Parameters back;
   ASSERT_NO_THROW(back = shearbox::parse_config(o.out, "params --format toml")) << o.out;
   EXPECT_EQ(back.values(), shearbox::Parameters().values());
-  const Outcome bad = shearbox(dir.path(), { "params", "--format", "xml" });
+  const Outcome bad = run_shearbox(dir.path(), { "params", "--format", "xml" });
   EXPECT_NE(bad.exit_code, 0) << shown(bad);
   EXPECT_TRUE(mentions(bad.err, { "xml" })) << shown(bad);
 }
@@ -190,7 +100,7 @@ TEST(CliParams, TomlFormatParsesBackToTheDefaults)
 TEST(CliConfigErrors, MissingConfigFileIsNamed)
 {
   const TempDir dir;
-  const Outcome o = shearbox(dir.path(), { "run", "absent.toml", "--out", "out" });
+  const Outcome o = run_shearbox(dir.path(), { "run", "absent.toml", "--out", "out" });
   EXPECT_EQ(o.exit_code, 1) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "absent.toml", "no such file" }));
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -200,7 +110,7 @@ TEST(CliConfigErrors, BrokenTomlNamesTheLine)
 {
   const TempDir dir;
   std::ofstream(dir / "broken.toml") << "[material]\nfriction = 0.3\nrolling_friction = = 2\n";
-  const Outcome o = shearbox(dir.path(), { "run", "broken.toml", "--out", "out" });
+  const Outcome o = run_shearbox(dir.path(), { "run", "broken.toml", "--out", "out" });
   EXPECT_EQ(o.exit_code, 1) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "broken.toml:3", "TOML syntax error" }));
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -210,7 +120,7 @@ TEST(CliConfigErrors, UnknownKeyInTheFileNamesKeyAndLine)
 {
   const TempDir dir;
   std::ofstream(dir / "typo.toml") << "[material]\nfriction = 0.3\nfrictoin = 0.5\n";
-  const Outcome o = shearbox(dir.path(), { "run", "typo.toml", "--out", "out" });
+  const Outcome o = run_shearbox(dir.path(), { "run", "typo.toml", "--out", "out" });
   EXPECT_EQ(o.exit_code, 1) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "typo.toml:3", "material.frictoin", "material.friction" }));
 }
@@ -219,7 +129,7 @@ TEST(CliConfigErrors, UnknownSetKeyIsNamed)
 {
   const TempDir dir;
   const Outcome o =
-    shearbox(dir.path(),
+    run_shearbox(dir.path(),
              { "run", config("demo.toml").string(), "--out", "out", "--set", "material.bogus=1" });
   EXPECT_EQ(o.exit_code, 1) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "material.bogus", "unknown parameter" }));
@@ -230,11 +140,11 @@ TEST(CliConfigErrors, MalformedAndOutOfRangeSetAreRefused)
 {
   const TempDir dir;
   const Outcome no_value =
-    shearbox(dir.path(),
+    run_shearbox(dir.path(),
              { "run", config("demo.toml").string(), "--out", "out", "--set", "material.friction" });
   EXPECT_EQ(no_value.exit_code, 1) << shown(no_value);
   EXPECT_TRUE(mentions(no_value.err, { "material.friction", "key=value" }));
-  const Outcome range = shearbox(
+  const Outcome range = run_shearbox(
     dir.path(),
     { "run", config("demo.toml").string(), "--out", "out", "--set", "material.local_damping=1.5" });
   EXPECT_EQ(range.exit_code, 1) << shown(range);
@@ -247,7 +157,7 @@ TEST(CliConfigErrors, StressInKilopascalsWarnsBeforeTheRunIsRefused)
   const TempDir dir;
   // The shear displacement beyond half the box makes validate() refuse the run after the unit
   // warnings are printed, so nothing is simulated.
-  const Outcome o = shearbox(dir.path(),
+  const Outcome o = run_shearbox(dir.path(),
                              { "run",
                                config("demo.toml").string(),
                                "--out",
@@ -271,7 +181,7 @@ protected:
   static void SetUpTestSuite()
   {
     dir_ = new TempDir;
-    first_ = shearbox(dir_->path(), short_run("out"));
+    first_ = run_shearbox(dir_->path(), short_run("out"));
     std::cout << "[          ] short run took " << first_.seconds << " s\n";
   }
   static void TearDownTestSuite()
@@ -358,7 +268,7 @@ TEST_F(CliRun, RerunWithoutOverwriteIsRefusedAndLeavesTheFilesAlone)
 {
   const std::string h5 = read_file(out() / "results.h5");
   const std::string csv = read_file(out() / "curves.csv");
-  const Outcome o = shearbox(dir_->path(), short_run("out"));
+  const Outcome o = run_shearbox(dir_->path(), short_run("out"));
   EXPECT_EQ(o.exit_code, 3) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "results.h5", "already exists", "--overwrite" }));
   EXPECT_EQ(read_file(out() / "results.h5"), h5) << "results.h5 changed";
@@ -373,7 +283,7 @@ TEST_F(CliRun, RerunWithOverwriteReplacesTheFiles)
   std::ofstream(dir_->path() / "copy" / "curves.csv") << "stale\n";
   std::vector<std::string> args = short_run("copy");
   args.push_back("--overwrite");
-  const Outcome o = shearbox(dir_->path(), args);
+  const Outcome o = run_shearbox(dir_->path(), args);
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   EXPECT_EQ(shearbox::read_results(dir_->path() / "copy" / "results.h5").info.status, "complete");
   EXPECT_EQ(read_file(dir_->path() / "copy" / "curves.csv").rfind("shear_displacement_mm,", 0), 0U);
@@ -382,11 +292,11 @@ TEST_F(CliRun, RerunWithOverwriteReplacesTheFiles)
 TEST_F(CliRun, InfoPrintsThePeakAndTheParticleCount)
 {
   const shearbox::RunResult r = shearbox::read_results(out() / "results.h5");
-  const Outcome o = shearbox(dir_->path(), { "info", "out/results.h5" });
+  const Outcome o = run_shearbox(dir_->path(), { "info", "out/results.h5" });
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   EXPECT_TRUE(mentions(
     o.out, { "peak", "complete", std::to_string(r.info.particle_count), "snapshots         2" }));
-  const Outcome all = shearbox(dir_->path(), { "info", "--all", "out/results.h5" });
+  const Outcome all = run_shearbox(dir_->path(), { "info", "--all", "out/results.h5" });
   ASSERT_EQ(all.exit_code, 0) << shown(all);
   for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
     EXPECT_TRUE(mentions(all.out, { spec.key })) << spec.key;
@@ -399,7 +309,7 @@ TEST(CliInfo, TextFileIsRefusedClearly)
 {
   const TempDir dir;
   std::ofstream(dir / "notes.txt") << "not a results file\n";
-  const Outcome o = shearbox(dir.path(), { "info", "notes.txt" });
+  const Outcome o = run_shearbox(dir.path(), { "info", "notes.txt" });
   EXPECT_EQ(o.exit_code, 3) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "notes.txt", "not an HDF5 file" }));
   EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
@@ -409,7 +319,7 @@ TEST(CliInfo, TextFileIsRefusedClearly)
 TEST(CliInfo, MissingFileIsRefusedClearly)
 {
   const TempDir dir;
-  const Outcome o = shearbox(dir.path(), { "info", "absent.h5" });
+  const Outcome o = run_shearbox(dir.path(), { "info", "absent.h5" });
   EXPECT_EQ(o.exit_code, 3) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "absent.h5", "no such file" }));
   EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
@@ -418,7 +328,7 @@ TEST(CliInfo, MissingFileIsRefusedClearly)
 TEST(CliInfo, DirectoryIsRefusedClearly)
 {
   const TempDir dir;
-  const Outcome o = shearbox(dir.path(), { "info", "." });
+  const Outcome o = run_shearbox(dir.path(), { "info", "." });
   EXPECT_EQ(o.exit_code, 3) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "error:" }));
   EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;

@@ -133,9 +133,10 @@ FigureReport render_figure(const FigureRequest& request)
     for (std::size_t r = 0; r < results.size(); ++r)
     {
       const double sigma = results[r].parameters.real("test.normal_stress");
-      std::string label = request.results[r].parent_path().filename().string();
-      if (label.empty())
-        label = request.results[r].stem().string();
+      // "runs/r160/results.h5" is labelled r160, "r160.h5" r160.
+      std::string label = request.results[r].stem().string();
+      if (label == "results" && request.results[r].has_parent_path())
+        label = fs::absolute(request.results[r]).parent_path().filename().string();
       runs.push_back({fmt::format("{} ({:g} kPa)", label, 1e-3 * sigma), results[r].curve, sigma});
       if (scene::shear_stage(results[r].curve).empty())
         throw FigureError(fmt::format("'{}' has no recorded shear stage to plot",

@@ -23,7 +23,7 @@ SpecimenScene::SpecimenScene()
 
   // Horizontal, under the box on the right; the force-chain legend sits under it on the left.
   colour_bar_->SetOrientationToHorizontal();
-  colour_bar_->SetNumberOfLabels(5);
+  colour_bar_->SetNumberOfLabels(3);
   colour_bar_->SetLabelFormat("%-#6.3g");
   colour_bar_->SetBarRatio(0.3);
   colour_bar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
@@ -128,12 +128,13 @@ void SpecimenScene::reset_camera(ViewDirection direction)
     camera->SetPosition(eye.data());
     camera->ParallelProjectionOn();
     // Fit the box with room below it for the legend and the colour bar.
+    renderer_->ComputeAspect(); // GetAspect() is otherwise only updated while rendering
     double aspect[2] = {1.0, 1.0};
     renderer_->GetAspect(aspect);
-    const double half_height = 0.5 * size_.z() * 1.55;
+    const double half_height = 0.5 * size_.z() * 1.7;
     const double half_width = 0.5 * size_.x() * 1.15;
     camera->SetParallelScale(std::max(half_height, half_width / std::max(aspect[0], 1e-6)));
-    const Vec3 shifted = centre_ - Vec3(0, 0, 0.2 * size_.z());
+    const Vec3 shifted = centre_ - Vec3(0, 0, 0.12 * size_.z());
     camera->SetFocalPoint(shifted.data());
     const Vec3 shifted_eye = shifted - Vec3(0, 3.0 * span, 0);
     camera->SetPosition(shifted_eye.data());

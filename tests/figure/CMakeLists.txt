@@ -1,0 +1,14 @@
+# Figure export and ParaView export, through real `shearbox figure` / `shearbox export` processes
+# with DISPLAY unset; images are compared with the baselines in baselines/.
+file(GLOB SHEARBOX_FIGURE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(shearbox_figure_tests ${SHEARBOX_FIGURE_TEST_SOURCES})
+target_include_directories(shearbox_figure_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/..)
+target_link_libraries(shearbox_figure_tests PRIVATE shearbox_core ${VTK_LIBRARIES} GTest::gtest_main)
+target_compile_options(shearbox_figure_tests PRIVATE ${SHEARBOX_WARNINGS})
+target_compile_definitions(shearbox_figure_tests PRIVATE
+  SHEARBOX_BINARY="$<TARGET_FILE:shearbox>"
+  SHEARBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SHEARBOX_FIGURE_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+vtk_module_autoinit(TARGETS shearbox_figure_tests MODULES ${VTK_LIBRARIES})
+add_dependencies(shearbox_figure_tests shearbox)
+gtest_discover_tests(shearbox_figure_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
