@@ -35,7 +35,7 @@ if(SHEARBOX_BUILD_UI)
   find_package(VTK 9.1 REQUIRED COMPONENTS
     CommonCore CommonDataModel CommonColor FiltersSources FiltersCore FiltersGeneral
     RenderingCore RenderingOpenGL2 RenderingFreeType RenderingAnnotation RenderingContext2D
-    RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle GUISupportQt IOImage IOXML)
+    RenderingContextOpenGL2 ChartsCore ViewsContext2D InteractionStyle GUISupportQt IOImage IOXML IOExportGL2PS RenderingGL2PSOpenGL2)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
   find_package(ZLIB REQUIRED)
   find_package(Qt5 5.15 REQUIRED COMPONENTS Widgets OpenGL Test)

@@ -116,6 +116,25 @@ TEST(FigureExport, LargeImageWithDpiHasReadableSizeAndResolution)
   EXPECT_EQ(per_metre, 11811u); // 300 dpi
 }
 
+TEST(FigureExport, CurvesAsVectorGraphics)
+{
+  TempDir dir;
+  Outcome o = run_shearbox(dir.path(), {"figure", fixture().string(), "--kind", "curves", "--out", "c.svg"},
+                           headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  const std::string svg = read_file(dir / "c.svg");
+  EXPECT_TRUE(mentions(svg, {"<svg", "<polyline", ">shear stress (kPa)</text>",
+                             ">horizontal displacement (mm)</text>", ">lab peak at 160 kPa</text>"}));
+  o = run_shearbox(dir.path(), {"figure", fixture().string(), "--kind", "curves", "--out", "c.pdf"}, headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_EQ(read_file(dir / "c.pdf").substr(0, 5), "%PDF-");
+  // Pictures of particles stay raster.
+  o = run_shearbox(dir.path(), {"figure", fixture().string(), "--kind", "particles", "--out", "p.svg"}, headless);
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"only made for --kind curves"})) << shown(o);
+  EXPECT_FALSE(fs::exists(dir / "p.svg"));
+}
+
 // ---------------------------------------------------------------------------------------------
 // Chain width proportional to force, on a synthetic snapshot with two horizontal chains.
 

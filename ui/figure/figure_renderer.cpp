@@ -10,6 +10,7 @@
 
 #include <vtkContextActor.h>
 #include <vtkContextScene.h>
+#include <vtkGL2PSExporter.h>
 #include <vtkRenderer.h>
 
 #include <fmt/format.h>
@@ -67,6 +68,13 @@ void check_request(const FigureRequest& request)
   if (request.scale < 0 || !std::isfinite(request.scale))
     throw FigureError(fmt::format("--scale {:g} must be a positive number", request.scale));
   const fs::path out = output_path(request);
+  const std::string extension = out.extension().string();
+  if (extension != ".png" && extension != ".svg" && extension != ".pdf")
+    throw FigureError(fmt::format("--out {}: the file name must end in .png, or .svg/.pdf for "
+                                  "--kind curves", out.string()));
+  if (extension != ".png" && request.kind != FigureKind::Curves)
+    throw FigureError(fmt::format("--out {}: vector output (.svg, .pdf) is only made for --kind "
+                                  "curves; use .png", out.string()));
   if (fs::exists(out) && !request.overwrite)
     throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it", out.string()));
 }
@@ -103,6 +111,25 @@ std::pair<int, int> grid_for(int n)
     return {n, 1};
   const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) + 0.5 - 1e-9));
   return {std::min(columns, 3), (n + 2) / 3};
+}
+/// The curve charts as SVG or PDF through GL2PS: lines and text stay vectors.
+void write_vector(vtkRenderWindow* window, const fs::path& path, bool overwrite)
+{
+  const fs::path temp = temporary_beside(path);
+  auto exporter = vtkSmartPointer<vtkGL2PSExporter>::New();
+  exporter->SetRenderWindow(window);
+  if (path.extension() == ".svg")
+    exporter->SetFileFormatToSVG();
+  else
+    exporter->SetFileFormatToPDF();
+  exporter->SetFilePrefix((temp.parent_path() / temp.stem()).c_str()); // the exporter adds the extension
+  exporter->CompressOff();
+  exporter->SetSortToSimple();
+  exporter->DrawBackgroundOn();
+  exporter->TextAsPathOff();
+  exporter->SilentOn();
+  exporter->Write();
+  move_into_place(temp, path, overwrite);
 }
 } // namespace
 
@@ -208,7 +235,10 @@ FigureReport render_figure(const FigureRequest& request)
   report.render_seconds = seconds_since(clock);
 
   clock = Clock::now();
-  write_png(image, report.written, request.dpi, request.overwrite);
+  if (report.written.extension() == ".png")
+    write_png(image, report.written, request.dpi, request.overwrite);
+  else
+    write_vector(window.window(), report.written, request.overwrite);
   report.write_seconds = seconds_since(clock);
   return report;
 }

@@ -55,27 +55,50 @@ void add_resolution(const fs::path& path, int dpi)
 }
 } // namespace
 
+std::filesystem::path temporary_beside(const fs::path& path)
+{
+  const fs::path directory = path.has_parent_path() ? path.parent_path() : fs::path(".");
+  if (!fs::is_directory(directory))
+    throw FigureError(fmt::format("directory '{}' does not exist", directory.string()));
+  return directory / fmt::format(".{}.tmp-{}{}", path.stem().string(), getpid(), path.extension().string());
+}
+
+void move_into_place(const fs::path& temp, const fs::path& path, bool overwrite)
+{
+  std::error_code error;
+  if (fs::exists(path) && !overwrite)
+  {
+    fs::remove(temp, error);
+    throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it", path.string()));
+  }
+  if (!fs::exists(temp) || fs::file_size(temp, error) == 0)
+  {
+    fs::remove(temp, error);
+    throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
+  }
+  fs::rename(temp, path, error);
+  if (error)
+  {
+    fs::remove(temp, error);
+    throw FigureError(fmt::format("cannot move the image into '{}'", path.string()));
+  }
+}
+
 void write_png(vtkImageData* image, const fs::path& path, int dpi, bool overwrite)
 {
   if (fs::exists(path) && !overwrite)
     throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it",
                                   path.string()));
-  const fs::path directory = path.has_parent_path() ? path.parent_path() : fs::path(".");
-  if (!fs::is_directory(directory))
-    throw FigureError(fmt::format("directory '{}' does not exist", directory.string()));
-  const fs::path temp = directory / fmt::format(".{}.tmp-{}", path.filename().string(), getpid());
+  const fs::path temp = temporary_beside(path);
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
   writer->SetInputData(image);
   writer->SetFileName(temp.c_str());
   writer->Write();
   std::error_code error;
-  if (writer->GetErrorCode() != 0 || !fs::exists(temp) || fs::file_size(temp, error) == 0)
-  {
-    fs::remove(temp, error);
-    throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
-  }
   try
   {
+    if (writer->GetErrorCode() != 0)
+      throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
     if (dpi > 0)
       add_resolution(temp, dpi);
   }
@@ -84,11 +107,6 @@ void write_png(vtkImageData* image, const fs::path& path, int dpi, bool overwrit
     fs::remove(temp, error);
     throw;
   }
-  fs::rename(temp, path, error);
-  if (error)
-  {
-    fs::remove(temp, error);
-    throw FigureError(fmt::format("cannot move the image into '{}'", path.string()));
-  }
+  move_into_place(temp, path, overwrite);
 }
 } // namespace shearbox::figure

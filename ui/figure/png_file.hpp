@@ -10,4 +10,9 @@ namespace shearbox::figure
 {
 /// Throws FigureError if `path` exists and !overwrite, or if writing fails.
 void write_png(vtkImageData* image, const std::filesystem::path& path, int dpi, bool overwrite);
+
+/// Moves a finished temporary file into place (same overwrite rule); removes it on failure.
+void move_into_place(const std::filesystem::path& temp, const std::filesystem::path& path, bool overwrite);
+/// A temporary name beside `path` for writing it.
+std::filesystem::path temporary_beside(const std::filesystem::path& path);
 } // namespace shearbox::figure
