@@ -3,6 +3,7 @@
 
 #include "figure/figure_renderer.hpp"
 #include "util/error.hpp"
+#include "util/parse_number.hpp"
 
 #include <fmt/format.h>
 
@@ -41,20 +42,11 @@ std::vector<double> parse_millimetres(const std::string& text, const char* optio
   {
     const std::size_t comma = text.find(',', start);
     const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    std::size_t used = 0;
-    double value = 0.0;
-    try
-    {
-      value = std::stod(item, &used);
-    }
-    catch (const std::exception&)
-    {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(value))
+    const auto value = parse_finite_number(item);
+    if (!value)
       throw figure::FigureError(fmt::format("{} {}: '{}' is not a number of millimetres", option,
                                             text, item));
-    values.push_back(1e-3 * value);
+    values.push_back(1e-3 * *value);
     if (comma == std::string::npos)
       break;
     start = comma + 1;

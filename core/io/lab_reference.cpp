@@ -1,6 +1,7 @@
 #include "io/lab_reference.hpp"
 
 #include "util/error.hpp"
+#include "util/parse_number.hpp"
 
 #include <fmt/format.h>
 
@@ -58,20 +59,11 @@ Table read_table(const std::filesystem::path& path)
     std::vector<double> row;
     for (const auto& f : fields)
     {
-      std::size_t used = 0;
-      double value = 0.0;
-      try
-      {
-        value = std::stod(f, &used);
-      }
-      catch (const std::exception&)
-      {
-        used = 0;
-      }
-      if (used != f.size() || f.empty() || !std::isfinite(value))
+      const auto value = parse_finite_number(f);
+      if (!value)
         throw ConfigError(fmt::format("{}:{}: '{}' is not a finite number", path.string(),
                                       line_number, f));
-      row.push_back(value);
+      row.push_back(*value);
     }
     if (row.size() != table.column.size())
       throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(),

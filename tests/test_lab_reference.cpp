@@ -1,0 +1,81 @@
+// Lab reference data: the shipped peak envelope and user lab curves, with clear errors naming the
+// file, the line and the problem.
+#include "io/lab_reference.hpp"
+#include "util/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+namespace
+{
+namespace fs = std::filesystem;
+using namespace shearbox;
+
+fs::path write_temp(const std::string& name, const std::string& text)
+{
+  const fs::path path = fs::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string error_of(const fs::path& path)
+{
+  try
+  {
+    read_lab_curve(path);
+  }
+  catch (const ConfigError& e)
+  {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(LabReference, ShippedEnvelopeHoldsThePaperPeaks)
+{
+  const auto envelope = read_lab_envelope(default_lab_envelope_path());
+  ASSERT_EQ(envelope.size(), 3u);
+  const auto peak = lab_peak_at(envelope, 160e3);
+  ASSERT_TRUE(peak.has_value());
+  EXPECT_DOUBLE_EQ(peak->peak_shear_stress, 120e3);
+  EXPECT_DOUBLE_EQ(lab_peak_at(envelope, 40.5e3)->peak_shear_stress, 36e3); // within 2 %
+  EXPECT_FALSE(lab_peak_at(envelope, 100e3).has_value());
+}
+
+TEST(LabReference, CurveInMillimetresAndKilopascals)
+{
+  const auto path = write_temp("shearbox_lab_a.csv", "# a comment\n"
+                                                     "shear_displacement_mm, shear_stress_kPa, vertical_displacement_mm\n"
+                                                     "0, 0, 0\n1.5, 80.5, -0.02\n3, 110, 0.1\n");
+  const LabCurve c = read_lab_curve(path);
+  EXPECT_EQ(c.label, "shearbox_lab_a");
+  ASSERT_EQ(c.shear_displacement.size(), 3u);
+  EXPECT_DOUBLE_EQ(c.shear_displacement[1], 1.5e-3);
+  EXPECT_DOUBLE_EQ(c.shear_stress[1], 80.5e3);
+  ASSERT_EQ(c.vertical_displacement.size(), 3u);
+  EXPECT_DOUBLE_EQ(c.vertical_displacement[1], -0.02e-3);
+  // Without the optional column.
+  const auto short_path = write_temp("shearbox_lab_b.csv", "shear_stress_kPa,shear_displacement_mm\n10,1\n");
+  const LabCurve s = read_lab_curve(short_path);
+  EXPECT_TRUE(s.vertical_displacement.empty());
+  EXPECT_DOUBLE_EQ(s.shear_displacement[0], 1e-3);
+}
+
+TEST(LabReference, BadFilesAreExplained)
+{
+  EXPECT_NE(error_of("/nonexistent/lab.csv").find("cannot open lab data file '/nonexistent/lab.csv'"),
+            std::string::npos);
+  const auto missing = write_temp("shearbox_lab_c.csv", "displacement,stress\n1,2\n");
+  EXPECT_NE(error_of(missing).find("has no column 'shear_displacement_mm'"), std::string::npos)
+    << error_of(missing);
+  const auto nan = write_temp("shearbox_lab_d.csv", "shear_displacement_mm,shear_stress_kPa\n1,nan\n");
+  EXPECT_NE(error_of(nan).find(":2: 'nan' is not a finite number"), std::string::npos) << error_of(nan);
+  const auto ragged = write_temp("shearbox_lab_e.csv", "shear_displacement_mm,shear_stress_kPa\n1\n");
+  EXPECT_NE(error_of(ragged).find(":2: 1 values, the header has 2 columns"), std::string::npos)
+    << error_of(ragged);
+  const auto empty = write_temp("shearbox_lab_f.csv", "shear_displacement_mm,shear_stress_kPa\n");
+  EXPECT_NE(error_of(empty).find("has no data rows"), std::string::npos) << error_of(empty);
+}
+} // namespace
