@@ -27,6 +27,7 @@ struct FigureOptions
   std::string slab;
   double scale = 0.0;
   double threshold = 0.0;
+  bool chain_lines = false;
   std::string colour = "radius";
   std::vector<std::string> lab;
   std::string axis = "displacement";
@@ -87,6 +88,7 @@ figure::FigureRequest request_from(const FigureOptions& o)
   }
   r.scale = o.scale;
   r.force_threshold = o.threshold;
+  r.chain_lines = o.chain_lines;
   for (const auto& path : o.lab)
     r.lab_curves.emplace_back(path);
   if (o.axis == "displacement")
@@ -165,6 +167,8 @@ void add_figure_command(CLI::App& app, int& exit_code)
                   "force-chains: force in N drawn at full width (default: the largest force over "
                   "all panels); displacement: arrow length per displacement (default 1)");
   cmd->add_option("--threshold", options->threshold, "force-chains: hide contacts below this force (N)");
+  cmd->add_flag("--lines", options->chain_lines,
+                "force-chains: flat lines, 1-6 px wide by force, instead of cylinders (faster)");
   cmd->add_option("--colour", options->colour,
                   "particles: radius | displacement | vertical-displacement | velocity | spin | "
                   "box-half | contact-count")

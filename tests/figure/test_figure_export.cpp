@@ -202,6 +202,25 @@ TEST(FigureExport, ChainWidthIsProportionalToForce)
     << "widths " << runs[0] << " and " << runs[1] << " px";
 }
 
+TEST(FigureExport, ChainsAsLinesAreWiderForLargerForces)
+{
+  TempDir dir;
+  write_results(dir / "two.h5", two_chain_result(), false);
+  const Outcome o = run_shearbox(dir.path(),
+                                 {"figure", (dir / "two.h5").string(), "--kind", "force-chains", "--lines",
+                                  "--scale", "200", "--size", "800x800", "--out", (dir / "l.png").string()},
+                                 headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  const Picture p = load_png(dir / "l.png");
+  ASSERT_TRUE(p.image);
+  const auto runs = ink_runs(p, p.width / 2);
+  ASSERT_EQ(runs.size(), 2u) << dir / "l.png";
+  // 100 N falls in width class 4 of 6 (4 px), 200 N in class 6 (6 px).
+  EXPECT_GE(runs[0], 2);
+  EXPECT_GT(runs[1], runs[0]);
+  EXPECT_LE(runs[1], 8);
+}
+
 // ---------------------------------------------------------------------------------------------
 // Errors: each a clear message and a non-zero exit, and no picture written.
 

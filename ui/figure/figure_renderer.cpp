@@ -89,6 +89,7 @@ scene::SceneOptions options_for(const FigureRequest& request)
     options.particles = false;
     options.force_chains = true;
     options.force_threshold = request.force_threshold;
+    options.chains_as_lines = request.chain_lines;
     break;
   case FigureKind::Displacement:
     options.particles = false;

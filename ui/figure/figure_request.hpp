@@ -45,6 +45,7 @@ struct FigureRequest
   /// displacement: arrow length per displacement (0 = 1, true length).
   double scale = 0.0;
   double force_threshold = 0.0;               ///< N
+  bool chain_lines = false;                   ///< force chains as flat lines in 6 width classes
   scene::ParticleQuantity colour = scene::ParticleQuantity::Radius;
   std::vector<std::filesystem::path> lab_curves;
   scene::CurveAxis axis = scene::CurveAxis::Displacement;

@@ -7,7 +7,9 @@
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkOpenGLStickMapper.h>
+#include <vtkCellData.h>
 #include <vtkPointData.h>
+#include <vtkPolyDataMapper.h>
 #include <vtkPoints.h>
 #include <vtkProperty.h>
 #include <vtkTextProperty.h>
@@ -121,6 +123,20 @@ ForceChainLayer::ForceChainLayer()
 {
   actor_ = stick_actor(data_, colour_map_);
   legend_actor_ = stick_actor(legend_data_, colour_map_);
+  for (int k = 0; k < line_classes; ++k)
+  {
+    line_data_[k] = vtkSmartPointer<vtkPolyData>::New();
+    auto mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+    mapper->SetInputData(line_data_[k]);
+    mapper->SetLookupTable(colour_map_);
+    mapper->SetScalarModeToUseCellData();
+    mapper->SetColorModeToMapScalars();
+    line_actors_[k] = vtkSmartPointer<vtkActor>::New();
+    line_actors_[k]->SetMapper(mapper);
+    line_actors_[k]->GetProperty()->SetLineWidth(static_cast<float>(k + 1));
+    line_actors_[k]->GetProperty()->LightingOff();
+    line_actors_[k]->SetVisibility(false);
+  }
   legend_text_->GetPositionCoordinate()->SetCoordinateSystemToWorld();
   legend_text_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
   legend_text_->GetTextProperty()->SetVerticalJustificationToCentered();
@@ -154,7 +170,9 @@ double ForceChainLayer::width_of(double force) const
 void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
 {
   const bool visible = options.force_chains;
-  actor_->SetVisibility(visible);
+  actor_->SetVisibility(visible && !options.chains_as_lines);
+  for (auto& line : line_actors_)
+    line->SetVisibility(visible && options.chains_as_lines);
   legend_actor_->SetVisibility(visible && options.legend);
   legend_text_->SetVisibility(visible && options.legend);
   if (!visible)
@@ -171,6 +189,14 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
     full_width_ = s.radius.empty() ? 1e-3 : sum / static_cast<double>(s.radius.size());
   }
 
+  colour_map_->SetTableRange(0.0, force_scale_);
+  if (options.chains_as_lines)
+  {
+    update_lines(s, options);
+    legend_actor_->SetVisibility(false);
+    legend_text_->SetVisibility(false);
+    return;
+  }
   StickBuilder sticks;
   for (std::size_t c : contacts_in_slab(s, options.slab))
   {
@@ -182,7 +208,7 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
                s.position[static_cast<std::size_t>(pair[1])], 0.5 * width_of(f), f);
   }
   sticks.into(data_);
-  colour_map_->SetTableRange(0.0, force_scale_);
+  drawn_ = data_->GetNumberOfPoints();
   actor_->GetMapper()->SetScalarRange(0.0, force_scale_);
   legend_actor_->GetMapper()->SetScalarRange(0.0, force_scale_);
 
@@ -198,5 +224,44 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
   legend_stick.into(legend_data_);
   legend_text_->SetInput(fmt::format("chain width: {:g} N", legend).c_str());
   legend_text_->GetPositionCoordinate()->SetValue(end.x() + 0.02 * size, end.y(), z);
+}
+
+void ForceChainLayer::update_lines(const Snapshot& s, const SceneOptions& options)
+{
+  // All classes share one point set (the particle centres); class k holds the chains whose force
+  // lies in the k-th sixth of the scale, drawn k + 1 pixels wide.
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  points->SetNumberOfPoints(static_cast<vtkIdType>(s.position.size()));
+  for (std::size_t i = 0; i < s.position.size(); ++i)
+    points->SetPoint(static_cast<vtkIdType>(i), s.position[i].data());
+  std::array<vtkSmartPointer<vtkCellArray>, line_classes> lines;
+  std::array<vtkSmartPointer<vtkFloatArray>, line_classes> forces;
+  for (int k = 0; k < line_classes; ++k)
+  {
+    lines[k] = vtkSmartPointer<vtkCellArray>::New();
+    forces[k] = vtkSmartPointer<vtkFloatArray>::New();
+    forces[k]->SetName("normal_force");
+  }
+  drawn_ = 0;
+  for (std::size_t c : contacts_in_slab(s, options.slab))
+  {
+    const double f = s.normal_force[c];
+    if (f <= 0.0 || f < options.force_threshold)
+      continue;
+    const int k = std::clamp(static_cast<int>(line_classes * f / force_scale_), 0, line_classes - 1);
+    const vtkIdType ends[2] = {s.contact_pair[c][0], s.contact_pair[c][1]};
+    lines[k]->InsertNextCell(2, ends);
+    forces[k]->InsertNextValue(static_cast<float>(f));
+    ++drawn_;
+  }
+  for (int k = 0; k < line_classes; ++k)
+  {
+    line_data_[k]->Initialize();
+    line_data_[k]->SetPoints(points);
+    line_data_[k]->SetLines(lines[k]);
+    line_data_[k]->GetCellData()->SetScalars(forces[k]);
+    line_actors_[k]->GetMapper()->SetScalarRange(0.0, force_scale_);
+  }
 }
 } // namespace shearbox::scene

@@ -12,6 +12,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkTextActor.h>
 
+#include <array>
+
 namespace shearbox::scene
 {
 class ForceChainLayer
@@ -21,10 +23,12 @@ public:
   void update(const Snapshot& snapshot, const SceneOptions& options);
 
   [[nodiscard]] vtkActor* actor() const { return actor_; }
+  /// The flat-line actors, one per width class (see SceneOptions::chains_as_lines).
+  [[nodiscard]] const auto& line_actors() const { return line_actors_; }
   [[nodiscard]] vtkActor* legend_actor() const { return legend_actor_; }
   [[nodiscard]] vtkTextActor* legend_text() const { return legend_text_; }
   [[nodiscard]] vtkLookupTable* colour_map() const { return colour_map_; }
-  [[nodiscard]] vtkIdType drawn() const { return data_->GetNumberOfPoints(); }
+  [[nodiscard]] vtkIdType drawn() const { return drawn_; }
   /// N drawn at full width in the last update.
   [[nodiscard]] double force_scale() const { return force_scale_; }
   /// m: drawn width of a chain carrying `force` in the last update.
@@ -38,11 +42,17 @@ public:
 private:
   vtkSmartPointer<vtkPolyData> data_;
   vtkSmartPointer<vtkActor> actor_;
+  static constexpr int line_classes = 6;
+  std::array<vtkSmartPointer<vtkPolyData>, line_classes> line_data_;
+  std::array<vtkSmartPointer<vtkActor>, line_classes> line_actors_;
   vtkSmartPointer<vtkPolyData> legend_data_;
   vtkSmartPointer<vtkActor> legend_actor_;
   vtkSmartPointer<vtkTextActor> legend_text_;
   vtkSmartPointer<vtkLookupTable> colour_map_;
   double force_scale_ = 1.0;
   double full_width_ = 1.0;
+  vtkIdType drawn_ = 0;
+
+  void update_lines(const Snapshot& snapshot, const SceneOptions& options);
 };
 } // namespace shearbox::scene

@@ -39,6 +39,9 @@ struct SceneOptions
   double force_threshold = 0.0;     ///< N, weaker contacts are not drawn
   /// m: width of a chain carrying force_scale; 0 = the mean particle radius.
   double chain_width = 0.0;
+  /// Draw chains as flat lines, their pixel width in 6 classes of force, instead of cylinders:
+  /// 2-3x cheaper to render, for live views of large specimens.
+  bool chains_as_lines = false;
 
   bool displacement_vectors = false;
   double displacement_scale = 1.0;  ///< arrow length / particle displacement

@@ -15,6 +15,8 @@ SpecimenScene::SpecimenScene()
   renderer_->SetBackground(1.0, 1.0, 1.0);
   renderer_->AddActor(particles_.actor());
   renderer_->AddActor(chains_.actor());
+  for (const auto& line : chains_.line_actors())
+    renderer_->AddActor(line);
   renderer_->AddActor(chains_.legend_actor());
   renderer_->AddActor2D(chains_.legend_text());
   renderer_->AddActor(displacements_.actor());
@@ -28,8 +30,8 @@ SpecimenScene::SpecimenScene()
   colour_bar_->SetBarRatio(0.3);
   colour_bar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
   colour_bar_->SetTextPositionToPrecedeScalarBar(); // labels under the bar, title above
-  colour_bar_->GetPositionCoordinate()->SetValue(0.52, 0.03);
-  colour_bar_->SetWidth(0.44);
+  colour_bar_->GetPositionCoordinate()->SetValue(0.50, 0.03);
+  colour_bar_->SetWidth(0.42);
   colour_bar_->SetHeight(0.13);
   colour_bar_->UnconstrainedFontSizeOn();
   for (auto* text : {colour_bar_->GetTitleTextProperty(), colour_bar_->GetLabelTextProperty()})
