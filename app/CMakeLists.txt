@@ -14,3 +14,12 @@ if(SHEARBOX_BUILD_UI)
   set_target_properties(shearbox PROPERTIES ENABLE_EXPORTS ON)
   vtk_module_autoinit(TARGETS shearbox MODULES ${VTK_LIBRARIES})
 endif()
+
+# The desktop app (Qt 5 + VTK through GLX; no OSMesa hooks here). Built beside `shearbox`, which
+# execs it for `shearbox gui`.
+if(SHEARBOX_BUILD_UI)
+  add_executable(shearbox-gui gui_main.cpp)
+  target_link_libraries(shearbox-gui PRIVATE shearbox_gui)
+  target_compile_options(shearbox-gui PRIVATE ${SHEARBOX_WARNINGS})
+  vtk_module_autoinit(TARGETS shearbox-gui MODULES ${VTK_LIBRARIES})
+endif()

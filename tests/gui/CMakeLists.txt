@@ -1,0 +1,26 @@
+# Desktop app tests (QTest). Each test function is its own ctest test, run under Xvfb: the VTK
+# widgets need a real GLX context (Qt's offscreen platform has none on this stack).
+add_executable(shearbox_gui_tests test_gui.cpp)
+set_target_properties(shearbox_gui_tests PROPERTIES AUTOMOC ON)
+target_link_libraries(shearbox_gui_tests PRIVATE shearbox_gui Qt5::Test)
+target_compile_options(shearbox_gui_tests PRIVATE ${SHEARBOX_WARNINGS})
+target_compile_definitions(shearbox_gui_tests PRIVATE
+  SHEARBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SHEARBOX_GUI_BINARY="$<TARGET_FILE:shearbox-gui>"
+  SHEARBOX_GUI_SCREENSHOT_DIR="${CMAKE_CURRENT_BINARY_DIR}/screenshots")
+add_dependencies(shearbox_gui_tests shearbox-gui)
+vtk_module_autoinit(TARGETS shearbox_gui_tests MODULES ${VTK_LIBRARIES})
+
+find_program(XVFB_RUN xvfb-run)
+foreach(test_function
+    controllerPauseStepResumeStop controllerResetAndRestartAtAnyMoment
+    controllerRunsToCompletionAndReplays formRefusesInvalidParameter windowShowsLiveRun
+    executableRunsDemoAndTakesScreenshot)
+  if(XVFB_RUN)
+    add_test(NAME gui.${test_function}
+      COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:shearbox_gui_tests> ${test_function})
+  else()
+    add_test(NAME gui.${test_function} COMMAND $<TARGET_FILE:shearbox_gui_tests> ${test_function})
+  endif()
+  set_tests_properties(gui.${test_function} PROPERTIES TIMEOUT 120 LABELS gui)
+endforeach()

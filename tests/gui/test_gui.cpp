@@ -1,0 +1,292 @@
+// Desktop app tests: the simulation controller (start, pause, step, resume, stop, reset on the
+// teaching demo), replay of a results file, the parameter form refusing an invalid value, and the
+// real window under Xvfb (pixels of the 3D view and the plots). Run under xvfb-run (see
+// CMakeLists.txt): the VTK widgets need a real GLX context.
+#include "gui/curve_view.hpp"
+#include "gui/main_window.hpp"
+#include "gui/parameter_form.hpp"
+#include "gui/replay_panel.hpp"
+#include "gui/simulation_controller.hpp"
+#include "gui/specimen_view.hpp"
+
+#include "io/config.hpp"
+#include "io/results_file.hpp"
+#include "util/error.hpp"
+
+#include <QImage>
+#include <QProcess>
+#include <QSet>
+#include <QSurfaceFormat>
+#include <QTemporaryDir>
+#include <QVTKOpenGLNativeWidget.h>
+#include <QtTest>
+
+#include <filesystem>
+
+using namespace shearbox;
+using gui::RunState;
+
+namespace
+{
+const std::filesystem::path demo = std::filesystem::path(SHEARBOX_SOURCE_DIR) / "resources/configs/demo.toml";
+
+/// The demo, shortened: 1 mm of shear with snapshots at 0, 0.5 and 1 mm (a few seconds).
+Parameters short_demo()
+{
+  Parameters p = load_config(demo);
+  apply_overrides(p, {"test.shear_displacement=0.001", "test.snapshot_displacements=[0, 0.0005, 0.001]"});
+  return p;
+}
+
+std::int64_t latest_step(const gui::SimulationController& c)
+{
+  const auto s = c.latest_snapshot();
+  return s ? s->step : -1;
+}
+
+struct PixelStats
+{
+  double non_background = 0.0; ///< fraction of pixels that are not near-white/near-grey
+  int colours = 0;             ///< distinct colours (quantised to 4 bits a channel)
+  int bluish = 0;              ///< pixels of a blue-dominated colour (the first curve's line)
+};
+
+PixelStats stats(const QImage& image)
+{
+  PixelStats s;
+  QSet<int> colours;
+  long other = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x)
+    {
+      const QRgb c = image.pixel(x, y);
+      const int r = qRed(c), g = qGreen(c), b = qBlue(c);
+      const bool greyish = std::abs(r - g) < 12 && std::abs(g - b) < 12;
+      if (!greyish)
+        ++other;
+      if (b > 120 && b > r + 50 && b > g + 20)
+        ++s.bluish;
+      colours.insert(((r >> 4) << 8) | ((g >> 4) << 4) | (b >> 4));
+    }
+  s.non_background = double(other) / double(image.width() * image.height());
+  s.colours = int(colours.size());
+  return s;
+}
+
+QString screenshot_path(const QString& name)
+{
+  QDir().mkpath(SHEARBOX_GUI_SCREENSHOT_DIR);
+  return QString(SHEARBOX_GUI_SCREENSHOT_DIR) + "/" + name;
+}
+} // namespace
+
+class GuiTest : public QObject
+{
+  Q_OBJECT
+
+private slots:
+  void controllerPauseStepResumeStop()
+  {
+    gui::SimulationController c;
+    QCOMPARE(c.state(), RunState::Idle);
+    c.start(short_demo());
+    QCOMPARE(c.state(), RunState::Running);
+    QTRY_VERIFY_WITH_TIMEOUT(c.progress().has_value(), 20000);
+
+    c.pause();
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 10000);
+    const std::int64_t paused_at = latest_step(c); // a pause publishes the state it stopped at
+    QVERIFY(paused_at > 0);
+    QTest::qWait(300);
+    QCOMPARE(c.state(), RunState::Paused);
+    QCOMPARE(latest_step(c), paused_at); // nothing moves while paused
+
+    c.step();
+    QTRY_VERIFY_WITH_TIMEOUT(latest_step(c) > paused_at, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 10000);
+    const std::int64_t stepped_to = latest_step(c);
+    QVERIFY2(stepped_to - paused_at <= 2000, qPrintable(QString("one step advanced %1 steps").arg(stepped_to - paused_at)));
+    QTest::qWait(200);
+    QCOMPARE(latest_step(c), stepped_to);
+
+    c.resume();
+    QTRY_VERIFY_WITH_TIMEOUT(c.progress() && c.progress()->step > stepped_to + 1000, 10000);
+    std::vector<CurvePoint> curve;
+    c.append_new_curve_points(curve);
+    QVERIFY(!curve.empty());
+
+    c.stop();
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, 10000);
+    QVERIFY(c.result());
+    QCOMPARE(QString::fromStdString(c.result()->info.status), QString("interrupted"));
+  }
+
+  void controllerResetAndRestartAtAnyMoment()
+  {
+    gui::SimulationController c;
+    for (int delay_ms : {0, 50, 400})
+    {
+      c.start(short_demo());
+      QTest::qWait(delay_ms);
+      c.reset(); // joins the worker; must not hang or crash in any stage
+      QCOMPARE(c.state(), RunState::Idle);
+      QVERIFY(!c.latest_snapshot());
+    }
+    // Reset while paused, and stop while paused.
+    c.start(short_demo());
+    c.pause();
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 20000);
+    c.reset();
+    QCOMPARE(c.state(), RunState::Idle);
+    c.start(short_demo());
+    c.pause();
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 20000);
+    c.stop();
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, 10000);
+    // A controller destroyed mid-run stops and joins its worker.
+    auto doomed = std::make_unique<gui::SimulationController>();
+    doomed->start(short_demo());
+    QTest::qWait(100);
+    doomed.reset();
+  }
+
+  void controllerRunsToCompletionAndReplays()
+  {
+    gui::SimulationController c;
+    c.start(short_demo());
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, 60000);
+    const auto result = c.result();
+    QCOMPARE(QString::fromStdString(result->info.status), QString("complete"));
+    QCOMPARE(result->snapshots.size(), std::size_t(3));
+
+    QTemporaryDir dir;
+    const std::filesystem::path h5 = dir.filePath("results.h5").toStdString();
+    write_results(h5, *result, false);
+
+    gui::MainWindow window;
+    window.show();
+    QVERIFY(window.open_file(h5, true).isEmpty());
+    gui::ReplayPanel& replay = window.replay_panel();
+    QVERIFY(replay.result());
+    QCOMPARE(replay.result()->snapshots.size(), std::size_t(3));
+    QCOMPARE(replay.result()->curve.size(), result->curve.size());
+    replay.set_index(2);
+    QCOMPARE(window.specimen_view().snapshot()->step, result->snapshots[2].step);
+    QVERIFY(std::abs(window.specimen_view().snapshot()->shear_displacement - 0.001) < 1e-6);
+    replay.set_index(0);
+    QCOMPARE(window.specimen_view().snapshot()->step, result->snapshots[0].step);
+
+    // Saving refuses to overwrite unless asked.
+    QVERIFY_EXCEPTION_THROWN(window.save_results(h5, false), ResultsFileError);
+    window.save_results(h5, true);
+    QCOMPARE(read_results(h5).curve.size(), result->curve.size());
+
+    // A file that is not a results file is refused with its reason.
+    QVERIFY(!window.open_file(demo.parent_path() / "no_such_file.h5", true).isEmpty());
+    window.close();
+  }
+
+  void formRefusesInvalidParameter()
+  {
+    gui::MainWindow window;
+    QVERIFY(window.open_file(demo, true).isEmpty());
+    gui::ParameterForm& form = window.parameter_form();
+    QVERIFY(form.parameters().has_value());
+    QVERIFY(form.set_text("material.friction", "-0.3"));
+    QVERIFY(form.error_text().contains("material.friction")); // shown as soon as it is typed
+    QVERIFY(!form.parameters().has_value());
+    QVERIFY2(form.error_text().contains("material.friction") && form.error_text().contains("-0.3"),
+             qPrintable(form.error_text()));
+    QVERIFY(!window.start_run());
+    QCOMPARE(window.controller().state(), RunState::Idle);
+    QVERIFY(form.set_text("material.friction", "abc"));
+    QVERIFY(!form.parameters().has_value());
+    QVERIFY(form.error_text().contains("not a number"));
+    // Cross-parameter rules are checked before a run too.
+    QVERIFY(form.set_text("material.friction", "0.3"));
+    QVERIFY(form.set_text("test.shear_displacement", "0.5"));
+    QVERIFY(!form.parameters().has_value());
+    QVERIFY2(form.error_text().contains("test.shear_displacement"), qPrintable(form.error_text()));
+    QVERIFY(form.set_text("test.shear_displacement", "0.004"));
+    QVERIFY(form.parameters().has_value());
+    QVERIFY(form.error_text().isEmpty());
+  }
+
+  void windowShowsLiveRun()
+  {
+    gui::MainWindow window;
+    window.resize(1600, 1000);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QVERIFY(window.open_file(demo, true).isEmpty());
+    QVERIFY(window.start_run());
+    // Into the shear stage, so that curves have been drawn.
+    QTRY_VERIFY_WITH_TIMEOUT(window.controller().progress() && window.controller().progress()->stage == "shear" &&
+                               window.controller().progress()->shear_displacement > 0.001,
+                             60000);
+    QTest::qWait(800); // a few frames and one curve redraw more
+    QVERIFY(window.specimen_view().frames_rendered() > 3);
+    QVERIFY(window.live_curve_points() > 10);
+
+    const QImage view = window.specimen_view().vtk_widget()->grabFramebuffer();
+    const QImage plots = window.curve_view().vtk_widget()->grabFramebuffer();
+    const QImage whole = window.grab_window_image();
+    QVERIFY(view.save(screenshot_path("live_view.png")));
+    QVERIFY(plots.save(screenshot_path("live_plots.png")));
+    QVERIFY(whole.save(screenshot_path("live_window.png")));
+
+    const PixelStats v = stats(view), p = stats(plots);
+    qInfo("3D view %dx%d: %.1f %% coloured, %d colours; plots: %d blue line pixels", view.width(), view.height(),
+          100 * v.non_background, v.colours, p.bluish);
+    QVERIFY2(v.non_background > 0.05, "the 3D view shows (almost) no particles");
+    QVERIFY2(v.colours > 100, "the 3D view has too few colours for shaded, coloured spheres");
+    QVERIFY2(p.bluish > 300, "no curve line in the plots");
+    QVERIFY(stats(whole).non_background > 0.02);
+
+    // Clicking the middle of the specimen picks a particle.
+    window.specimen_view().pick(window.specimen_view().vtk_widget()->rect().center() - QPoint(0, 80));
+    QVERIFY2(window.specimen_view().picked_text().startsWith("Particle"), qPrintable(window.specimen_view().picked_text()));
+
+    // Force chains on: the same view gets the chain colours on top.
+    scene::SceneOptions o = window.specimen_view().options();
+    o.force_chains = true;
+    o.particles = false; // the chains run inside the spheres
+    window.specimen_view().set_options(o);
+    window.specimen_view().render_now();
+    QVERIFY(window.specimen_view().scene().force_chains().drawn() > 0);
+    QVERIFY(window.specimen_view().vtk_widget()->grabFramebuffer().save(screenshot_path("live_view_chains.png")));
+
+    window.controller().stop();
+    QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.replay_panel().result(), 5000); // the finished run can be replayed at once
+  }
+
+  void executableRunsDemoAndTakesScreenshot()
+  {
+    const QString png = screenshot_path("app_window.png");
+    QFile::remove(png);
+    QProcess app;
+    app.setProcessChannelMode(QProcess::MergedChannels);
+    app.start(SHEARBOX_GUI_BINARY, {QString::fromStdString(demo.string()), "--run", "--quit-after", "8", "--screenshot", png});
+    QVERIFY(app.waitForFinished(60000));
+    QVERIFY2(app.exitCode() == 0, app.readAll().constData());
+    QImage image(png);
+    QVERIFY(!image.isNull());
+    const PixelStats s = stats(image);
+    qInfo("app window %dx%d: %.1f %% coloured, %d colours, %d blue pixels", image.width(), image.height(),
+          100 * s.non_background, s.colours, s.bluish);
+    QVERIFY(s.non_background > 0.05);
+    QVERIFY(s.colours > 100);
+    QVERIFY(s.bluish > 300);
+  }
+};
+
+int main(int argc, char** argv)
+{
+  QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
+  QApplication app(argc, argv);
+  GuiTest test;
+  return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_gui.moc"

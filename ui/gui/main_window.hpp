@@ -1,0 +1,97 @@
+#pragma once
+// The desktop app's window: 3D view and live curves in the middle, parameters and replay in a
+// side panel, run controls in the tool bar, progress in the status bar. It owns the
+// SimulationController and pulls from it on a timer; it never reads live engine state.
+#include "gui/simulation_controller.hpp"
+
+#include <QMainWindow>
+
+#include <filesystem>
+#include <memory>
+
+class QAction;
+class QComboBox;
+class QLabel;
+class QPlainTextEdit;
+class QTabWidget;
+class QTimer;
+
+namespace shearbox::gui
+{
+class CurveView;
+class ParameterForm;
+class ReplayPanel;
+class SpecimenView;
+
+class MainWindow : public QMainWindow
+{
+  Q_OBJECT
+
+public:
+  explicit MainWindow(QWidget* parent = nullptr);
+  ~MainWindow() override;
+
+  /// Opens a TOML config (into the form) or a results file (into the replay). On failure shows
+  /// the reason in a message box unless `quiet`, and returns it; empty on success.
+  QString open_file(const std::filesystem::path& path, bool quiet = false);
+  /// Starts a run with the form's values; false (and the reason in the form) if they are invalid.
+  bool start_run();
+  /// Writes the finished or replayed run. Throws ResultsFileError (e.g. the file exists and
+  /// `overwrite` is false).
+  void save_results(const std::filesystem::path& path, bool overwrite);
+  /// The whole window as shown, with the OpenGL views read from their framebuffers.
+  QImage grab_window_image();
+
+  [[nodiscard]] SimulationController& controller() { return *controller_; }
+  [[nodiscard]] SpecimenView& specimen_view() { return *specimen_; }
+  [[nodiscard]] CurveView& curve_view() { return *curves_; }
+  [[nodiscard]] ParameterForm& parameter_form() { return *form_; }
+  [[nodiscard]] ReplayPanel& replay_panel() { return *replay_; }
+  /// Live curve points of the current run received so far.
+  [[nodiscard]] std::size_t live_curve_points() const { return live_curve_.size(); }
+
+protected:
+  void closeEvent(QCloseEvent* event) override;
+
+private:
+  void build_actions();
+  void poll();          ///< newest snapshot, progress, messages (fast timer)
+  void poll_curves();   ///< new curve points (slow timer)
+  void state_changed(RunState state);
+  void show_replay_snapshot(int index);
+  void update_actions();
+  void choose_and_open();
+  void choose_and_save();
+  void choose_and_export();
+  void choose_lab_curve();
+  void log(const QString& text);
+  QString run_label() const;
+
+  std::unique_ptr<SimulationController> controller_;
+  SpecimenView* specimen_ = nullptr;
+  CurveView* curves_ = nullptr;
+  ParameterForm* form_ = nullptr;
+  ReplayPanel* replay_ = nullptr;
+  QTabWidget* side_ = nullptr;
+  QPlainTextEdit* log_ = nullptr;
+  QComboBox* presets_ = nullptr;
+  QAction* run_ = nullptr;
+  QAction* pause_ = nullptr;
+  QAction* step_ = nullptr;
+  QAction* stop_ = nullptr;
+  QAction* reset_ = nullptr;
+  QAction* save_ = nullptr;
+  QLabel* state_label_ = nullptr;
+  QLabel* stage_label_ = nullptr;
+  QLabel* sheared_label_ = nullptr;
+  QLabel* speed_label_ = nullptr;
+  QLabel* eta_label_ = nullptr;
+  QTimer* poll_timer_ = nullptr;
+  QTimer* curve_timer_ = nullptr;
+
+  std::filesystem::path config_path_;
+  std::vector<CurvePoint> live_curve_;
+  bool live_ = false;     ///< the views follow the controller (else the replay)
+  bool run_kept_ = true;  ///< the current run's curve was moved to the earlier runs
+};
+} // namespace shearbox::gui

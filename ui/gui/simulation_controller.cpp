@@ -1,0 +1,269 @@
+#include "gui/simulation_controller.hpp"
+
+#include "protocol/direct_shear_test.hpp"
+#include "util/error.hpp"
+
+#include <QMetaObject>
+
+namespace shearbox::gui
+{
+const char* run_state_name(RunState state)
+{
+  switch (state)
+  {
+    case RunState::Idle: return "idle";
+    case RunState::Running: return "running";
+    case RunState::Paused: return "paused";
+    case RunState::Finished: return "finished";
+    case RunState::Failed: return "failed";
+  }
+  return "?";
+}
+
+/// The test's view of the controller. Called on the worker thread only; every access to shared
+/// data goes through the controller's mutex and is a short copy.
+class SimulationController::Observer : public RunObserver
+{
+public:
+  explicit Observer(SimulationController& controller) : c_(controller) {}
+
+  void on_message(const std::string& text) override
+  {
+    const std::lock_guard lock(c_.mutex_);
+    c_.messages_.push_back(text);
+  }
+  void on_progress(const Progress& progress) override
+  {
+    const std::lock_guard lock(c_.mutex_);
+    c_.progress_ = progress;
+  }
+  void on_curve_point(const CurvePoint& point) override
+  {
+    const std::lock_guard lock(c_.mutex_);
+    c_.curve_.push_back(point);
+  }
+  void on_snapshot(std::shared_ptr<const Snapshot> snapshot) override
+  {
+    const std::lock_guard lock(c_.mutex_);
+    c_.newest_ = std::move(snapshot);
+    c_.newest_taken_ = false;
+    c_.last_snapshot_ = std::chrono::steady_clock::now();
+  }
+  bool wants_snapshot() override
+  {
+    const std::lock_guard lock(c_.mutex_);
+    // A pause shows the exact state it stopped at; otherwise only when the GUI took the last one
+    // and a while has passed (a snapshot of 20 000 particles costs a few ms to fill).
+    if (c_.pause_ || c_.pause_at_next_poll_ || c_.stop_)
+      return true;
+    return c_.newest_taken_ &&
+           std::chrono::steady_clock::now() - c_.last_snapshot_ >= c_.snapshot_interval_;
+  }
+  bool stop_requested() override
+  {
+    std::unique_lock lock(c_.mutex_);
+    if (c_.pause_at_next_poll_)
+    {
+      c_.pause_at_next_poll_ = false;
+      c_.pause_ = true;
+    }
+    if (c_.pause_ && !c_.stop_)
+    {
+      c_.set_state_locked(RunState::Paused);
+      c_.wake_.wait(lock, [this] { return !c_.pause_ || c_.stop_; });
+      if (!c_.stop_)
+        c_.set_state_locked(RunState::Running);
+    }
+    return c_.stop_;
+  }
+
+private:
+  SimulationController& c_;
+};
+
+SimulationController::SimulationController(QObject* parent) : QObject(parent)
+{
+  qRegisterMetaType<RunState>("shearbox::gui::RunState");
+}
+
+SimulationController::~SimulationController()
+{
+  {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  join();
+}
+
+void SimulationController::join()
+{
+  if (worker_.joinable())
+    worker_.join();
+}
+
+void SimulationController::start(const Parameters& parameters)
+{
+  parameters.validate(); // throws ConfigError before anything changes
+  reset();
+  parameters_ = parameters;
+  observer_ = std::make_unique<Observer>(*this);
+  {
+    const std::lock_guard lock(mutex_);
+    set_state_locked(RunState::Running);
+  }
+  worker_ = std::thread([this, parameters] { work(parameters); });
+}
+
+void SimulationController::work(Parameters parameters)
+{
+  try
+  {
+    DirectShearTest test(parameters, observer_.get());
+    auto result = std::make_shared<const RunResult>(test.run());
+    const std::lock_guard lock(mutex_);
+    result_ = std::move(result);
+    set_state_locked(RunState::Finished);
+  }
+  catch (const std::exception& e) // ConfigError, SimulationError, bad_alloc: all end the run
+  {
+    const std::lock_guard lock(mutex_);
+    error_ = e.what();
+    set_state_locked(RunState::Failed);
+  }
+}
+
+void SimulationController::set_state_locked(RunState state)
+{
+  if (state_ == state)
+    return;
+  state_ = state;
+  // Queued to the GUI thread; dropped if the controller is gone by then. A worker that has ended
+  // is joined there, so that no finished thread lingers.
+  QMetaObject::invokeMethod(
+    this,
+    [this]
+    {
+      // Re-read: a later start() may have replaced the run this event was about.
+      const RunState now = this->state();
+      if (now == RunState::Finished || now == RunState::Failed)
+        join(); // set as the worker's last act, so this returns at once
+      emit stateChanged(now);
+    },
+    Qt::QueuedConnection);
+}
+
+void SimulationController::pause()
+{
+  const std::lock_guard lock(mutex_);
+  if (state_ == RunState::Running)
+    pause_ = true;
+}
+
+void SimulationController::resume()
+{
+  {
+    const std::lock_guard lock(mutex_);
+    pause_ = false;
+    pause_at_next_poll_ = false;
+  }
+  wake_.notify_all();
+}
+
+void SimulationController::step()
+{
+  {
+    const std::lock_guard lock(mutex_);
+    if (state_ != RunState::Paused && state_ != RunState::Running)
+      return;
+    pause_ = false;
+    pause_at_next_poll_ = true;
+  }
+  wake_.notify_all();
+}
+
+void SimulationController::stop()
+{
+  {
+    const std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+}
+
+void SimulationController::reset()
+{
+  stop();
+  join(); // waits for the worker's next poll (a few hundred steps)
+  observer_.reset();
+  const std::lock_guard lock(mutex_);
+  stop_ = pause_ = pause_at_next_poll_ = false;
+  newest_.reset();
+  newest_taken_ = true;
+  last_snapshot_ = {};
+  curve_.clear();
+  progress_.reset();
+  messages_.clear();
+  result_.reset();
+  error_.clear();
+  set_state_locked(RunState::Idle);
+}
+
+RunState SimulationController::state() const
+{
+  const std::lock_guard lock(mutex_);
+  return state_;
+}
+
+std::shared_ptr<const Snapshot> SimulationController::take_snapshot()
+{
+  const std::lock_guard lock(mutex_);
+  if (newest_taken_)
+    return nullptr;
+  newest_taken_ = true;
+  return newest_;
+}
+
+std::shared_ptr<const Snapshot> SimulationController::latest_snapshot() const
+{
+  const std::lock_guard lock(mutex_);
+  return newest_;
+}
+
+void SimulationController::append_new_curve_points(std::vector<CurvePoint>& into) const
+{
+  const std::lock_guard lock(mutex_);
+  if (into.size() < curve_.size())
+    into.insert(into.end(), curve_.begin() + std::ptrdiff_t(into.size()), curve_.end());
+}
+
+std::optional<Progress> SimulationController::progress() const
+{
+  const std::lock_guard lock(mutex_);
+  return progress_;
+}
+
+std::vector<std::string> SimulationController::take_messages()
+{
+  const std::lock_guard lock(mutex_);
+  return std::exchange(messages_, {});
+}
+
+std::shared_ptr<const RunResult> SimulationController::result() const
+{
+  const std::lock_guard lock(mutex_);
+  return result_;
+}
+
+std::string SimulationController::error() const
+{
+  const std::lock_guard lock(mutex_);
+  return error_;
+}
+
+void SimulationController::set_snapshot_interval(std::chrono::milliseconds interval)
+{
+  const std::lock_guard lock(mutex_);
+  snapshot_interval_ = interval;
+}
+} // namespace shearbox::gui
