@@ -24,3 +24,11 @@ foreach(test_function
   endif()
   set_tests_properties(gui.${test_function} PROPERTIES TIMEOUT 120 LABELS gui)
 endforeach()
+
+# `shearbox gui ...` execs shearbox-gui from beside itself: without a display the app itself
+# answers (with its own message), which proves the hand-over.
+add_test(NAME gui.cliLaunchesTheApp
+  COMMAND env -u DISPLAY -u WAYLAND_DISPLAY -u QT_QPA_PLATFORM $<TARGET_FILE:shearbox> gui
+          ${PROJECT_SOURCE_DIR}/resources/configs/demo.toml --run)
+set_tests_properties(gui.cliLaunchesTheApp PROPERTIES LABELS gui TIMEOUT 30
+  PASS_REGULAR_EXPRESSION "shearbox-gui needs a display")

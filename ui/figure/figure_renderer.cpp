@@ -105,14 +105,16 @@ scene::SceneOptions options_for(const FigureRequest& request)
   return options;
 }
 
-/// Columns and rows for `n` panels: one row up to three, then as square as possible.
+/// Columns and rows for `n` panels: one row up to three, 2 x 2 for four, then rows of three.
 std::pair<int, int> grid_for(int n)
 {
   if (n <= 3)
     return {n, 1};
-  const int columns = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n)) + 0.5 - 1e-9));
-  return {std::min(columns, 3), (n + 2) / 3};
+  if (n == 4)
+    return {2, 2};
+  return {3, (n + 2) / 3};
 }
+
 /// The curve charts as SVG or PDF through GL2PS: lines and text stay vectors.
 void write_vector(vtkRenderWindow* window, const fs::path& path, bool overwrite)
 {
