@@ -20,6 +20,7 @@ struct FigureOptions
   std::vector<std::string> results;
   std::string kind;
   std::string at;
+  std::string from;
   std::string out;
   std::string size = "1600x1000";
   int dpi = 0;
@@ -63,6 +64,13 @@ figure::FigureRequest request_from(const FigureOptions& o)
     r.results.emplace_back(path);
   if (!o.at.empty())
     r.at = parse_millimetres(o.at, "--at");
+  if (!o.from.empty())
+  {
+    const auto from = parse_millimetres(o.from, "--from");
+    if (from.size() != 1)
+      throw figure::FigureError(fmt::format("--from {}: expected one displacement in mm", o.from));
+    r.from = from.front();
+  }
   int width = 0, height = 0;
   char x = 0;
   if (std::sscanf(o.size.c_str(), "%d%c%d", &width, &x, &height) != 3 || (x != 'x' && x != 'X'))
@@ -155,6 +163,9 @@ void add_figure_command(CLI::App& app, int& exit_code)
   cmd->add_option("--at", options->at,
                   "shear displacements in mm, comma separated (default: every snapshot; the last "
                   "one for displacement)");
+  cmd->add_option("--from", options->from,
+                  "displacement: arrows start at the snapshot at this shear displacement (mm) "
+                  "instead of at the start of shear");
   cmd->add_option("--out", options->out, "output PNG (default: <results dir>/<kind>.png)");
   cmd->add_option("--size", options->size, "image size WIDTHxHEIGHT in pixels")->capture_default_str();
   cmd->add_option("--dpi", options->dpi,

@@ -85,6 +85,21 @@ TEST(FigureExport, SlabKeepsOnlyItsParticles)
   EXPECT_GT(slab.ink_fraction(), 0.02);
 }
 
+TEST(FigureExport, DisplacementFromAnEarlierSnapshotIsShorter)
+{
+  const Picture whole = load_png(render("from_0", {"--kind", "displacement", "--at", "4"}));
+  const Picture later = load_png(render("from_2", {"--kind", "displacement", "--at", "4", "--from", "2"}));
+  ASSERT_TRUE(whole.image && later.image);
+  // The lower box moved 4 mm since the start of shear but only 2 mm since the 2 mm snapshot.
+  EXPECT_LT(later.ink_fraction(), 0.8 * whole.ink_fraction());
+  EXPECT_GT(later.ink_fraction(), 0.005);
+  TempDir dir;
+  const Outcome o = run_shearbox(dir.path(), {"figure", fixture().string(), "--kind", "force-chains",
+                                              "--from", "2", "--out", "f.png"}, headless);
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"--from is for --kind displacement"})) << shown(o);
+}
+
 TEST(FigureExport, WorksWithABrokenDisplayVariable)
 {
   // OSMesa never talks to X: a DISPLAY naming no server must not matter.

@@ -13,6 +13,7 @@
 #include "io/results_file.hpp"
 #include "util/error.hpp"
 
+#include <QComboBox>
 #include <QImage>
 #include <QProcess>
 #include <QSet>
@@ -175,6 +176,18 @@ private slots:
     QVERIFY(std::abs(window.specimen_view().snapshot()->shear_displacement - 0.001) < 1e-6);
     replay.set_index(0);
     QCOMPARE(window.specimen_view().snapshot()->step, result->snapshots[0].step);
+
+    // Displacement vectors from a chosen snapshot instead of the start of shear.
+    QVERIFY(!window.specimen_view().options().displacement_reference);
+    auto* from = replay.findChild<QComboBox*>();
+    QVERIFY(from);
+    QCOMPARE(from->count(), 4); // start of shear + the 3 shear-stage snapshots
+    from->setCurrentIndex(2);
+    const auto reference = window.specimen_view().options().displacement_reference;
+    QVERIFY(reference);
+    QCOMPARE(reference->step, result->snapshots[1].step);
+    from->setCurrentIndex(0);
+    QVERIFY(!window.specimen_view().options().displacement_reference);
 
     // Saving refuses to overwrite unless asked.
     QVERIFY_EXCEPTION_THROWN(window.save_results(h5, false), ResultsFileError);

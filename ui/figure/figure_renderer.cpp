@@ -200,6 +200,14 @@ FigureReport render_figure(const FigureRequest& request)
         : request.at,
       request.results.front().string());
     scene::SceneOptions options = options_for(request);
+    if (request.from)
+    {
+      if (request.kind != FigureKind::Displacement)
+        throw FigureError("--from is for --kind displacement");
+      const auto reference = select_snapshots(results.front().snapshots, {*request.from},
+                                              request.results.front().string());
+      options.displacement_reference = std::make_shared<const Snapshot>(*reference.front());
+    }
     if (request.kind == FigureKind::ForceChains)
     {
       // One force scale for every panel so the pictures compare (as in the paper's Fig. 6).
@@ -224,7 +232,9 @@ FigureReport render_figure(const FigureRequest& request)
                                      1.0 - static_cast<double>(row + 1) / rows,
                                      static_cast<double>(column + 1) / columns,
                                      1.0 - static_cast<double>(row) / rows);
-      options.title = fmt::format("x = {:.1f} mm", 1e3 * chosen[p]->shear_displacement);
+      options.title = request.from ? fmt::format("x = {:.1f} -> {:.1f} mm", 1e3 * *request.from,
+                                                 1e3 * chosen[p]->shear_displacement)
+                                   : fmt::format("x = {:.1f} mm", 1e3 * chosen[p]->shear_displacement);
       scene->set_font_size(body_font(request, panel_height));
       window.window()->AddRenderer(scene->renderer());
       scene->show(*chosen[p], options);

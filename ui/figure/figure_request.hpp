@@ -36,6 +36,7 @@ struct FigureRequest
   FigureKind kind = FigureKind::ForceChains;
   std::vector<std::filesystem::path> results; ///< one file, or several for curves
   std::vector<double> at;                     ///< m; empty = every snapshot (last for displacement)
+  std::optional<double> from;                 ///< m, displacement: arrows start at this snapshot
   int width = 1600;
   int height = 1000;
   int dpi = 0;                                ///< 0 = text sized from the image height

@@ -84,6 +84,8 @@ MainWindow::MainWindow(QWidget* parent)
 
   connect(controller_.get(), &SimulationController::stateChanged, this, &MainWindow::state_changed);
   connect(replay_, &ReplayPanel::snapshotSelected, this, &MainWindow::show_replay_snapshot);
+  connect(replay_, &ReplayPanel::referenceSelected, this,
+          [this] { specimen_->set_displacement_reference(replay_->displacement_reference()); });
   poll_timer_ = new QTimer(this);
   connect(poll_timer_, &QTimer::timeout, this, &MainWindow::poll);
   poll_timer_->start(50);
@@ -176,6 +178,7 @@ QString MainWindow::open_file(const std::filesystem::path& path, bool quiet)
         largest = std::max(largest, scene::ForceChainLayer::largest_force(s));
       specimen_->reset_force_scale(largest); // one force scale across the replay
       replay_->set_result(result, QString::fromStdString(path.string()));
+      specimen_->set_displacement_reference(nullptr);
       curves_->set_current(scene::PlotRun{path.parent_path().filename().string() + " (file)", result->curve,
                                           result->parameters.real("test.normal_stress")});
       show_replay_snapshot(0);
@@ -228,6 +231,7 @@ bool MainWindow::start_run()
   live_ = true;
   live_curve_.clear();
   replay_->clear();
+  specimen_->set_displacement_reference(nullptr);
   specimen_->reset_force_scale();
   specimen_->set_snapshot(nullptr);
   log(QString("run started: %1").arg(run_label()));
@@ -285,6 +289,7 @@ void MainWindow::state_changed(RunState state)
           .arg(result->info.wall_seconds, 0, 'f', 1)
           .arg(double(result->info.steps) / std::max(result->info.wall_seconds, 1e-9), 0, 'f', 0));
     replay_->set_result(result, "this session's run: " + run_label());
+    specimen_->set_displacement_reference(nullptr);
   }
   else if (state == RunState::Failed)
   {

@@ -1,5 +1,6 @@
 #include "gui/replay_panel.hpp"
 
+#include <QComboBox>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -21,6 +22,8 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent)
   play_->setCheckable(true);
   timer_ = new QTimer(this);
   timer_->setInterval(600);
+  reference_ = new QComboBox;
+  reference_->setToolTip("Displacement vectors start at the particles' positions in this snapshot");
 
   auto* row = new QHBoxLayout;
   row->addWidget(play_);
@@ -29,7 +32,12 @@ ReplayPanel::ReplayPanel(QWidget* parent) : QWidget(parent)
   layout->addWidget(source_);
   layout->addLayout(row);
   layout->addWidget(label_);
+  auto* from = new QHBoxLayout;
+  from->addWidget(new QLabel("Displacement vectors from"));
+  from->addWidget(reference_, 1);
+  layout->addLayout(from);
   layout->addStretch();
+  connect(reference_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { emit referenceSelected(); });
 
   connect(slider_, &QSlider::valueChanged, this,
           [this](int i)
@@ -57,6 +65,16 @@ void ReplayPanel::set_result(std::shared_ptr<const RunResult> result, const QStr
     slider_->setRange(0, last);
     slider_->setValue(0);
   }
+  {
+    const QSignalBlocker block(reference_);
+    reference_->clear();
+    reference_->addItem("start of shear", -1);
+    for (std::size_t k = 0; k < result_->snapshots.size(); ++k)
+      if (result_->snapshots[k].stage == "shear")
+        reference_->addItem(QString("x = %1 mm").arg(result_->snapshots[k].shear_displacement * 1e3, 0, 'f', 2),
+                            int(k));
+    reference_->setEnabled(reference_->count() > 1);
+  }
   setEnabled(true);
   slider_->setEnabled(!result_->snapshots.empty());
   play_->setEnabled(result_->snapshots.size() > 1);
@@ -71,6 +89,14 @@ void ReplayPanel::clear()
   slider_->setEnabled(false);
   play_->setEnabled(false);
   label_->clear();
+  const QSignalBlocker block(reference_);
+  reference_->clear();
+  reference_->setEnabled(false);
+}
+
+std::shared_ptr<const Snapshot> ReplayPanel::displacement_reference() const
+{
+  return reference_->currentIndex() < 0 ? nullptr : snapshot(reference_->currentData().toInt());
 }
 
 int ReplayPanel::index() const { return slider_->value(); }

@@ -7,6 +7,7 @@
 
 #include <memory>
 
+class QComboBox;
 class QLabel;
 class QPushButton;
 class QSlider;
@@ -28,9 +29,13 @@ public:
   void set_index(int index);
   /// Snapshot `index` of the result, sharing ownership with it; nullptr if out of range.
   [[nodiscard]] std::shared_ptr<const Snapshot> snapshot(int index) const;
+  /// Where displacement vectors start: a snapshot chosen in the "vectors from" box, or nullptr
+  /// for the start of shear.
+  [[nodiscard]] std::shared_ptr<const Snapshot> displacement_reference() const;
 
 signals:
   void snapshotSelected(int index);
+  void referenceSelected();
 
 private:
   void update_label();
@@ -40,6 +45,7 @@ private:
   QLabel* label_ = nullptr;
   QSlider* slider_ = nullptr;
   QPushButton* play_ = nullptr;
+  QComboBox* reference_ = nullptr;
   QTimer* timer_ = nullptr;
 };
 } // namespace shearbox::gui

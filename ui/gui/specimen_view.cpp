@@ -182,6 +182,12 @@ void SpecimenView::reset_force_scale(double scale)
   update_threshold_label();
 }
 
+void SpecimenView::set_displacement_reference(std::shared_ptr<const Snapshot> reference)
+{
+  reference_ = std::move(reference);
+  dirty_ = true;
+}
+
 scene::SceneOptions SpecimenView::options() const
 {
   scene::SceneOptions o;
@@ -195,6 +201,7 @@ scene::SceneOptions SpecimenView::options() const
   o.force_threshold = force_scale_ * threshold_->value() / 1000.0;
   o.displacement_vectors = vectors_->isChecked();
   o.displacement_scale = vector_scale_->value();
+  o.displacement_reference = reference_;
   return o;
 }
 

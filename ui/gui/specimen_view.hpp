@@ -30,6 +30,8 @@ public:
 
   /// Stores `snapshot` for the next frame (nullptr clears the view).
   void set_snapshot(std::shared_ptr<const Snapshot> snapshot);
+  /// Displacement vectors start at this snapshot's positions (nullptr: the start of shear).
+  void set_displacement_reference(std::shared_ptr<const Snapshot> reference);
   /// Forget the force scale seen so far (a new run); a replay fixes it to its largest force.
   void reset_force_scale(double scale = 0.0);
   /// Draws now if something changed since the last frame.
@@ -61,6 +63,7 @@ private:
   QCheckBox* slab_ = nullptr;
   QDoubleSpinBox* slab_min_ = nullptr; // mm
   QDoubleSpinBox* slab_max_ = nullptr; // mm
+  std::shared_ptr<const Snapshot> reference_;
   QCheckBox* chains_ = nullptr;
   QCheckBox* chain_lines_ = nullptr;
   bool chain_style_chosen_ = false; ///< set once from the first snapshot's size, then the user's

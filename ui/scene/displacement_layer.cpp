@@ -47,6 +47,10 @@ void DisplacementLayer::update(const Snapshot& s, const SceneOptions& options)
     return;
   const auto kept = particles_in_slab(s, options.slab);
   const bool have = s.displacement.size() == s.position.size();
+  const Snapshot* reference = options.displacement_reference.get();
+  if (reference && (reference->displacement.size() != s.position.size() ||
+                    reference->position.size() != s.position.size()))
+    reference = nullptr; // another specimen: fall back to the start of shear
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   auto vector = vtkSmartPointer<vtkFloatArray>::New();
@@ -60,7 +64,11 @@ void DisplacementLayer::update(const Snapshot& s, const SceneOptions& options)
   double extent = 0.0;
   for (std::size_t i : kept)
   {
-    const Vec3 d = have ? s.displacement[i] : Vec3::Zero();
+    // Both displacements count from the start of shear, so their difference is the motion
+    // since the reference.
+    const Vec3 d = !have ? Vec3::Zero()
+                         : reference ? Vec3(s.displacement[i] - reference->displacement[i])
+                                     : s.displacement[i];
     const double magnitude = d.norm();
     if (magnitude <= 0.0)
       continue;

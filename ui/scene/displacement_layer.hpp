@@ -1,6 +1,6 @@
 #pragma once
 // Displacement vectors (the paper's Fig. 7): one arrow per particle from its position at the
-// reference (the start of shear) to its current position, lengths multiplied by a common scale,
+// reference (the start of shear, or a chosen earlier snapshot) to its current position, lengths multiplied by a common scale,
 // coloured by the vertical component (blue = down/contraction, red = up/dilation).
 #include "measure/snapshot.hpp"
 #include "scene/scene_options.hpp"

@@ -3,6 +3,7 @@
 // `shearbox figure` options both fill in, so a picture on screen and an exported one agree.
 #include "scene/particle_quantity.hpp"
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -45,6 +46,9 @@ struct SceneOptions
 
   bool displacement_vectors = false;
   double displacement_scale = 1.0;  ///< arrow length / particle displacement
+  /// Arrows start at the particle positions of this snapshot (same particles) instead of at the
+  /// start of shear; null = start of shear.
+  std::shared_ptr<const Snapshot> displacement_reference;
 
   bool walls = true;
   std::optional<Slab> slab;         ///< only what lies in y_min <= y <= y_max
