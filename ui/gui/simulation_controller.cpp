@@ -107,12 +107,19 @@ void SimulationController::start(const Parameters& parameters)
   parameters.validate(); // throws ConfigError before anything changes
   reset();
   parameters_ = parameters;
+  // "All cores" leaves one to the window: llvmpipe draws on the CPU, and on 2 cores a solver
+  // thread competing with it slowed the run by ~15 % where one thread fewer cost ~6 %.
+  if (parameters_.integer("solver.threads") == 0)
+    parameters_.set("solver.threads",
+                    std::int64_t(std::max(1u, std::thread::hardware_concurrency()) > 1
+                                   ? std::thread::hardware_concurrency() - 1
+                                   : 1));
   observer_ = std::make_unique<Observer>(*this);
   {
     const std::lock_guard lock(mutex_);
     set_state_locked(RunState::Running);
   }
-  worker_ = std::thread([this, parameters] { work(parameters); });
+  worker_ = std::thread([this, copy = parameters_] { work(copy); });
 }
 
 void SimulationController::work(Parameters parameters)

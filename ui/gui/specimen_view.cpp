@@ -67,8 +67,8 @@ SpecimenView::SpecimenView(QWidget* parent) : QWidget(parent)
   chains_->setToolTip("One stick per particle contact, width and colour proportional to the normal "
                       "force; the force scale is the largest force seen in this run");
   chain_lines_ = new QCheckBox("as lines");
-  chain_lines_->setToolTip("Draw chains as flat lines 1-6 px wide by force instead of cylinders: "
-                           "2-3x faster to draw, chosen by default above 5000 particles");
+  chain_lines_->setToolTip("Draw chains as flat lines 1-6 px wide in six classes of force instead of "
+                           "cylinders whose width is exactly proportional to the force");
   threshold_ = new QSlider(Qt::Horizontal);
   threshold_->setRange(0, 1000);
   threshold_->setToolTip("Hide contacts weaker than this force");
@@ -114,7 +114,6 @@ SpecimenView::SpecimenView(QWidget* parent) : QWidget(parent)
   layout->addWidget(pick_label_);
 
   connect(colour_by_, qOverload<int>(&QComboBox::currentIndexChanged), this, &SpecimenView::options_changed);
-  connect(chain_lines_, &QCheckBox::toggled, this, [this] { chain_style_chosen_ = true; });
   for (QCheckBox* c : {particles_, slab_, chains_, chain_lines_, vectors_})
     connect(c, &QCheckBox::toggled, this, &SpecimenView::options_changed);
   for (QDoubleSpinBox* s : {slab_min_, slab_max_, vector_scale_})
@@ -150,12 +149,6 @@ void SpecimenView::set_snapshot(std::shared_ptr<const Snapshot> snapshot)
       force_scale_ = 0.0;
     scale_stage_ = snapshot_->stage;
     force_scale_ = std::max(force_scale_, scene::ForceChainLayer::largest_force(*snapshot_));
-  }
-  if (snapshot_ && !chain_style_chosen_)
-  {
-    // Cylinders for small specimens, lines for large ones (where cylinders cost most of a frame).
-    const QSignalBlocker keep_choice(chain_lines_);
-    chain_lines_->setChecked(snapshot_->position.size() > 5000);
   }
   if (snapshot_ && !slab_range_set_ && !snapshot_->position.empty())
   {
@@ -217,10 +210,7 @@ void SpecimenView::set_options(const scene::SceneOptions& o)
     slab_range_set_ = true;
   }
   chains_->setChecked(o.force_chains);
-  {
-    const QSignalBlocker keep_choice(chain_lines_);
-    chain_lines_->setChecked(o.chains_as_lines);
-  }
+  chain_lines_->setChecked(o.chains_as_lines);
   if (force_scale_ > 0)
     threshold_->setValue(int(std::lround(1000.0 * std::clamp(o.force_threshold / force_scale_, 0.0, 1.0))));
   vectors_->setChecked(o.displacement_vectors);

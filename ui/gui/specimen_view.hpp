@@ -66,7 +66,6 @@ private:
   std::shared_ptr<const Snapshot> reference_;
   QCheckBox* chains_ = nullptr;
   QCheckBox* chain_lines_ = nullptr;
-  bool chain_style_chosen_ = false; ///< set once from the first snapshot's size, then the user's
   QSlider* threshold_ = nullptr;       // per mille of the force scale
   QLabel* threshold_label_ = nullptr;
   QCheckBox* vectors_ = nullptr;

@@ -40,8 +40,8 @@ struct SceneOptions
   double force_threshold = 0.0;     ///< N, weaker contacts are not drawn
   /// m: width of a chain carrying force_scale; 0 = the mean particle radius.
   double chain_width = 0.0;
-  /// Draw chains as flat lines, their pixel width in 6 classes of force, instead of cylinders:
-  /// 2-3x cheaper to render, for live views of large specimens.
+  /// Draw chains as flat lines, their pixel width in 6 classes of force, instead of cylinders
+  /// (on llvmpipe wide lines cost about as much as cylinder imposters; a matter of taste).
   bool chains_as_lines = false;
 
   bool displacement_vectors = false;

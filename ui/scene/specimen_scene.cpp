@@ -41,6 +41,7 @@ SpecimenScene::SpecimenScene()
     text->BoldOff();
     text->ShadowOff();
   }
+  colour_bar_->SetVisibility(false); // until show() gives it a colour map
   renderer_->AddActor2D(colour_bar_);
 
   title_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
@@ -94,12 +95,13 @@ void SpecimenScene::show(const Snapshot& snapshot, const SceneOptions& options)
   title_->SetInput(options.title.c_str());
   title_->SetVisibility(!options.title.empty());
 
-  // Frame the box (its walls, without the gap plates) or else the particles.
+  // What the camera frames: the lower box, the cap and the particles (the upper box walls reach
+  // far above the specimen, the gap plates far beside it).
   Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
   for (const auto& w : snapshot.walls)
   {
     if (w.name.rfind("gap_", 0) == 0 || w.name.rfind("upper_", 0) == 0)
-      continue; // upper walls reach far above the specimen
+      continue;
     for (const Vec3& c : {w.origin, Vec3(w.origin + w.edge_u + w.edge_v)})
     {
       low = low.cwiseMin(c);
@@ -122,28 +124,26 @@ void SpecimenScene::reset_camera(ViewDirection direction)
 {
   auto* camera = renderer_->GetActiveCamera();
   const double span = size_.norm();
-  camera->SetFocalPoint(centre_.data());
   camera->SetViewUp(0, 0, 1);
   if (direction == ViewDirection::Front)
   {
-    const Vec3 eye = centre_ - Vec3(0, 3.0 * span, 0);
-    camera->SetPosition(eye.data());
-    camera->ParallelProjectionOn();
-    // Fit the box with room below it for the legend and the colour bar.
+    // Fit the box, with room below it for the legend and the colour bar.
     renderer_->ComputeAspect(); // GetAspect() is otherwise only updated while rendering
     double aspect[2] = {1.0, 1.0};
     renderer_->GetAspect(aspect);
     const double half_height = 0.5 * size_.z() * 1.7;
     const double half_width = 0.5 * size_.x() * 1.15;
+    const Vec3 focus = centre_ - Vec3(0, 0, 0.12 * size_.z());
+    const Vec3 eye = focus - Vec3(0, 3.0 * span, 0);
+    camera->SetFocalPoint(focus.data());
+    camera->SetPosition(eye.data());
+    camera->ParallelProjectionOn();
     camera->SetParallelScale(std::max(half_height, half_width / std::max(aspect[0], 1e-6)));
-    const Vec3 shifted = centre_ - Vec3(0, 0, 0.12 * size_.z());
-    camera->SetFocalPoint(shifted.data());
-    const Vec3 shifted_eye = shifted - Vec3(0, 3.0 * span, 0);
-    camera->SetPosition(shifted_eye.data());
   }
   else
   {
     const Vec3 eye = centre_ + span * Vec3(-1.1, -1.9, 1.0);
+    camera->SetFocalPoint(centre_.data());
     camera->SetPosition(eye.data());
     camera->ParallelProjectionOff();
     camera->SetViewAngle(30.0);
