@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Runs the test suite (GoogleTest through CTest) on the build made by scripts/setup.sh.
+# Runs the test suite (GoogleTest and QTest through CTest; window tests under xvfb-run) on the
+# build made by scripts/setup.sh.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake --build build -j"$(nproc)"
