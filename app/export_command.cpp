@@ -41,6 +41,11 @@ int run_export(const ExportOptions& options)
     fmt::print(stderr, "error: {}: {}\n", options.results, e.what());
     return file_error;
   }
+  catch (const std::exception& e) // e.g. a directory that cannot be read
+  {
+    fmt::print(stderr, "error: exporting {} into {}: {}\n", options.results, options.directory, e.what());
+    return file_error;
+  }
 }
 } // namespace
 

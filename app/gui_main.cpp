@@ -19,6 +19,7 @@
 #include <vtkCamera.h>
 #include <vtkRenderWindow.h>
 
+#include <clocale>
 #include <cstdio>
 #include <cstdlib>
 
@@ -97,6 +98,8 @@ int main(int argc, char** argv)
   }
   QSurfaceFormat::setDefaultFormat(QVTKOpenGLNativeWidget::defaultFormat());
   QApplication app(argc, argv);
+  // Qt adopts the user's locale; numbers in files, labels and parsing stay "2.5", not "2,5".
+  std::setlocale(LC_NUMERIC, "C");
   QApplication::setApplicationName("shearbox-gui");
   QCommandLineParser parser;
   parser.setApplicationDescription("shearbox desktop app: live direct shear test and replay");

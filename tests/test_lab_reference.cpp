@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <clocale>
 #include <fstream>
+
+#include <unistd.h>
 
 namespace
 {
@@ -15,7 +18,10 @@ using namespace shearbox;
 
 fs::path write_temp(const std::string& name, const std::string& text)
 {
-  const fs::path path = fs::temp_directory_path() / name;
+  // One folder per process: two test runs at once must not share files.
+  const fs::path dir = fs::temp_directory_path() / ("shearbox_lab_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const fs::path path = dir / name;
   std::ofstream(path) << text;
   return path;
 }
@@ -61,6 +67,31 @@ TEST(LabReference, CurveInMillimetresAndKilopascals)
   const LabCurve s = read_lab_curve(short_path);
   EXPECT_TRUE(s.vertical_displacement.empty());
   EXPECT_DOUBLE_EQ(s.shear_displacement[0], 1e-3);
+}
+
+TEST(LabReference, SpreadsheetExportsAreRead)
+{
+  // A byte order mark, quoted header names and an indented comment, as spreadsheets write them.
+  const auto path = write_temp("shearbox_lab_g.csv", "\xEF\xBB\xBF\"shear_displacement_mm\",\"shear_stress_kPa\"\n"
+                                                     "  # measured 2023\n0.5,40\n");
+  const LabCurve c = read_lab_curve(path);
+  ASSERT_EQ(c.shear_stress.size(), 1u);
+  EXPECT_DOUBLE_EQ(c.shear_stress[0], 40e3);
+  const auto twice = write_temp("shearbox_lab_h.csv", "shear_displacement_mm,shear_displacement_mm,shear_stress_kPa\n1,2,3\n");
+  EXPECT_NE(error_of(twice).find("column 'shear_displacement_mm' appears twice"), std::string::npos) << error_of(twice);
+}
+
+TEST(LabReference, NumbersIgnoreTheLocale)
+{
+  // A GUI may switch LC_NUMERIC to a decimal-comma locale; files keep decimal points.
+  const char* before = std::setlocale(LC_NUMERIC, nullptr);
+  const std::string saved = before ? before : "C";
+  if (!std::setlocale(LC_NUMERIC, "de_DE.UTF-8"))
+    GTEST_SKIP() << "the de_DE.UTF-8 locale is not installed here";
+  const auto path = write_temp("shearbox_lab_i.csv", "shear_displacement_mm,shear_stress_kPa\n1.5,80.25\n");
+  const LabCurve c = read_lab_curve(path);
+  std::setlocale(LC_NUMERIC, saved.c_str());
+  EXPECT_DOUBLE_EQ(c.shear_stress[0], 80.25e3);
 }
 
 TEST(LabReference, BadFilesAreExplained)

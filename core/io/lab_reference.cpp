@@ -22,8 +22,8 @@ std::vector<std::string> split_csv(const std::string& line)
   std::string field;
   while (std::getline(stream, field, ','))
   {
-    const auto first = field.find_first_not_of(" \t\r");
-    const auto last = field.find_last_not_of(" \t\r");
+    const auto first = field.find_first_not_of(" \t\r\"");
+    const auto last = field.find_last_not_of(" \t\r\"");
     fields.push_back(first == std::string::npos ? "" : field.substr(first, last - first + 1));
   }
   return fields;
@@ -47,13 +47,18 @@ Table read_table(const std::filesystem::path& path)
   while (std::getline(in, line))
   {
     ++line_number;
-    if (line.find_first_not_of(" \t\r") == std::string::npos || line[0] == '#')
+    if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
+      line.erase(0, 3); // a UTF-8 byte order mark, as spreadsheet programs write
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#')
       continue;
     const auto fields = split_csv(line);
     if (table.column.empty())
     {
       for (std::size_t k = 0; k < fields.size(); ++k)
-        table.column[fields[k]] = k;
+        if (!table.column.emplace(fields[k], k).second)
+          throw ConfigError(fmt::format("{}:{}: column '{}' appears twice in the header",
+                                        path.string(), line_number, fields[k]));
       continue;
     }
     std::vector<double> row;

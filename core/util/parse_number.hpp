@@ -1,25 +1,22 @@
 #pragma once
 // Text to a finite number, all of it or nothing: "2.5" -> 2.5; "2.5mm", "", "nan" -> nullopt.
+// std::from_chars ignores the C locale (a GUI may set LC_NUMERIC to one with a decimal comma).
+#include <charconv>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
 #include <string>
 
 namespace shearbox
 {
 inline std::optional<double> parse_finite_number(const std::string& text)
 {
-  std::size_t used = 0;
+  const char* begin = text.data();
+  const char* end = text.data() + text.size();
+  if (begin != end && *begin == '+')
+    ++begin; // from_chars does not take a leading plus
   double value = 0.0;
-  try
-  {
-    value = std::stod(text, &used);
-  }
-  catch (const std::exception&)
-  {
-    return std::nullopt;
-  }
-  if (used != text.size() || !std::isfinite(value))
+  const auto [stop, error] = std::from_chars(begin, end, value);
+  if (error != std::errc() || stop != end || begin == end || !std::isfinite(value))
     return std::nullopt;
   return value;
 }

@@ -50,6 +50,7 @@ void add_resolution(const fs::path& path, int dpi)
   png.insert(png.begin() + ihdr_end, chunk.begin(), chunk.end());
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
+  out.close();
   if (!out)
     throw FigureError(fmt::format("cannot write '{}'", path.string()));
 }

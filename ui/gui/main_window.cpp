@@ -24,6 +24,7 @@
 #include <QMessageBox>
 #include <QPainter>
 #include <QPlainTextEdit>
+#include <QSaveFile>
 #include <QSplitter>
 #include <QStatusBar>
 #include <QTabWidget>
@@ -166,7 +167,14 @@ QString MainWindow::open_file(const std::filesystem::path& path, bool quiet)
     if (path.extension() == ".h5")
     {
       if (controller_->state() == RunState::Running || controller_->state() == RunState::Paused)
+      {
+        if (!quiet && QMessageBox::question(this, "Stop the run?",
+                                            "A run is in progress. Stop it and discard it to open " +
+                                              QString::fromStdString(path.filename().string()) + "?") !=
+                        QMessageBox::Yes)
+          return "kept the running test";
         controller_->reset();
+      }
       auto result = std::make_shared<const RunResult>(read_results(path));
       if (!run_kept_)
         curves_->keep_current();
@@ -181,6 +189,7 @@ QString MainWindow::open_file(const std::filesystem::path& path, bool quiet)
       specimen_->set_displacement_reference(nullptr);
       curves_->set_current(scene::PlotRun{path.parent_path().filename().string() + " (file)", result->curve,
                                           result->parameters.real("test.normal_stress")});
+      specimen_->reframe();
       show_replay_snapshot(0);
       side_->setCurrentWidget(replay_);
       log(QString("opened %1").arg(QString::fromStdString(path.string())));
@@ -234,6 +243,7 @@ bool MainWindow::start_run()
   specimen_->set_displacement_reference(nullptr);
   specimen_->reset_force_scale();
   specimen_->set_snapshot(nullptr);
+  specimen_->reframe();
   log(QString("run started: %1").arg(run_label()));
   update_actions();
   return true;
@@ -365,15 +375,38 @@ void MainWindow::choose_and_save()
 
 void MainWindow::choose_and_export()
 {
-  const QString base = QFileDialog::getSaveFileName(this, "Export PNG (view and plots)", "shearbox.png", "PNG (*.png)");
+  // The dialog names a stem; the files written are STEM_view.png and STEM_plots.png, so those are
+  // the ones to ask about.
+  const QString base = QFileDialog::getSaveFileName(this, "Export PNG (view and plots)", "shearbox.png",
+                                                    "PNG (*.png)", nullptr, QFileDialog::DontConfirmOverwrite);
   if (base.isEmpty())
     return;
   QString stem = base;
   if (stem.endsWith(".png", Qt::CaseInsensitive))
     stem.chop(4);
-  const bool ok = specimen_->vtk_widget()->grabFramebuffer().save(stem + "_view.png") &&
-                  curves_->vtk_widget()->grabFramebuffer().save(stem + "_plots.png");
-  log(ok ? QString("exported %1_view.png and %1_plots.png").arg(stem) : QString("export to %1 failed").arg(stem));
+  const QString view = stem + "_view.png", plots = stem + "_plots.png";
+  QStringList existing;
+  for (const QString& f : {view, plots})
+    if (QFileInfo::exists(f))
+      existing << QFileInfo(f).fileName();
+  if (!existing.isEmpty() &&
+      QMessageBox::question(this, "Replace files?", existing.join(" and ") + " already exist. Replace them?") !=
+        QMessageBox::Yes)
+    return;
+  const bool ok = export_images(stem);
+  log(ok ? QString("exported %1 and %2").arg(view, plots) : QString("export to %1 failed").arg(stem));
+}
+
+bool MainWindow::export_images(const QString& stem)
+{
+  // Through QSaveFile: a failed write leaves an existing picture as it was.
+  auto write = [](const QImage& image, const QString& file)
+  {
+    QSaveFile out(file);
+    return out.open(QIODevice::WriteOnly) && image.save(&out, "PNG") && out.commit();
+  };
+  return write(specimen_->vtk_widget()->grabFramebuffer(), stem + "_view.png") &&
+         write(curves_->vtk_widget()->grabFramebuffer(), stem + "_plots.png");
 }
 
 void MainWindow::choose_lab_curve()

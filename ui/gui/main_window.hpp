@@ -63,6 +63,8 @@ private:
   void choose_and_open();
   void choose_and_save();
   void choose_and_export();
+  /// Writes STEM_view.png and STEM_plots.png; false if either fails.
+  bool export_images(const QString& stem);
   void choose_lab_curve();
   void log(const QString& text);
   QString run_label() const;

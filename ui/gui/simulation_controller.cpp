@@ -52,22 +52,26 @@ public:
   bool wants_snapshot() override
   {
     const std::lock_guard lock(c_.mutex_);
-    // A pause shows the exact state it stopped at; otherwise only when the GUI took the last one
-    // and a while has passed (a snapshot of 20 000 particles costs a few ms to fill).
-    if (c_.pause_ || c_.pause_at_next_poll_ || c_.stop_)
+    // The test asks this first and stop_requested() right after: decide here whether this poll
+    // pauses, so that a pause requested in between waits for the next poll instead of pausing
+    // without the snapshot of the state it stops at.
+    if (c_.pause_at_next_poll_)
+    {
+      c_.pause_at_next_poll_ = false;
+      c_.pause_ = true;
+    }
+    pause_this_poll_ = c_.pause_;
+    if (c_.pause_ || c_.stop_)
       return true;
+    // Otherwise only when the GUI took the last one and a while has passed (a snapshot of
+    // 20 000 particles costs a few ms to fill).
     return c_.newest_taken_ &&
            std::chrono::steady_clock::now() - c_.last_snapshot_ >= c_.snapshot_interval_;
   }
   bool stop_requested() override
   {
     std::unique_lock lock(c_.mutex_);
-    if (c_.pause_at_next_poll_)
-    {
-      c_.pause_at_next_poll_ = false;
-      c_.pause_ = true;
-    }
-    if (c_.pause_ && !c_.stop_)
+    if (pause_this_poll_ && c_.pause_ && !c_.stop_)
     {
       c_.set_state_locked(RunState::Paused);
       c_.wake_.wait(lock, [this] { return !c_.pause_ || c_.stop_; });
@@ -79,6 +83,7 @@ public:
 
 private:
   SimulationController& c_;
+  bool pause_this_poll_ = false; ///< worker thread only
 };
 
 SimulationController::SimulationController(QObject* parent) : QObject(parent)
@@ -145,17 +150,21 @@ void SimulationController::set_state_locked(RunState state)
   if (state_ == state)
     return;
   state_ = state;
-  // Queued to the GUI thread; dropped if the controller is gone by then. A worker that has ended
-  // is joined there, so that no finished thread lingers.
+  // Queued to the GUI thread, one event per change, in order; dropped if the controller is gone
+  // by then, or if a later start()/reset() began another run. A worker that has ended is joined
+  // there, so that no finished thread lingers.
   QMetaObject::invokeMethod(
     this,
-    [this]
+    [this, state, run = run_]
     {
-      // Re-read: a later start() may have replaced the run this event was about.
-      const RunState now = this->state();
-      if (now == RunState::Finished || now == RunState::Failed)
+      {
+        const std::lock_guard lock(mutex_);
+        if (run != run_)
+          return;
+      }
+      if (state == RunState::Finished || state == RunState::Failed)
         join(); // set as the worker's last act, so this returns at once
-      emit stateChanged(now);
+      emit stateChanged(state);
     },
     Qt::QueuedConnection);
 }
@@ -204,6 +213,7 @@ void SimulationController::reset()
   join(); // waits for the worker's next poll (a few hundred steps)
   observer_.reset();
   const std::lock_guard lock(mutex_);
+  ++run_; // events still queued about the old run are dropped
   stop_ = pause_ = pause_at_next_poll_ = false;
   newest_.reset();
   newest_taken_ = true;

@@ -13,6 +13,7 @@
 #include <QObject>
 
 #include <chrono>
+#include <cstdint>
 #include <condition_variable>
 #include <memory>
 #include <mutex>
@@ -50,7 +51,8 @@ public:
   void resume();
   /// From Paused: advance to the next observer poll (a few hundred steps), then pause again.
   void step();
-  /// Ends the run early; the result so far arrives as Finished ("interrupted"). Joins the worker.
+  /// Ends the run early; the result so far arrives as Finished ("interrupted") once the worker
+  /// reaches its next poll (stop() does not wait for it).
   void stop();
   /// Stops any run and forgets everything: back to Idle.
   void reset();
@@ -91,6 +93,7 @@ private:
   mutable std::mutex mutex_;
   std::condition_variable wake_;
   RunState state_ = RunState::Idle;
+  std::uint64_t run_ = 0; ///< counts start()/reset(), to drop state events about an older run
   bool stop_ = false;
   bool pause_ = false;
   bool pause_at_next_poll_ = false;

@@ -30,6 +30,8 @@ public:
 
   /// Stores `snapshot` for the next frame (nullptr clears the view).
   void set_snapshot(std::shared_ptr<const Snapshot> snapshot);
+  /// Frame the next snapshot afresh (another specimen: a results file or a new run).
+  void reframe() { camera_set_ = false; dirty_ = true; }
   /// Displacement vectors start at this snapshot's positions (nullptr: the start of shear).
   void set_displacement_reference(std::shared_ptr<const Snapshot> reference);
   /// Forget the force scale seen so far (a new run); a replay fixes it to its largest force.

@@ -10,7 +10,7 @@ OffscreenWindow::OffscreenWindow(int width, int height)
   // VTK uses the context that is current instead of making one through GLX.
   window_->SetOwnContext(false);
   window_->SetSize(width, height);
-  window_->SetMultiSamples(0); // 8x MSAA costs ~4x on llvmpipe; FXAA smooths edges instead
+  window_->SetMultiSamples(0); // 8x MSAA costs ~4x on llvmpipe
   window_->SetOffScreenRendering(1);
   window_->SetMapped(1);
   window_->SetIsCurrent(true);

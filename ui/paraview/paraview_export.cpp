@@ -158,6 +158,7 @@ void write_collection(const fs::path& path, const std::vector<std::pair<double, 
     out << fmt::format("    <DataSet timestep=\"{:.6g}\" group=\"\" part=\"0\" file=\"{}\"/>\n", time,
                        file);
   out << "  </Collection>\n</VTKFile>\n";
+  out.close();
   if (!out)
     throw ExportError(fmt::format("cannot write '{}'", path.string()));
 }

@@ -124,21 +124,29 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
                {0.0, x.back()}, {1e-3 * peak->peak_shear_stress, 1e-3 * peak->peak_shear_stress},
                colour, true);
   }
-  for (std::size_t c = 0; c < lab_curves.size(); ++c)
+  // Lab curves come against displacement; in strain mode they are divided by the specimen height
+  // of the first run (h0 = d / strain), and left out when there is no run to take it from.
+  double height = 0.0;
+  for (const auto& run : runs)
+    for (const auto& p : shear_stage(run.curve))
+      if (height == 0.0 && p.shear_strain > 0.0)
+        height = p.shear_displacement / p.shear_strain;
+  const double x_factor = strain ? (height > 0.0 ? 100.0 / height : 0.0) : 1e3;
+  for (std::size_t c = 0; c < lab_curves.size() && x_factor > 0.0; ++c)
   {
     const auto& lab = lab_curves[c];
     const auto& colour = palette[(runs.size() + c) % palette.size()];
     std::vector<double> x, tau, dz;
     for (std::size_t k = 0; k < lab.shear_displacement.size(); ++k)
     {
-      x.push_back(1e3 * lab.shear_displacement[k]); // lab curves are given against displacement
+      x.push_back(x_factor * lab.shear_displacement[k]);
       tau.push_back(1e-3 * lab.shear_stress[k]);
     }
     add_line(stress_, "lab: " + lab.label, x, tau, colour, true);
     if (lab.vertical_displacement.size() == lab.shear_displacement.size())
     {
       for (double v : lab.vertical_displacement)
-        dz.push_back(1e3 * v);
+        dz.push_back(x_factor * v); // mm, or % of the height like the volumetric strain
       add_line(dilation_, "lab: " + lab.label, x, dz, colour, true);
     }
   }

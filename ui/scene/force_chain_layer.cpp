@@ -214,6 +214,13 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
 
   // Legend: one cylinder of a round force below the box, at the same scale as the chains.
   const Bounds box = box_bounds(s);
+  if (!(box.high.x() >= box.low.x())) // nothing to place it under (an empty snapshot)
+  {
+    legend_data_->Initialize();
+    legend_actor_->SetVisibility(false);
+    legend_text_->SetVisibility(false);
+    return;
+  }
   const double legend = legend_force(force_scale_);
   const double size = (box.high - box.low).x();
   const double z = box.low.z() - 0.08 * size;
