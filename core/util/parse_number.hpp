@@ -1,5 +1,5 @@
 #pragma once
-// Text to a finite number, all of it or nothing: "2.5" -> 2.5; "2.5mm", "", "nan" -> nullopt.
+// Text to a finite number, all of it or nothing: "2.5", " 2.5 " -> 2.5; "2.5mm", "", "nan" -> nullopt.
 // std::from_chars ignores the C locale (a GUI may set LC_NUMERIC to one with a decimal comma).
 #include <charconv>
 #include <cmath>
@@ -12,6 +12,10 @@ inline std::optional<double> parse_finite_number(const std::string& text)
 {
   const char* begin = text.data();
   const char* end = text.data() + text.size();
+  while (begin != end && (*begin == ' ' || *begin == '\t'))
+    ++begin;
+  while (end != begin && (end[-1] == ' ' || end[-1] == '\t' || end[-1] == '\r'))
+    --end;
   if (begin != end && *begin == '+')
     ++begin; // from_chars does not take a leading plus
   double value = 0.0;
