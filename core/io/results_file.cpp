@@ -1,9 +1,9 @@
 #include "io/results_file.hpp"
 
 #include "util/error.hpp"
+#include "util/sync_to_disk.hpp"
 
 #include <H5Cpp.h>
-#include <fcntl.h>
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -716,21 +716,6 @@ void write_hdf5(const fs::path& file_path, const RunResult& result)
   for (std::size_t i = 0; i < result.snapshots.size(); ++i)
     write_snapshot(snapshots, snapshot_name(i), result.snapshots[i]);
   file.close();
-}
-
-/// Flushes a closed file to disk, so that after the rename the name never points at data that a
-/// power cut could still lose.
-void sync_to_disk(const fs::path& file_path)
-{
-  const int fd = ::open(file_path.c_str(), O_RDONLY);
-  if (fd < 0 || ::fsync(fd) != 0)
-  {
-    const std::string reason = std::strerror(errno);
-    if (fd >= 0)
-      ::close(fd);
-    throw std::runtime_error("cannot flush " + file_path.string() + " to disk: " + reason);
-  }
-  ::close(fd);
 }
 
 /// Refuses, before anything is written, a target that is a directory, exists without `overwrite`

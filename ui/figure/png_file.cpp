@@ -1,6 +1,7 @@
 #include "figure/png_file.hpp"
 
 #include "figure/figure_request.hpp"
+#include "util/sync_to_disk.hpp"
 
 #include <vtkPNGWriter.h>
 #include <vtkSmartPointer.h>
@@ -76,6 +77,15 @@ void move_into_place(const fs::path& temp, const fs::path& path, bool overwrite)
   {
     fs::remove(temp, error);
     throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
+  }
+  try
+  {
+    sync_to_disk(temp);
+  }
+  catch (const std::runtime_error& e)
+  {
+    fs::remove(temp, error);
+    throw FigureError(e.what());
   }
   fs::rename(temp, path, error);
   if (error)

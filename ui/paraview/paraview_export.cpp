@@ -1,5 +1,7 @@
 #include "paraview/paraview_export.hpp"
 
+#include "util/sync_to_disk.hpp"
+
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkDoubleArray.h>
@@ -211,6 +213,16 @@ ExportReport export_snapshots(const std::vector<Snapshot>& snapshots, const fs::
   }
   ExportReport report;
   report.snapshots = snapshots.size();
+  try
+  {
+    for (const auto& name : names)
+      sync_to_disk(temp / name);
+  }
+  catch (const std::runtime_error& e)
+  {
+    fs::remove_all(temp, error);
+    throw ExportError(e.what());
+  }
   for (const auto& name : names)
   {
     fs::rename(temp / name, directory / name, error);
