@@ -155,7 +155,11 @@ FigureReport render_figure(const FigureRequest& request)
   // Scenes must outlive the render.
   std::vector<std::unique_ptr<scene::SpecimenScene>> scenes;
   std::unique_ptr<scene::CurvePlots> plots;
-  vtkSmartPointer<vtkRenderer> chart_renderer;
+  // The whole image, white: it holds the curve charts, or lies under the panels (an empty grid
+  // cell would otherwise stay black).
+  auto backdrop = vtkSmartPointer<vtkRenderer>::New();
+  backdrop->SetBackground(1, 1, 1);
+  window.window()->AddRenderer(backdrop);
 
   if (request.kind == FigureKind::Curves)
   {
@@ -183,22 +187,14 @@ FigureReport render_figure(const FigureRequest& request)
     plots->set_font_size(body_font(request, request.height));
     auto actor = vtkSmartPointer<vtkContextActor>::New();
     actor->GetScene()->AddItem(plots->item());
-    chart_renderer = vtkSmartPointer<vtkRenderer>::New();
-    chart_renderer->SetBackground(1, 1, 1);
-    chart_renderer->AddActor(actor);
-    window.window()->AddRenderer(chart_renderer);
+    backdrop->AddActor(actor);
     report.panels = 1;
   }
   else
   {
-    const auto chosen = select_snapshots(
-      results.front().snapshots,
-      request.kind == FigureKind::Displacement && request.at.empty()
-        ? std::vector<double>{results.front().snapshots.empty()
-                                ? 0.0
-                                : results.front().snapshots.back().shear_displacement}
-        : request.at,
-      request.results.front().string());
+    auto chosen = select_snapshots(results.front().snapshots, request.at, request.results.front().string());
+    if (request.kind == FigureKind::Displacement && request.at.empty())
+      chosen = {chosen.back()}; // vectors over the whole shear by default
     scene::SceneOptions options = options_for(request);
     if (request.from)
     {
@@ -217,10 +213,6 @@ FigureReport render_figure(const FigureRequest& request)
       options.force_scale = request.scale > 0 ? request.scale : largest;
       report.force_scale = options.force_scale;
     }
-    // A white backdrop under the panels (an empty grid cell would stay black).
-    chart_renderer = vtkSmartPointer<vtkRenderer>::New();
-    chart_renderer->SetBackground(1, 1, 1);
-    window.window()->AddRenderer(chart_renderer);
     const auto [columns, rows] = grid_for(static_cast<int>(chosen.size()));
     const int panel_height = request.height / rows;
     for (std::size_t p = 0; p < chosen.size(); ++p)

@@ -1,5 +1,7 @@
 #include "scene/box_layer.hpp"
 
+#include "scene/specimen_bounds.hpp"
+
 #include <vtkCellArray.h>
 #include <vtkPoints.h>
 #include <vtkPolyDataMapper.h>
@@ -47,10 +49,10 @@ void BoxLayer::update(const Snapshot& s, const SceneOptions& options)
   auto loops = vtkSmartPointer<vtkCellArray>::New();
   for (const auto& w : s.walls)
   {
-    if (w.name.rfind("gap_", 0) == 0)
+    if (is_gap_plate(w))
       continue; // the plates closing the gap reach far beyond the box: leave them out of pictures
     Vec3 u = w.edge_u, v = w.edge_v;
-    if (w.name.rfind("upper_", 0) == 0 && cap > floor)
+    if (is_upper_box_wall(w) && cap > floor)
     {
       const double top = cap + 0.08 * (cap - floor);
       for (Vec3* edge : {&u, &v})

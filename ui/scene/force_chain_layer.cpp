@@ -1,6 +1,7 @@
 #include "scene/force_chain_layer.hpp"
 
 #include "scene/colour_maps.hpp"
+#include "scene/specimen_bounds.hpp"
 #include "scene/slab_filter.hpp"
 
 #include <vtkCellArray.h>
@@ -85,36 +86,6 @@ struct StickBuilder
   }
 };
 
-struct Bounds
-{
-  Vec3 low = Vec3::Constant(1e300);
-  Vec3 high = Vec3::Constant(-1e300);
-  void add(const Vec3& p)
-  {
-    low = low.cwiseMin(p);
-    high = high.cwiseMax(p);
-  }
-};
-
-Bounds box_bounds(const Snapshot& s)
-{
-  Bounds b;
-  for (const auto& w : s.walls)
-  {
-    if (w.name.rfind("gap_", 0) == 0)
-      continue; // the gap-closing plates stick out of the box
-    for (const Vec3& corner :
-         {w.origin, Vec3(w.origin + w.edge_u), Vec3(w.origin + w.edge_v), Vec3(w.origin + w.edge_u + w.edge_v)})
-      b.add(corner);
-  }
-  if (s.walls.empty())
-    for (std::size_t i = 0; i < s.position.size(); ++i)
-    {
-      b.add(s.position[i] - Vec3::Constant(s.radius[i]));
-      b.add(s.position[i] + Vec3::Constant(s.radius[i]));
-    }
-  return b;
-}
 } // namespace
 
 ForceChainLayer::ForceChainLayer()
@@ -213,8 +184,8 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
   legend_actor_->GetMapper()->SetScalarRange(0.0, force_scale_);
 
   // Legend: one cylinder of a round force below the box, at the same scale as the chains.
-  const Bounds box = box_bounds(s);
-  if (!(box.high.x() >= box.low.x())) // nothing to place it under (an empty snapshot)
+  const SpecimenBounds box = specimen_bounds(s);
+  if (!box.valid()) // nothing to place it under (an empty snapshot)
   {
     legend_data_->Initialize();
     legend_actor_->SetVisibility(false);

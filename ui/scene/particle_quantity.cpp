@@ -1,5 +1,7 @@
 #include "scene/particle_quantity.hpp"
 
+#include "scene/specimen_bounds.hpp"
+
 #include <algorithm>
 #include <stdexcept>
 
@@ -44,7 +46,7 @@ double shear_plane_height(const Snapshot& snapshot)
   // The upper box walls start at the shear plane; without walls fall back to the mid-height.
   double plane = 1e300;
   for (const auto& wall : snapshot.walls)
-    if (wall.name.rfind("upper_", 0) == 0)
+    if (is_upper_box_wall(wall))
       plane = std::min(plane, wall.origin.z());
   if (plane < 1e300)
     return plane;

@@ -1,5 +1,7 @@
 #include "scene/specimen_scene.hpp"
 
+#include "scene/specimen_bounds.hpp"
+
 #include <vtkCamera.h>
 #include <vtkTextProperty.h>
 
@@ -95,28 +97,10 @@ void SpecimenScene::show(const Snapshot& snapshot, const SceneOptions& options)
   title_->SetInput(options.title.c_str());
   title_->SetVisibility(!options.title.empty());
 
-  // What the camera frames: the lower box, the cap and the particles (the upper box walls reach
-  // far above the specimen, the gap plates far beside it).
-  Vec3 low = Vec3::Constant(1e300), high = Vec3::Constant(-1e300);
-  for (const auto& w : snapshot.walls)
+  if (const SpecimenBounds b = specimen_bounds(snapshot); b.valid())
   {
-    if (w.name.rfind("gap_", 0) == 0 || w.name.rfind("upper_", 0) == 0)
-      continue;
-    for (const Vec3& c : {w.origin, Vec3(w.origin + w.edge_u + w.edge_v)})
-    {
-      low = low.cwiseMin(c);
-      high = high.cwiseMax(c);
-    }
-  }
-  for (std::size_t i = 0; i < snapshot.position.size(); ++i)
-  {
-    low = low.cwiseMin(snapshot.position[i] - Vec3::Constant(snapshot.radius[i]));
-    high = high.cwiseMax(snapshot.position[i] + Vec3::Constant(snapshot.radius[i]));
-  }
-  if (high.x() >= low.x())
-  {
-    centre_ = 0.5 * (low + high);
-    size_ = (high - low).cwiseMax(Vec3::Constant(1e-9));
+    centre_ = 0.5 * (b.low + b.high);
+    size_ = (b.high - b.low).cwiseMax(Vec3::Constant(1e-9));
   }
 }
 
