@@ -146,8 +146,10 @@ std::vector<ParameterSpec> make_table()
   // --- solver ---
   t.push_back(real("solver.time_step", 0.0, "s", "Time step; 0 = automatic (safety * critical)", 0.0,
                    1.0, 0.0, 1e-3));
-  t.push_back(real("solver.safety_factor", 0.3, "-",
-                   "Automatic time step = factor * min sqrt(m / k) over particles and contacts",
+  t.push_back(real("solver.safety_factor", 0.5, "-",
+                   "Automatic time step = factor * the single-contact critical step of the lightest "
+                   "grain at a wall, min(sqrt(m / k_n), sqrt(I / 2 k_s R^2)); a packing becomes "
+                   "unstable between 1.2 and 2 (docs/time_step.md)",
                    1e-4, 1.0));
   t.push_back(real("solver.density_scale", 1.0, "-",
                    "Inertial mass multiplier (density scaling, 1 = off); gravity uses real mass",

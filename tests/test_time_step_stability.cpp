@@ -1,0 +1,102 @@
+// How large a time step the engine survives on a dense, confined packing of real-size grains at
+// 160 kPa. The automatic step is solver.safety_factor times a single-contact estimate
+// (estimate_time_step), but a grain in a packing has several contacts, so the real limit of a
+// packing is found by trying: shake a consolidated specimen (random velocities and spins worth a
+// tenth of its elastic energy), hold the walls still and watch the kinetic energy. A stable step
+// lets friction and damping drain it (a survey gave 0.2-1.8 % left after 20 000 steps for factors
+// 0.3 to 1.2); an unstable one keeps the grains rattling (12-17 % left at 1.5-2.0) or throws the
+// packing apart within a hundred steps (2.0-3.0). The survey is in docs/time_step.md.
+#include "io/parameters.hpp"
+#include "protocol/direct_shear_test.hpp"
+#include "protocol/specimen_generator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+using namespace shearbox;
+
+namespace
+{
+struct Outcome
+{
+  double kinetic_left = 0.0;  ///< kinetic energy after the run / right after the shake
+  double elastic_lowest = 0.0; ///< lowest elastic energy during the run / before the shake
+};
+
+/// A consolidated 12 x 12 x 12 mm specimen of real-size grains (about 400) at 160 kPa, shaken,
+/// then `steps` steps at `factor` times the critical estimate with local damping `alpha`.
+Outcome shake_at(double factor, double alpha, std::int64_t steps)
+{
+  Parameters p;
+  p.set("box.length", 0.012);
+  p.set("box.width", 0.012);
+  p.set("box.height", 0.012);
+  p.set("specimen.growth_steps", std::int64_t(2000));
+  p.set("test.normal_stress", 160e3);
+  p.set("test.shear_displacement", 0.002);
+  p.set("test.snapshot_displacements", std::vector<double>{0.0});
+  p.set("solver.threads", std::int64_t(1));
+  DirectShearTest test(p);
+  test.generate();
+  test.equilibrate();
+  test.consolidate();
+  Simulation& sim = test.simulation();
+  for (Wall& w : sim.walls())
+    w.velocity = Vec3::Zero();
+  sim.set_local_damping(alpha);
+  sim.set_time_step(factor * test.result().info.critical_time_step);
+
+  Particles& particles = sim.particles();
+  const double elastic_start = sim.energy().elastic;
+  SeededRandom random(7);
+  auto random_vector = [&] { return Vec3(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1)); };
+  for (std::size_t i = 0; i < particles.size(); ++i)
+  {
+    particles.velocity[i] = random_vector();
+    particles.spin[i] = random_vector() / particles.radius[i];
+  }
+  const double scale = std::sqrt(0.1 * elastic_start / sim.energy().kinetic);
+  for (std::size_t i = 0; i < particles.size(); ++i)
+  {
+    particles.velocity[i] *= scale;
+    particles.spin[i] *= scale;
+  }
+  const double kinetic_start = sim.energy().kinetic;
+
+  Outcome out;
+  out.elastic_lowest = 1.0;
+  for (std::int64_t k = 0; k < steps; k += 100)
+  {
+    sim.run(100);
+    out.elastic_lowest = std::min(out.elastic_lowest, sim.energy().elastic / elastic_start);
+  }
+  out.kinetic_left = sim.energy().kinetic / kinetic_start;
+  return out;
+}
+
+bool stable(const Outcome& o) { return o.kinetic_left < 0.05 && o.elastic_lowest > 0.5; }
+
+double default_safety_factor() { return Parameters().real("solver.safety_factor"); }
+} // namespace
+
+TEST(TimeStepStability, TwiceTheDefaultSafetyFactorIsStillStable)
+{
+  // With and without PFC's local damping (damping makes the step less stable, not more).
+  for (double alpha : {0.0, 0.5})
+  {
+    const Outcome o = shake_at(2.0 * default_safety_factor(), alpha, 20000);
+    EXPECT_TRUE(stable(o)) << "alpha " << alpha << ": kinetic energy left " << o.kinetic_left
+                           << ", lowest elastic energy " << o.elastic_lowest;
+  }
+}
+
+TEST(TimeStepStability, ThreeTimesTheEstimateThrowsThePackingApart)
+{
+  // The same check sees an unstable step, so the margin above is a measurement.
+  const Outcome o = shake_at(3.0, 0.5, 2000);
+  EXPECT_FALSE(stable(o)) << "kinetic energy left " << o.kinetic_left << ", lowest elastic energy "
+                          << o.elastic_lowest;
+  EXPECT_LT(o.elastic_lowest, 0.5);
+}
