@@ -5,7 +5,8 @@
 // tenth of its elastic energy), hold the walls still and watch the kinetic energy. A stable step
 // lets friction and damping drain it (a survey gave 0.2-1.8 % left after 20 000 steps for factors
 // 0.3 to 1.2); an unstable one keeps the grains rattling (12-17 % left at 1.5-2.0) or throws the
-// packing apart within a hundred steps (2.0-3.0). The survey is in docs/time_step.md.
+// packing apart (2.0-3.0; from 2.5 on within 2 000 steps). The survey is in
+// docs/time_step.md.
 #include "io/parameters.hpp"
 #include "protocol/direct_shear_test.hpp"
 #include "protocol/specimen_generator.hpp"

@@ -131,6 +131,22 @@ TEST(FigureExport, LargeImageWithDpiHasReadableSizeAndResolution)
   EXPECT_EQ(per_metre, 11811u); // 300 dpi
 }
 
+TEST(FigureExport, RunsAtOneNormalStressShareOneLabPeakLevel)
+{
+  // Two runs at 160 kPa (the same file twice): two curves, but the lab peak is listed once.
+  TempDir dir;
+  const Outcome o = run_shearbox(
+    dir.path(), {"figure", fixture().string(), fixture().string(), "--kind", "curves", "--out", "c.svg"},
+    headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  const std::string svg = read_file(dir / "c.svg");
+  std::size_t levels = 0;
+  for (auto at = svg.find(">lab peak at 160 kPa</text>"); at != std::string::npos;
+       at = svg.find(">lab peak at 160 kPa</text>", at + 1))
+    ++levels;
+  EXPECT_EQ(levels, 1u);
+}
+
 TEST(FigureExport, CurvesAsVectorGraphics)
 {
   TempDir dir;

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <array>
+#include <optional>
 
 namespace shearbox::scene
 {
@@ -117,12 +118,39 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
     const auto& colour = palette[r % palette.size()];
     add_line(stress_, runs[r].label, x, tau, colour, false);
     add_line(dilation_, runs[r].label, x, dz, colour, false);
-
-    // The lab peak at this run's normal stress, as a dashed level.
-    if (const auto peak = lab_peak_at(lab_envelope, runs[r].normal_stress); peak && !x.empty())
-      add_line(stress_, fmt::format("lab peak at {:g} kPa", 1e-3 * peak->normal_stress),
-               {0.0, x.back()}, {1e-3 * peak->peak_shear_stress, 1e-3 * peak->peak_shear_stress},
-               colour, true);
+  }
+  // The lab peak at each run's normal stress as a dashed level, once per normal stress: in the
+  // run's colour, or grey when several runs share it (a study at one normal stress would otherwise
+  // list the same level once per run).
+  auto end_of = [&](const PlotRun& run)
+  {
+    const auto points = shear_stage(run.curve);
+    if (points.empty())
+      return 0.0;
+    return strain ? 100.0 * points.back().shear_strain : 1e3 * points.back().shear_displacement;
+  };
+  for (std::size_t r = 0; r < runs.size(); ++r)
+  {
+    const auto peak = lab_peak_at(lab_envelope, runs[r].normal_stress);
+    if (!peak)
+      continue;
+    bool drawn_before = false;
+    int sharing = 0;
+    double end = 0.0;
+    for (std::size_t o = 0; o < runs.size(); ++o)
+      if (const auto other = lab_peak_at(lab_envelope, runs[o].normal_stress);
+          other && other->normal_stress == peak->normal_stress)
+      {
+        drawn_before = drawn_before || o < r;
+        ++sharing;
+        end = std::max(end, end_of(runs[o]));
+      }
+    if (drawn_before || end <= 0.0)
+      continue;
+    constexpr std::array<unsigned char, 3> shared_grey = {90, 90, 90};
+    add_line(stress_, fmt::format("lab peak at {:g} kPa", 1e-3 * peak->normal_stress), {0.0, end},
+             {1e-3 * peak->peak_shear_stress, 1e-3 * peak->peak_shear_stress},
+             sharing > 1 ? shared_grey : palette[r % palette.size()], true);
   }
   // Lab curves come against displacement; in strain mode they are divided by the specimen height
   // of the first run (h0 = d / strain), and left out when there is no run to take it from.
