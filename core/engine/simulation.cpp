@@ -82,6 +82,15 @@ void Simulation::update_neighbours()
   pair_results_.assign(neighbours_.partner.size(), PairResult{});
   pair_in_contact_.assign(neighbours_.partner.size(), 0);
   wall_results_.assign(neighbours_.wall_index.size(), WallResult{});
+  // Balance the threads by work: grains at the walls and in dense regions have more to do than
+  // others, and a split by count left one thread waiting. Weights are rough costs in units of one
+  // listed pair: a particle's own update ~8, a wall candidate ~6.
+  const NeighbourList& nl = neighbours_;
+  pair_split_ = pool_->balanced_split(particles_.size(),
+                                      [&](std::size_t i) { return nl.pair_begin[i] + 2 * i; });
+  particle_split_ = pool_->balanced_split(
+    particles_.size(), [&](std::size_t i)
+    { return nl.pair_begin[i] + nl.incoming_begin[i] + 6 * nl.wall_begin[i] + 8 * i; });
   max_displacement_ = 0.0;
   radius_growth_ = 0.0;
 }
@@ -97,8 +106,8 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
   const auto& inv_m = particles_.inv_inertial_mass;
   const double dt = settings_.time_step;
   const ContactStiffness stiffness = settings_.stiffness;
-  pool_->parallel_for(
-    particles_.size(),
+  pool_->parallel_for_split(
+    pair_split_,
     [&](std::size_t begin, std::size_t end, unsigned)
     {
       for (std::size_t i = begin; i < end; ++i)
@@ -163,8 +172,8 @@ void Simulation::update_particles(const N& normal, const D& damping, const T& ta
   const Vec3 gravity = settings_.gravity;
   const ContactStiffness stiffness = settings_.stiffness;
   const NeighbourList& nl = neighbours_;
-  pool_->parallel_for(
-    particles_.size(),
+  pool_->parallel_for_split(
+    particle_split_,
     [&](std::size_t begin, std::size_t end, unsigned thread)
     {
       double max_move2 = 0.0;

@@ -134,6 +134,10 @@ private:
   std::vector<std::uint8_t> pair_in_contact_; ///< per listed pair: touching in the last step
   std::vector<WallResult> wall_results_;
   std::vector<double> thread_max_displacement2_;
+  /// Per-thread particle ranges of about equal work, set at each neighbour rebuild: the pair
+  /// loop's work follows the listed pairs, the particle pass's also its incoming pairs and walls.
+  std::vector<std::size_t> pair_split_;
+  std::vector<std::size_t> particle_split_;
   double max_displacement_ = 0.0; ///< since the last neighbour build, from the last step
   double radius_growth_ = 0.0;    ///< largest radius increase since the last neighbour build
   double time_ = 0.0;

@@ -41,6 +41,44 @@ public:
     run(&body, [](const void* ctx, unsigned t) { (*static_cast<const decltype(body)*>(ctx))(t); });
   }
 
+  /// Calls fn(bounds[t], bounds[t + 1], t) for each thread t: the caller chooses the split (e.g.
+  /// by work per item). `bounds` has size() + 1 entries, from 0 to the item count.
+  template <class F>
+  void parallel_for_split(const std::vector<std::size_t>& bounds, F&& fn)
+  {
+    const std::size_t n = bounds.back();
+    if (size() == 1 || n < min_parallel || bounds.size() != size() + 1)
+    {
+      fn(std::size_t(0), n, 0u);
+      return;
+    }
+    auto body = [&](unsigned t)
+    {
+      if (bounds[t] < bounds[t + 1])
+        fn(bounds[t], bounds[t + 1], t);
+    };
+    run(&body, [](const void* ctx, unsigned t) { (*static_cast<const decltype(body)*>(ctx))(t); });
+  }
+
+  /// Splits [0, n) into size() ranges of about equal total weight; weight_before(i) is the summed
+  /// weight of items 0 .. i-1 (a prefix sum, nondecreasing, weight_before(0) = 0).
+  template <class W>
+  [[nodiscard]] std::vector<std::size_t> balanced_split(std::size_t n, W&& weight_before) const
+  {
+    std::vector<std::size_t> bounds(size() + 1, n);
+    bounds[0] = 0;
+    const double total = double(weight_before(n));
+    std::size_t i = 0;
+    for (unsigned t = 1; t < size(); ++t)
+    {
+      const double target = total * t / size();
+      while (i < n && double(weight_before(i)) < target)
+        ++i;
+      bounds[t] = i;
+    }
+    return bounds;
+  }
+
   /// Below this many items the hand-off costs more than it saves.
   static constexpr std::size_t min_parallel = 2048;
 
