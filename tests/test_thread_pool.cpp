@@ -1,0 +1,44 @@
+// The thread pool's splits: a split by work gives each thread about the same weight, and the
+// ranges cover every item exactly once, whatever the weights.
+#include "parallel/thread_pool.hpp"
+
+#include <gtest/gtest.h>
+
+#include <numeric>
+#include <vector>
+
+using namespace shearbox;
+
+TEST(ThreadPool, BalancedSplitEqualisesSkewedWork)
+{
+  ThreadPool pool(2);
+  // The first quarter of the items carries three times the weight of the rest per item.
+  const std::size_t n = 10000;
+  std::vector<std::size_t> before(n + 1, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    before[i + 1] = before[i] + (i < n / 4 ? 3 : 1);
+  const auto bounds = pool.balanced_split(n, [&](std::size_t i) { return before[i]; });
+  ASSERT_EQ(bounds.size(), 3u);
+  EXPECT_EQ(bounds.front(), 0u);
+  EXPECT_EQ(bounds.back(), n);
+  const double first = double(before[bounds[1]]), second = double(before[n] - before[bounds[1]]);
+  EXPECT_NEAR(first / second, 1.0, 1e-3);
+  EXPECT_LT(bounds[1], n / 2); // a split by count would have put the boundary at n / 2
+}
+
+TEST(ThreadPool, SplitRangesCoverEveryItemOnce)
+{
+  ThreadPool pool(2);
+  const std::size_t n = 5000;
+  const auto bounds = pool.balanced_split(n, [](std::size_t i) { return i * i; });
+  std::vector<int> visits(n, 0);
+  pool.parallel_for_split(bounds,
+                          [&](std::size_t begin, std::size_t end, unsigned)
+                          {
+                            for (std::size_t i = begin; i < end; ++i)
+                              ++visits[i];
+                          });
+  EXPECT_EQ(std::accumulate(visits.begin(), visits.end(), 0), int(n));
+  for (int v : visits)
+    ASSERT_EQ(v, 1);
+}
