@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <thread>
+#include <utility>
 #include <vector>
 
 namespace shearbox
@@ -22,23 +23,15 @@ public:
 
   [[nodiscard]] unsigned size() const { return unsigned(workers_.size()) + 1; }
 
-  /// Calls fn(begin, end, thread) on a static split of [0, n). Small n runs on the caller alone.
+  /// Calls fn(begin, end, thread) on a split of [0, n) into equal counts. Small n runs on the
+  /// caller alone.
   template <class F>
   void parallel_for(std::size_t n, F&& fn)
   {
-    if (size() == 1 || n < min_parallel)
-    {
-      fn(std::size_t(0), n, 0u);
-      return;
-    }
-    auto body = [&](unsigned t)
-    {
-      const std::size_t begin = n * t / size();
-      const std::size_t end = n * (t + 1) / size();
-      if (begin < end)
-        fn(begin, end, t);
-    };
-    run(&body, [](const void* ctx, unsigned t) { (*static_cast<const decltype(body)*>(ctx))(t); });
+    std::vector<std::size_t> bounds(size() + 1);
+    for (unsigned t = 0; t <= size(); ++t)
+      bounds[t] = n * t / size();
+    parallel_for_split(bounds, std::forward<F>(fn));
   }
 
   /// Calls fn(bounds[t], bounds[t + 1], t) for each thread t: the caller chooses the split (e.g.

@@ -105,6 +105,11 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
   stress_->SetTitle("Shear stress");
   dilation_->SetTitle("Dilation");
 
+  // One pass over each run's shear stage: its curves, where it ends, its lab peak, and the
+  // specimen height h0 = d / strain of the first run that has one (for lab curves in strain mode).
+  std::vector<double> end(runs.size(), 0.0);
+  std::vector<std::optional<LabPeak>> peak(runs.size());
+  double height = 0.0;
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
     const auto points = shear_stage(runs[r].curve);
@@ -114,51 +119,42 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
       x.push_back(strain ? 100.0 * p.shear_strain : 1e3 * p.shear_displacement);
       tau.push_back(1e-3 * p.shear_stress);
       dz.push_back(strain ? 100.0 * p.volumetric_strain : 1e3 * p.vertical_displacement);
+      if (height == 0.0 && p.shear_strain > 0.0)
+        height = p.shear_displacement / p.shear_strain;
     }
     const auto& colour = palette[r % palette.size()];
     add_line(stress_, runs[r].label, x, tau, colour, false);
     add_line(dilation_, runs[r].label, x, dz, colour, false);
+    end[r] = x.empty() ? 0.0 : x.back();
+    peak[r] = lab_peak_at(lab_envelope, runs[r].normal_stress);
   }
   // The lab peak at each run's normal stress as a dashed level, once per normal stress: in the
   // run's colour, or grey when several runs share it (a study at one normal stress would otherwise
   // list the same level once per run).
-  auto end_of = [&](const PlotRun& run)
-  {
-    const auto points = shear_stage(run.curve);
-    if (points.empty())
-      return 0.0;
-    return strain ? 100.0 * points.back().shear_strain : 1e3 * points.back().shear_displacement;
-  };
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
-    const auto peak = lab_peak_at(lab_envelope, runs[r].normal_stress);
-    if (!peak)
+    if (!peak[r])
       continue;
     bool drawn_before = false;
     int sharing = 0;
-    double end = 0.0;
+    double level_end = 0.0;
     for (std::size_t o = 0; o < runs.size(); ++o)
-      if (const auto other = lab_peak_at(lab_envelope, runs[o].normal_stress);
-          other && other->normal_stress == peak->normal_stress)
+      if (peak[o] && peak[o]->normal_stress == peak[r]->normal_stress)
       {
         drawn_before = drawn_before || o < r;
         ++sharing;
-        end = std::max(end, end_of(runs[o]));
+        level_end = std::max(level_end, end[o]);
       }
-    if (drawn_before || end <= 0.0)
+    if (drawn_before || level_end <= 0.0)
       continue;
     constexpr std::array<unsigned char, 3> shared_grey = {90, 90, 90};
-    add_line(stress_, fmt::format("lab peak at {:g} kPa", 1e-3 * peak->normal_stress), {0.0, end},
-             {1e-3 * peak->peak_shear_stress, 1e-3 * peak->peak_shear_stress},
-             sharing > 1 ? shared_grey : palette[r % palette.size()], true);
+    const double level = 1e-3 * peak[r]->peak_shear_stress;
+    add_line(stress_, fmt::format("lab peak at {:g} kPa", 1e-3 * peak[r]->normal_stress),
+             {0.0, level_end}, {level, level}, sharing > 1 ? shared_grey : palette[r % palette.size()],
+             true);
   }
-  // Lab curves come against displacement; in strain mode they are divided by the specimen height
-  // of the first run (h0 = d / strain), and left out when there is no run to take it from.
-  double height = 0.0;
-  for (const auto& run : runs)
-    for (const auto& p : shear_stage(run.curve))
-      if (height == 0.0 && p.shear_strain > 0.0)
-        height = p.shear_displacement / p.shear_strain;
+  // Lab curves come against displacement; in strain mode they are divided by h0, and left out
+  // when no run gives it.
   const double x_factor = strain ? (height > 0.0 ? 100.0 / height : 0.0) : 1e3;
   for (std::size_t c = 0; c < lab_curves.size() && x_factor > 0.0; ++c)
   {
