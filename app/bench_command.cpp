@@ -38,6 +38,7 @@ struct Timing
   double seconds = 0.0;
   double contacts_per_particle = 0.0;
   double rate = 0.0;
+  double listed_pairs_per_particle = 0.0; ///< neighbour-list entries, each pair once
   std::int64_t neighbour_builds = 0;
 };
 
@@ -54,6 +55,7 @@ Timing time_steps(DirectShearTest& test, std::int64_t steps, F&& advance)
   t.rate = double(sim.particles().size()) * double(steps) / s;
   t.contacts_per_particle =
     2.0 * double(sim.contact_statistics().particle_contacts) / double(sim.particles().size());
+  t.listed_pairs_per_particle = double(sim.neighbours().partner.size()) / double(sim.particles().size());
   t.neighbour_builds = sim.neighbours().build_count() - builds;
   return t;
 }
@@ -99,8 +101,10 @@ int run_bench(const BenchOptions& o)
   {
     auto part = [](const Timing& t)
     {
-      return fmt::format(R"({{"seconds": {:.4f}, "particle_steps_per_second": {:.6g}, "contacts_per_particle": {:.4f}, "neighbour_builds": {}}})",
-                         t.seconds, t.rate, t.contacts_per_particle, t.neighbour_builds);
+      return fmt::format(R"({{"seconds": {:.4f}, "particle_steps_per_second": {:.6g}, "contacts_per_particle": {:.4f}, )"
+                         R"("listed_pairs_per_particle": {:.4f}, "neighbour_builds": {}}})",
+                         t.seconds, t.rate, t.contacts_per_particle, t.listed_pairs_per_particle,
+                         t.neighbour_builds);
     };
     fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "time_step": {:.4g}, "porosity": {:.4f}, )"
                R"("contacts_per_particle": {:.4f}, "particle_steps_per_second": {:.6g}, )"

@@ -114,6 +114,10 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
       {
         const Vec3 xi = x[i];
         const double ri = radius[i];
+        // Particle i's own side is summed here, in pair order, which is the order the particle
+        // pass used to read it back in; only the partner's side goes through memory.
+        Vec3 force_i = Vec3::Zero();
+        Vec3 torque_i = Vec3::Zero();
         for (std::uint32_t p = neighbours_.pair_begin[i]; p < neighbours_.pair_begin[i + 1]; ++p)
         {
           const std::uint32_t j = neighbours_.partner[p];
@@ -127,6 +131,7 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
             {
               pair_in_contact_[p] = 0;
               neighbours_.pair_history[p] = ContactHistory{};
+              pair_results_[p] = PairResult{};
             }
             continue;
           }
@@ -151,11 +156,14 @@ void Simulation::compute_pair_forces(const N& normal, const D& damping, const T&
           g.dt = dt;
           const ContactResult c =
             evaluate_contact(normal, damping, tangential, rolling, g, neighbours_.pair_history[p]);
+          force_i += c.force;
+          torque_i += arm_i.cross(c.force) + c.moment;
           out.force = c.force;
-          out.torque_i = arm_i.cross(c.force) + c.moment;
           out.torque_j = arm_j.cross(-c.force) - c.moment;
           out.normal_force = c.normal_force;
         }
+        particles_.force[i] = force_i;
+        particles_.torque[i] = torque_i;
       }
     });
 }
@@ -179,22 +187,15 @@ void Simulation::update_particles(const N& normal, const D& damping, const T& ta
       double max_move2 = 0.0;
       for (std::size_t i = begin; i < end; ++i)
       {
-        Vec3 f = Vec3::Zero();
-        Vec3 t = Vec3::Zero();
-        for (std::uint32_t p = nl.pair_begin[i]; p < nl.pair_begin[i + 1]; ++p)
-          if (pair_in_contact_[p])
-          {
-            f += pair_results_[p].force;
-            t += pair_results_[p].torque_i;
-          }
+        // The pair loop left the sums over i's own pairs; add the pairs in which i is the
+        // partner (zero results for pairs apart: no branch to mispredict).
+        Vec3 f = particles_.force[i];
+        Vec3 t = particles_.torque[i];
         for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
         {
-          const std::uint32_t p = nl.incoming_pair[q];
-          if (pair_in_contact_[p])
-          {
-            f -= pair_results_[p].force;
-            t += pair_results_[p].torque_j;
-          }
+          const PairResult& r = pair_results_[nl.incoming_pair[q]];
+          f -= r.force;
+          t += r.torque_j;
         }
         const double ri = particles_.radius[i];
         for (std::uint32_t e = nl.wall_begin[i]; e < nl.wall_begin[i + 1]; ++e)

@@ -100,10 +100,11 @@ public:
   void fill_snapshot(Snapshot& snapshot, const std::vector<Vec3>& reference) const;
 
 private:
+  /// What a pair contact hands to its partner j (particle i sums its own side in the pair loop).
+  /// All zero while the pair is apart, so the partner adds it without testing for contact.
   struct PairResult
   {
-    Vec3 force = Vec3::Zero(); ///< on i
-    Vec3 torque_i = Vec3::Zero();
+    Vec3 force = Vec3::Zero(); ///< on i (j gets -force)
     Vec3 torque_j = Vec3::Zero();
     double normal_force = 0.0;
   };
@@ -130,7 +131,7 @@ private:
   SimulationSettings settings_;
   std::unique_ptr<ThreadPool> pool_;
   NeighbourList neighbours_;
-  std::vector<PairResult> pair_results_;     ///< valid where pair_in_contact_ is set
+  std::vector<PairResult> pair_results_;     ///< per listed pair, zero where not in contact
   std::vector<std::uint8_t> pair_in_contact_; ///< per listed pair: touching in the last step
   std::vector<WallResult> wall_results_;
   std::vector<double> thread_max_displacement2_;
