@@ -80,10 +80,12 @@ TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)
   const auto one = positions_after(1, 5);
   const auto again = positions_after(1, 5);
   const auto two = positions_after(2, 5);
+  const auto three = positions_after(3, 5); // more boundaries, more particles that wait
   const auto other_seed = positions_after(1, 6);
   ASSERT_GT(one.size(), 2048u);
   EXPECT_EQ(one, again); // bit for bit
   EXPECT_EQ(one, two);   // fixed summation order: threads do not change round-off
+  EXPECT_EQ(one, three);
   EXPECT_NE(one, other_seed);
 }
 

@@ -9,6 +9,7 @@
 #include "contact/tangential_coulomb.hpp"
 
 #include <string>
+#include <type_traits>
 #include <variant>
 
 namespace shearbox
@@ -31,6 +32,10 @@ struct ContactLaw
   {
     return std::visit(std::forward<F>(f), normal, damping, tangential, rolling);
   }
+
+  /// Calls f(law) with a ResolvedLaw: the same law with every slot's type known at compile time.
+  template <class F>
+  decltype(auto) resolve(F&& f) const;
 };
 
 template <class N, class D, class T, class R>
@@ -50,6 +55,36 @@ inline ContactResult evaluate_contact(const N& normal, const D& damping, const T
   out.force = out.normal_force * g.normal + normal_dashpot + history.shear_force + shear_dashpot;
   out.moment = history.rolling_moment;
   return out;
+}
+
+/// A contact law whose slots are concrete types, so a force loop compiles for that combination.
+template <class N, class D, class T, class R>
+struct ResolvedLaw
+{
+  const N& normal;
+  const D& damping;
+  const T& tangential;
+  const R& rolling;
+
+  /// Only dashpots use the effective mass; without them the force loops skip its division.
+  static constexpr bool needs_effective_mass = !std::is_same_v<D, NoDamping>;
+
+  ContactResult operator()(const ContactGeometry& g, ContactHistory& history) const
+  {
+    return evaluate_contact(normal, damping, tangential, rolling, g, history);
+  }
+};
+
+template <class F>
+decltype(auto) ContactLaw::resolve(F&& f) const
+{
+  return visit(
+    [&](const auto& n, const auto& d, const auto& t, const auto& r)
+    {
+      using Law = ResolvedLaw<std::decay_t<decltype(n)>, std::decay_t<decltype(d)>,
+                              std::decay_t<decltype(t)>, std::decay_t<decltype(r)>>;
+      return f(Law{n, d, t, r});
+    });
 }
 
 /// Convenience for tests and one-off evaluations: dispatches and evaluates one contact.

@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <thread>
 #include <type_traits>
 #include <utility>
 
@@ -36,6 +38,7 @@ Simulation::Simulation(Particles particles, std::vector<Wall> walls, ContactLaw 
   for (const Wall& w : walls_)
     wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
   thread_max_displacement2_.assign(pool_->size(), 0.0);
+  sweep_done_ = std::make_unique<SweepDone[]>(pool_->size());
   update_neighbours(); // so measurements are valid before the first step
 }
 
@@ -62,10 +65,9 @@ void Simulation::run(std::int64_t n)
 void Simulation::step()
 {
   update_neighbours();
-  particle_law_.visit([&](const auto& n, const auto& d, const auto& t, const auto& r)
-                      { compute_pair_forces(n, d, t, r); });
-  wall_law_.visit([&](const auto& n, const auto& d, const auto& t, const auto& r)
-                  { update_particles(n, d, t, r); });
+  particle_law_.resolve(
+    [&](const auto& pair_law)
+    { wall_law_.resolve([&](const auto& wall_law) { compute_and_move(pair_law, wall_law); }); });
   sum_wall_forces();
   move_walls();
   time_ += settings_.time_step;
@@ -82,162 +84,98 @@ void Simulation::update_neighbours()
   pair_results_.assign(neighbours_.partner.size(), PairResult{});
   pair_in_contact_.assign(neighbours_.partner.size(), 0);
   wall_results_.assign(neighbours_.wall_index.size(), WallResult{});
-  // Balance the threads by work: grains at the walls and in dense regions have more to do than
-  // others, and a split by count left one thread waiting. Weights are rough costs in units of one
-  // listed pair: a particle's own update ~8, a wall candidate ~6.
-  const NeighbourList& nl = neighbours_;
-  pair_split_ = pool_->balanced_split(particles_.size(),
-                                      [&](std::size_t i) { return nl.pair_begin[i] + 2 * i; });
-  particle_split_ = pool_->balanced_split(
-    particles_.size(), [&](std::size_t i)
-    { return nl.pair_begin[i] + nl.incoming_begin[i] + 6 * nl.wall_begin[i] + 8 * i; });
+  split_work();
   max_displacement_ = 0.0;
   radius_growth_ = 0.0;
 }
 
-template <class N, class D, class T, class R>
-void Simulation::compute_pair_forces(const N& normal, const D& damping, const T& tangential,
-                                     const R& rolling)
+void Simulation::split_work()
 {
-  const auto& x = particles_.position;
-  const auto& v = particles_.velocity;
-  const auto& w = particles_.spin;
-  const auto& radius = particles_.radius;
-  const auto& inv_m = particles_.inv_inertial_mass;
-  const double dt = settings_.time_step;
-  const ContactStiffness stiffness = settings_.stiffness;
-  pool_->parallel_for_split(
-    pair_split_,
-    [&](std::size_t begin, std::size_t end, unsigned)
+  const NeighbourList& nl = neighbours_;
+  const std::size_t n = particles_.size();
+  const unsigned threads = pool_->size();
+  // Rough costs in units of one listed pair: a particle's pairs, and its move (its incoming
+  // pairs, wall candidates at ~6, its own update at ~8).
+  auto pair_cost = [&](std::size_t i) { return std::size_t(nl.pair_begin[i + 1] - nl.pair_begin[i]) + 2; };
+  auto move_cost = [&](std::size_t i)
+  {
+    return std::size_t(nl.incoming_begin[i + 1] - nl.incoming_begin[i]) +
+           6 * std::size_t(nl.wall_begin[i + 1] - nl.wall_begin[i]) + 8;
+  };
+  auto serial = [&]
+  {
+    motion_split_.assign(threads + 1, n);
+    motion_split_[0] = 0;
+    deferred_.assign(n, 0);
+  };
+  serial();
+  if (threads > 1 && n >= ThreadPool::min_parallel)
+  {
+    // The lowest-numbered owner of a pair with each particle as partner.
+    std::vector<std::uint32_t> first_owner(n, std::uint32_t(n));
+    for (std::size_t i = n; i-- > 0;)
+      for (std::uint32_t p = nl.pair_begin[i]; p < nl.pair_begin[i + 1]; ++p)
+        first_owner[nl.partner[p]] = std::uint32_t(i);
+    // Which particles wait depends on the split, and the split on what waits: the sweeps are
+    // balanced (the waiting moves come after every sweep has ended); a few rounds settle both,
+    // the last one fixing the waiting set for the split in use.
+    std::vector<std::size_t> before(n + 1, 0);
+    for (int round = 0; round < 3; ++round)
     {
-      for (std::size_t i = begin; i < end; ++i)
-      {
-        const Vec3 xi = x[i];
-        const double ri = radius[i];
-        // Particle i's own side is summed here, in pair order, which is the order the particle
-        // pass used to read it back in; only the partner's side goes through memory.
-        Vec3 force_i = Vec3::Zero();
-        Vec3 torque_i = Vec3::Zero();
-        for (std::uint32_t p = neighbours_.pair_begin[i]; p < neighbours_.pair_begin[i + 1]; ++p)
-        {
-          const std::uint32_t j = neighbours_.partner[p];
-          const Vec3 d = xi - x[j];
-          const double rsum = ri + radius[j];
-          const double dist2 = d.squaredNorm();
-          // Most listed pairs are not touching: only a contact that just opened is written to.
-          if (dist2 >= rsum * rsum)
-          {
-            if (pair_in_contact_[p])
-            {
-              pair_in_contact_[p] = 0;
-              neighbours_.pair_history[p] = ContactHistory{};
-              pair_results_[p] = PairResult{};
-            }
-            continue;
-          }
-          pair_in_contact_[p] = 1;
-          PairResult& out = pair_results_[p];
-          const double dist = std::sqrt(dist2);
-          ContactGeometry g;
-          g.normal = d / dist;
-          g.overlap = rsum - dist;
-          const Vec3 arm_i = -(ri - 0.5 * g.overlap) * g.normal;
-          const Vec3 arm_j = (radius[j] - 0.5 * g.overlap) * g.normal;
-          g.relative_velocity = v[i] + w[i].cross(arm_i) - v[j] - w[j].cross(arm_j);
-          g.relative_spin = w[i] - w[j];
-          const double inv_rsum = 1.0 / rsum; // shared by R_eff and k_n = pi r^2 E* / (R1 + R2)
-          g.effective_radius = ri * radius[j] * inv_rsum;
-          if constexpr (std::is_same_v<D, NoDamping>)
-            g.effective_mass = 0.0; // only dashpots need it
-          else
-            g.effective_mass = 1.0 / (inv_m[i] + inv_m[j]);
-          g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j], inv_rsum);
-          g.shear_stiffness = stiffness.shear(g.normal_stiffness);
-          g.dt = dt;
-          const ContactResult c =
-            evaluate_contact(normal, damping, tangential, rolling, g, neighbours_.pair_history[p]);
-          force_i += c.force;
-          torque_i += arm_i.cross(c.force) + c.moment;
-          out.force = c.force;
-          out.torque_j = arm_j.cross(-c.force) - c.moment;
-          out.normal_force = c.normal_force;
-        }
-        particles_.force[i] = force_i;
-        particles_.torque[i] = torque_i;
-      }
-    });
+      for (std::size_t i = 0; i < n; ++i)
+        before[i + 1] = before[i] + pair_cost(i) + (deferred_[i] ? 0 : move_cost(i));
+      motion_split_ = pool_->balanced_split(n, [&](std::size_t i) { return before[i]; });
+      for (unsigned t = 0; t < threads; ++t)
+        for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
+          deferred_[i] = first_owner[i] < motion_split_[t];
+    }
+    // An empty range is skipped by the pool and never reports its sweep done.
+    for (unsigned t = 0; t < threads; ++t)
+      if (motion_split_[t] == motion_split_[t + 1])
+        serial();
+  }
+  deferred_list_.clear();
+  deferred_begin_.assign(threads + 1, 0);
+  for (unsigned t = 0; t < threads; ++t)
+  {
+    deferred_begin_[t] = deferred_list_.size();
+    for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
+      if (deferred_[i])
+        deferred_list_.push_back(std::uint32_t(i));
+  }
+  deferred_begin_[threads] = deferred_list_.size();
 }
 
-template <class N, class D, class T, class R>
-void Simulation::update_particles(const N& normal, const D& damping, const T& tangential,
-                                  const R& rolling)
+template <class PairLaw, class WallLaw>
+void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_law)
 {
-  auto& x = particles_.position;
-  auto& v = particles_.velocity;
-  auto& w = particles_.spin;
-  const double dt = settings_.time_step;
-  const double alpha = settings_.local_damping;
-  const Vec3 gravity = settings_.gravity;
-  const ContactStiffness stiffness = settings_.stiffness;
-  const NeighbourList& nl = neighbours_;
+  // One sweep in particle order: a particle's own pairs (partners j > i), then its move. By the
+  // time the sweep reaches i, every pair of i has been computed, and no later pair reads i, so i
+  // can move at once, while its data is still in cache. With several threads, a particle that is
+  // also the partner of a pair owned in an earlier thread's range waits (deferred_): its thread
+  // moves it once the earlier sweeps have ended.
+  const unsigned threads = pool_->size();
+  for (unsigned t = 0; t < threads; ++t)
+    sweep_done_[t].flag.store(false, std::memory_order_relaxed);
   pool_->parallel_for_split(
-    particle_split_,
+    motion_split_,
     [&](std::size_t begin, std::size_t end, unsigned thread)
     {
       double max_move2 = 0.0;
       for (std::size_t i = begin; i < end; ++i)
       {
-        // The pair loop left the sums over i's own pairs; add the pairs in which i is the
-        // partner (zero results for pairs apart: no branch to mispredict).
-        Vec3 f = particles_.force[i];
-        Vec3 t = particles_.torque[i];
-        for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
-        {
-          const PairResult& r = pair_results_[nl.incoming_pair[q]];
-          f -= r.force;
-          t += r.torque_j;
-        }
-        const double ri = particles_.radius[i];
-        for (std::uint32_t e = nl.wall_begin[i]; e < nl.wall_begin[i + 1]; ++e)
-        {
-          const std::uint32_t wi = nl.wall_index[e];
-          const Wall& wall = walls_[wi];
-          const Vec3 d = x[i] - wall.closest_point(x[i]);
-          const double dist2 = d.squaredNorm();
-          WallResult& out = wall_results_[e];
-          if (dist2 >= ri * ri)
-          {
-            neighbours_.wall_history[e] = ContactHistory{};
-            out = WallResult{};
-            continue;
-          }
-          const double dist = std::sqrt(dist2);
-          ContactGeometry g;
-          // A centre exactly on the wall plane has no closest-point direction: use the face normal.
-          g.normal = dist > 0.0 ? Vec3(d / dist) : wall_normals_[wi];
-          g.overlap = ri - dist;
-          const Vec3 arm = -(ri - 0.5 * g.overlap) * g.normal;
-          g.relative_velocity = v[i] + w[i].cross(arm) - wall.velocity;
-          g.relative_spin = w[i];
-          g.effective_radius = ri;
-          g.effective_mass = 1.0 / particles_.inv_inertial_mass[i];
-          g.normal_stiffness = stiffness.normal_particle_wall(ri);
-          g.shear_stiffness = stiffness.shear(g.normal_stiffness);
-          g.dt = dt;
-          const ContactResult c =
-            evaluate_contact(normal, damping, tangential, rolling, g, neighbours_.wall_history[e]);
-          out = WallResult{c.force, c.normal_force, g.normal_stiffness};
-          f += c.force;
-          t += arm.cross(c.force) + c.moment;
-        }
-        f += particles_.mass[i] * gravity;
-        particles_.force[i] = f;
-        particles_.torque[i] = t;
-        // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
-        v[i] += damped(f, v[i], alpha) * (particles_.inv_inertial_mass[i] * dt);
-        w[i] += damped(t, w[i], alpha) * (particles_.inv_inertial_moment[i] * dt);
-        x[i] += v[i] * dt;
-        max_move2 = std::max(max_move2, (x[i] - nl.position_at_build(i)).squaredNorm());
+        sum_own_pairs(i, pair_law);
+        if (!deferred_[i])
+          move_particle(i, wall_law, max_move2);
+      }
+      sweep_done_[thread].flag.store(true, std::memory_order_release);
+      if (deferred_begin_[thread] < deferred_begin_[thread + 1])
+      {
+        for (unsigned t = 0; t < thread; ++t)
+          while (!sweep_done_[t].flag.load(std::memory_order_acquire))
+            std::this_thread::yield();
+        for (std::size_t q = deferred_begin_[thread]; q < deferred_begin_[thread + 1]; ++q)
+          move_particle(deferred_list_[q], wall_law, max_move2);
       }
       thread_max_displacement2_[thread] = max_move2;
     });
@@ -245,6 +183,131 @@ void Simulation::update_particles(const N& normal, const D& damping, const T& ta
   for (double& d : thread_max_displacement2_)
     m = std::max(m, std::exchange(d, 0.0));
   max_displacement_ = std::sqrt(m);
+}
+
+template <class PairLaw>
+void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
+{
+  const auto& x = particles_.position;
+  const auto& v = particles_.velocity;
+  const auto& w = particles_.spin;
+  const auto& radius = particles_.radius;
+  const ContactStiffness& stiffness = settings_.stiffness;
+  const Vec3 xi = x[i];
+  const double ri = radius[i];
+  // Particle i's own side is summed here, in pair order; only the partner's side goes through
+  // memory (pair_results_), to be added when the partner moves.
+  Vec3 force_i = Vec3::Zero();
+  Vec3 torque_i = Vec3::Zero();
+  for (std::uint32_t p = neighbours_.pair_begin[i]; p < neighbours_.pair_begin[i + 1]; ++p)
+  {
+    const std::uint32_t j = neighbours_.partner[p];
+    const Vec3 d = xi - x[j];
+    const double rsum = ri + radius[j];
+    const double dist2 = d.squaredNorm();
+    // Most listed pairs are not touching: only a contact that just opened is written to.
+    if (dist2 >= rsum * rsum)
+    {
+      if (pair_in_contact_[p])
+      {
+        pair_in_contact_[p] = 0;
+        neighbours_.pair_history[p] = ContactHistory{};
+        pair_results_[p] = PairResult{};
+      }
+      continue;
+    }
+    pair_in_contact_[p] = 1;
+    const double dist = std::sqrt(dist2);
+    ContactGeometry g;
+    g.normal = d / dist;
+    g.overlap = rsum - dist;
+    const Vec3 arm_i = -(ri - 0.5 * g.overlap) * g.normal;
+    const Vec3 arm_j = (radius[j] - 0.5 * g.overlap) * g.normal;
+    g.relative_velocity = v[i] + w[i].cross(arm_i) - v[j] - w[j].cross(arm_j);
+    g.relative_spin = w[i] - w[j];
+    const double inv_rsum = 1.0 / rsum; // shared by R_eff and k_n = pi r^2 E* / (R1 + R2)
+    g.effective_radius = ri * radius[j] * inv_rsum;
+    if constexpr (PairLaw::needs_effective_mass)
+      g.effective_mass = 1.0 / (particles_.inv_inertial_mass[i] + particles_.inv_inertial_mass[j]);
+    else
+      g.effective_mass = 0.0;
+    g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j], inv_rsum);
+    g.shear_stiffness = stiffness.shear(g.normal_stiffness);
+    g.dt = settings_.time_step;
+    const ContactResult c = law(g, neighbours_.pair_history[p]);
+    force_i += c.force;
+    torque_i += arm_i.cross(c.force) + c.moment;
+    PairResult& out = pair_results_[p];
+    out.force = c.force;
+    out.torque_j = arm_j.cross(-c.force) - c.moment;
+    out.normal_force = c.normal_force;
+  }
+  particles_.force[i] = force_i;
+  particles_.torque[i] = torque_i;
+}
+
+template <class WallLaw>
+void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_move2)
+{
+  auto& x = particles_.position;
+  auto& v = particles_.velocity;
+  auto& w = particles_.spin;
+  const double dt = settings_.time_step;
+  const double alpha = settings_.local_damping;
+  const NeighbourList& nl = neighbours_;
+  // sum_own_pairs left the sums over i's own pairs; add the pairs in which i is the partner
+  // (zero results for pairs apart: no branch to mispredict).
+  Vec3 f = particles_.force[i];
+  Vec3 t = particles_.torque[i];
+  for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
+  {
+    const PairResult& r = pair_results_[nl.incoming_pair[q]];
+    f -= r.force;
+    t += r.torque_j;
+  }
+  const double ri = particles_.radius[i];
+  for (std::uint32_t e = nl.wall_begin[i]; e < nl.wall_begin[i + 1]; ++e)
+  {
+    const std::uint32_t wi = nl.wall_index[e];
+    const Wall& wall = walls_[wi];
+    const Vec3 d = x[i] - wall.closest_point(x[i]);
+    const double dist2 = d.squaredNorm();
+    WallResult& out = wall_results_[e];
+    if (dist2 >= ri * ri)
+    {
+      neighbours_.wall_history[e] = ContactHistory{};
+      out = WallResult{};
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    ContactGeometry g;
+    // A centre exactly on the wall plane has no closest-point direction: use the face normal.
+    g.normal = dist > 0.0 ? Vec3(d / dist) : wall_normals_[wi];
+    g.overlap = ri - dist;
+    const Vec3 arm = -(ri - 0.5 * g.overlap) * g.normal;
+    g.relative_velocity = v[i] + w[i].cross(arm) - wall.velocity;
+    g.relative_spin = w[i];
+    g.effective_radius = ri;
+    if constexpr (WallLaw::needs_effective_mass)
+      g.effective_mass = 1.0 / particles_.inv_inertial_mass[i];
+    else
+      g.effective_mass = 0.0;
+    g.normal_stiffness = settings_.stiffness.normal_particle_wall(ri);
+    g.shear_stiffness = settings_.stiffness.shear(g.normal_stiffness);
+    g.dt = dt;
+    const ContactResult c = law(g, neighbours_.wall_history[e]);
+    out = WallResult{c.force, c.normal_force, g.normal_stiffness};
+    f += c.force;
+    t += arm.cross(c.force) + c.moment;
+  }
+  f += particles_.mass[i] * settings_.gravity;
+  particles_.force[i] = f;
+  particles_.torque[i] = t;
+  // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
+  v[i] += damped(f, v[i], alpha) * (particles_.inv_inertial_mass[i] * dt);
+  w[i] += damped(t, w[i], alpha) * (particles_.inv_inertial_moment[i] * dt);
+  x[i] += v[i] * dt;
+  max_move2 = std::max(max_move2, (x[i] - nl.position_at_build(i)).squaredNorm());
 }
 
 void Simulation::sum_wall_forces()

@@ -1,10 +1,12 @@
 #pragma once
 // The DEM engine: spheres, rigid walls, a contact law and the time loop. One step is a readable
 // sequence of named actions (after MercuryDPM):
-//   update neighbour lists if due -> pair contact forces -> per particle: sum forces, wall
-//   contacts, gravity, local damping, central-difference update -> sum wall forces -> move walls.
-// Everything it computes for a particle depends only on that particle's inputs, and every sum is
-// taken in a fixed order, so results are identical for any thread count.
+//   update neighbour lists if due -> per particle, in index order: contact forces with its
+//   listed partners, then sum forces, wall contacts, gravity, local damping, central-difference
+//   update -> sum wall forces -> move walls.
+// Everything it computes for a particle depends only on that particle's inputs at the start of
+// the step, and every sum is taken in a fixed order, so results are identical for any thread
+// count.
 #include "contact/contact_law.hpp"
 #include "contact/stiffness.hpp"
 #include "measure/snapshot.hpp"
@@ -13,6 +15,7 @@
 #include "neighbour/neighbour_list.hpp"
 #include "parallel/thread_pool.hpp"
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -116,10 +119,19 @@ private:
   };
 
   void update_neighbours();
-  template <class N, class D, class T, class R>
-  void compute_pair_forces(const N& n, const D& d, const T& t, const R& r);
-  template <class N, class D, class T, class R>
-  void update_particles(const N& n, const D& d, const T& t, const R& r);
+  /// Per-thread particle ranges of about equal work, and the particles that must wait for a
+  /// pair another thread computes (see compute_and_move); set at each neighbour rebuild.
+  void split_work();
+  /// All contact forces and the particles' central-difference update, in one sweep.
+  template <class PairLaw, class WallLaw>
+  void compute_and_move(const PairLaw& pair_law, const WallLaw& wall_law);
+  /// Contacts of particle i with its listed partners j > i: i's side summed into force[i] and
+  /// torque[i], j's side stored in pair_results_.
+  template <class PairLaw>
+  void sum_own_pairs(std::size_t i, const PairLaw& law);
+  /// Adds the pairs in which i is the partner and i's wall contacts, then moves i.
+  template <class WallLaw>
+  void move_particle(std::size_t i, const WallLaw& law, double& max_move2);
   void sum_wall_forces();
   void move_walls();
 
@@ -135,10 +147,16 @@ private:
   std::vector<std::uint8_t> pair_in_contact_; ///< per listed pair: touching in the last step
   std::vector<WallResult> wall_results_;
   std::vector<double> thread_max_displacement2_;
-  /// Per-thread particle ranges of about equal work, set at each neighbour rebuild: the pair
-  /// loop's work follows the listed pairs, the particle pass's also its incoming pairs and walls.
-  std::vector<std::size_t> pair_split_;
-  std::vector<std::size_t> particle_split_;
+  std::vector<std::size_t> motion_split_;    ///< per-thread particle ranges of the sweep
+  std::vector<std::uint8_t> deferred_;        ///< per particle: moves after the earlier sweeps
+  std::vector<std::uint32_t> deferred_list_;  ///< those particles, by range, ascending
+  std::vector<std::size_t> deferred_begin_;   ///< range t's are deferred_list_[begin[t], begin[t+1])
+  /// Per thread: its sweep of this step has ended (one cache line each).
+  struct alignas(64) SweepDone
+  {
+    std::atomic<bool> flag{false};
+  };
+  std::unique_ptr<SweepDone[]> sweep_done_;
   double max_displacement_ = 0.0; ///< since the last neighbour build, from the last step
   double radius_growth_ = 0.0;    ///< largest radius increase since the last neighbour build
   double time_ = 0.0;
