@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <thread>
-#include <type_traits>
 #include <utility>
 
 namespace shearbox
@@ -412,7 +411,8 @@ std::size_t Simulation::memory_bytes() const
          bytes(p.radius) + bytes(p.mass) + bytes(p.inv_inertial_mass) + bytes(p.inv_inertial_moment) +
          bytes(nl.pair_begin) + bytes(nl.partner) + bytes(nl.pair_history) + bytes(nl.incoming_begin) +
          bytes(nl.incoming_pair) + bytes(nl.wall_begin) + bytes(nl.wall_index) + bytes(nl.wall_history) +
-         bytes(pair_results_) + bytes(pair_in_contact_) + bytes(wall_results_) + p.size() * (sizeof(Vec3) + sizeof(double)); // at-build copies
+         bytes(pair_results_) + bytes(pair_in_contact_) + bytes(wall_results_) + bytes(deferred_) +
+         bytes(deferred_list_) + p.size() * (sizeof(Vec3) + sizeof(double)); // at-build copies
 }
 
 double Simulation::max_speed() const
