@@ -110,11 +110,13 @@ void Simulation::split_work()
   serial();
   if (threads > 1 && n >= ThreadPool::min_parallel)
   {
-    // The lowest-numbered owner of a pair with each particle as partner.
-    std::vector<std::uint32_t> first_owner(n, std::uint32_t(n));
-    for (std::size_t i = n; i-- > 0;)
-      for (std::uint32_t p = nl.pair_begin[i]; p < nl.pair_begin[i + 1]; ++p)
-        first_owner[nl.partner[p]] = std::uint32_t(i);
+    // Whether particle i is the partner of a pair owned before particle `start`: pairs are
+    // stored by owner and i's incoming pairs ascend, so its first one tells.
+    auto partners_before = [&](std::size_t i, std::size_t start)
+    {
+      return nl.incoming_begin[i] < nl.incoming_begin[i + 1] &&
+             nl.incoming_pair[nl.incoming_begin[i]] < nl.pair_begin[start];
+    };
     // Which particles wait depends on the split, and the split on what waits: the sweeps are
     // balanced (the waiting moves come after every sweep has ended); a few rounds settle both,
     // the last one fixing the waiting set for the split in use.
@@ -126,7 +128,7 @@ void Simulation::split_work()
       motion_split_ = pool_->balanced_split(n, [&](std::size_t i) { return before[i]; });
       for (unsigned t = 0; t < threads; ++t)
         for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
-          deferred_[i] = first_owner[i] < motion_split_[t];
+          deferred_[i] = partners_before(i, motion_split_[t]);
     }
     // An empty range is skipped by the pool and never reports its sweep done.
     for (unsigned t = 0; t < threads; ++t)
