@@ -1,4 +1,5 @@
-// Results file: HDF5 round trip, atomic writing, overwrite rule, damaged files and the CSV curves.
+// Results file: HDF5 round trip, atomic writing, overwrite rule, damaged files, the CSV curves and
+// several writers and readers in one process.
 #include "io/results_file.hpp"
 #include "util/error.hpp"
 
@@ -7,6 +8,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
+#include <barrier>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -14,6 +17,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace shearbox
@@ -467,6 +471,163 @@ TEST_F(ResultsFileTest, MissingDatasetIsAnError)
   }
   const std::string message = error_message([&] { read_results(path); });
   EXPECT_NE(message.find("/snapshots/0000/contacts/normal"), std::string::npos) << message;
+}
+
+/// Runs `body(0)` ... `body(count - 1)` on threads of their own that start together, and returns
+/// the most of them ever inside `body` at once: at least 2 shows that the calls overlapped.
+int run_together(int count, const std::function<void(int)>& body)
+{
+  std::barrier start(count);
+  std::atomic<int> inside{ 0 };
+  std::atomic<int> most_inside{ 0 };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < count; ++t)
+    threads.emplace_back(
+      [&, t]
+      {
+        start.arrive_and_wait();
+        const int now = ++inside;
+        for (int seen = most_inside; now > seen && !most_inside.compare_exchange_weak(seen, now);)
+        {
+        }
+        try
+        {
+          body(t);
+        }
+        catch (const std::exception& error) // a thread must not end the test program
+        {
+          ADD_FAILURE() << "thread " << t << ": " << error.what();
+        }
+        --inside;
+      });
+  for (std::thread& thread : threads)
+    thread.join();
+  return most_inside;
+}
+
+TEST_F(ResultsFileTest, ThreadsWriteAndReadAtOnceWithTheirOwnErrors)
+{
+  const fs::path damaged = file("damaged.h5");
+  write_results(damaged, make_result(), false);
+  const std::string bytes = read_bytes(damaged);
+  write_bytes(damaged, bytes.substr(0, bytes.size() / 2));
+  const std::string damaged_message = error_message([&] { read_results(damaged); });
+  // HDF5's innermost reason, not just the call that failed ("H5Fopen failed").
+  ASSERT_NE(damaged_message.find("truncated file: eof = "), std::string::npos) << damaged_message;
+
+  constexpr int writers = 4;
+  constexpr int rounds = 8;
+  std::vector<RunResult> written(writers, make_result());
+  for (int w = 0; w < writers; ++w)
+  {
+    written[w].info.status = "writer " + std::to_string(w);
+    written[w].snapshots.resize(static_cast<std::size_t>(w % 3)); // files of different sizes
+  }
+  std::atomic<int> writers_done{ 0 };
+  std::atomic<int> damaged_reads{ 0 };
+  const auto write_and_read_back = [&](int w)
+  {
+    const fs::path path = file("results_" + std::to_string(w) + ".h5");
+    for (int round = 0; round < rounds; ++round)
+    {
+      SCOPED_TRACE("writer " + std::to_string(w) + ", round " + std::to_string(round));
+      try
+      {
+        write_results(path, written[w], true);
+        expect_same(written[w], read_results(path));
+      }
+      catch (const ResultsFileError& error) // caught here, so that the reader's loop ends
+      {
+        ADD_FAILURE() << error.what();
+      }
+    }
+    ++writers_done;
+  };
+  const auto read_damaged_while_they_write = [&]
+  {
+    while (writers_done < writers || damaged_reads == 0)
+    {
+      EXPECT_EQ(error_message([&] { read_results(damaged); }), damaged_message);
+      ++damaged_reads;
+    }
+  };
+  ::testing::internal::CaptureStderr(); // new threads start with HDF5's printing handler
+  const int most_at_once = run_together(writers + 1,
+                                        [&](int t)
+                                        {
+                                          if (t < writers)
+                                            write_and_read_back(t);
+                                          else
+                                            read_damaged_while_they_write();
+                                        });
+  EXPECT_EQ(::testing::internal::GetCapturedStderr(), "");
+  EXPECT_GE(most_at_once, 2) << "the threads never overlapped, so this test showed nothing";
+  EXPECT_TRUE(partial_files().empty());
+}
+
+TEST_F(ResultsFileTest, TwoWritersOfOneTargetLeaveOneCompleteFile)
+{
+  const fs::path path = file("results.h5");
+  RunResult before = make_result();
+  write_results(path, before, false);
+  std::array<RunResult, 2> writers = { make_result(), make_result() };
+  writers[0].info.status = "writer 0";
+  writers[1].info.status = "writer 1";
+  writers[1].snapshots.pop_back();
+  // Whatever a reader finds at `path` while they write must be one complete result.
+  const auto expect_complete = [&](const RunResult& read)
+  {
+    for (const RunResult* candidate : { &before, &writers[0], &writers[1] })
+      if (read.info.status == candidate->info.status)
+      {
+        expect_same(*candidate, read);
+        return;
+      }
+    ADD_FAILURE() << "unexpected status " << read.info.status;
+  };
+
+  constexpr int rounds = 12;
+  std::barrier round_start(2);
+  std::atomic<int> writers_done{ 0 };
+  std::atomic<int> reads{ 0 };
+  const auto write_rounds = [&](int w)
+  {
+    for (int round = 0; round < rounds; ++round)
+    {
+      round_start.arrive_and_wait(); // both write each round at once
+      try
+      {
+        write_results(path, writers[w], true);
+      }
+      catch (const ResultsFileError& error) // caught here, so the other writer is not left waiting
+      {
+        ADD_FAILURE() << "writer " << w << ", round " << round << ": " << error.what();
+      }
+    }
+    ++writers_done;
+  };
+  const auto read_while_they_write = [&]
+  {
+    while (writers_done < 2 || reads == 0)
+    {
+      expect_complete(read_results(path));
+      ++reads;
+    }
+  };
+  const int most_at_once = run_together(3,
+                                        [&](int t)
+                                        {
+                                          if (t < 2)
+                                            write_rounds(t);
+                                          else
+                                            read_while_they_write();
+                                        });
+  EXPECT_GE(most_at_once, 2) << "the threads never overlapped, so this test showed nothing";
+  EXPECT_GT(reads, 0);
+  const RunResult last = read_results(path);
+  EXPECT_NE(last.info.status, before.info.status);
+  expect_complete(last);
+  EXPECT_TRUE(partial_files().empty());
 }
 
 std::vector<std::string> split(const std::string& line, char separator)

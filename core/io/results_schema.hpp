@@ -1,0 +1,41 @@
+#pragma once
+// What a shearbox results file holds, shared by the writer and the reader so that whatever is
+// written reads back: the format's name and version, the names of snapshot groups, the consistency
+// rules of snapshots and curves, and the run facts stored under /run (docs/results_format.md).
+#include "protocol/run_result.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <variant>
+
+namespace shearbox::results_schema
+{
+inline constexpr const char* format_name = "shearbox-results";
+inline constexpr std::int64_t format_version = 1;
+
+/// "0000", "0001", ...: the group of snapshot `index` under /snapshots.
+std::string snapshot_name(std::size_t index);
+
+/// Series columns stored as i64 rather than f64.
+bool is_integer_column(std::string_view name);
+
+/// Why `snapshot` cannot be stored (arrays of different lengths, ids out of range), or "".
+std::string snapshot_problem(const Snapshot& snapshot);
+
+/// Why `curve` cannot be stored (a stage index that names no stage), or "".
+std::string curve_problem(const std::vector<CurvePoint>& curve);
+
+/// One attribute of /run (and its unit in /run_units): the RunInfo member it stores.
+struct RunAttribute
+{
+  using Field = std::variant<std::string RunInfo::*, std::int64_t RunInfo::*, double RunInfo::*>;
+  const char* name;
+  const char* unit;
+  Field field;
+};
+
+/// Every RunInfo member, in file order.
+const std::array<RunAttribute, 12>& run_attributes();
+} // namespace shearbox::results_schema

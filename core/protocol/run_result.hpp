@@ -1,0 +1,39 @@
+#pragma once
+// What a direct shear test produces: its parameters, facts about the run, the recorded curve and
+// the snapshots. Plain data, so the results file, the GUI and a study runner share it without
+// depending on the engine.
+#include "io/parameters.hpp"
+#include "measure/curve_point.hpp"
+#include "measure/snapshot.hpp"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+/// Facts about the run that are not parameters.
+struct RunInfo
+{
+  std::string shearbox_version;
+  std::string status;  ///< "complete", "interrupted", "failed: <reason>"
+  std::string created; ///< ISO 8601 UTC time of writing
+  std::int64_t particle_count = 0;
+  double time_step = 0.0;          ///< s
+  double critical_time_step = 0.0; ///< s, estimate of the stability limit
+  double density_scale = 1.0;      ///< inertial mass multiplier actually used (1 = none)
+  std::int64_t threads = 1;
+  double wall_seconds = 0.0;
+  std::int64_t steps = 0;
+  double specimen_height = 0.0; ///< m, cap height at the start of shear (h0)
+  double solid_volume = 0.0;    ///< m^3
+};
+
+struct RunResult
+{
+  Parameters parameters;
+  RunInfo info;
+  std::vector<CurvePoint> curve;
+  std::vector<Snapshot> snapshots;
+};
+} // namespace shearbox
