@@ -3,7 +3,7 @@
 // timed parts run at the real density with dt = 2e-7 s.
 #include "commands.hpp"
 
-#include "protocol/direct_shear_test.hpp"
+#include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -43,7 +43,7 @@ struct Timing
 };
 
 template <class F>
-Timing time_steps(DirectShearTest& test, std::int64_t steps, F&& advance)
+Timing time_steps(DirectShearProtocol& test, std::int64_t steps, F&& advance)
 {
   Simulation& sim = test.simulation();
   const std::int64_t builds = sim.neighbours().build_count();
@@ -52,10 +52,10 @@ Timing time_steps(DirectShearTest& test, std::int64_t steps, F&& advance)
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Timing t;
   t.seconds = s;
-  t.rate = double(sim.particles().size()) * double(steps) / s;
+  t.rate = double(sim.spheres().size()) * double(steps) / s;
   t.contacts_per_particle =
-    2.0 * double(sim.contact_statistics().particle_contacts) / double(sim.particles().size());
-  t.listed_pairs_per_particle = double(sim.neighbours().partner.size()) / double(sim.particles().size());
+    2.0 * double(sim.contact_statistics().particle_contacts) / double(sim.spheres().size());
+  t.listed_pairs_per_particle = double(sim.state().contacts.pairs.size()) / double(sim.spheres().size());
   t.neighbour_builds = sim.neighbours().build_count() - builds;
   return t;
 }
@@ -80,12 +80,12 @@ int run_bench(const BenchOptions& o)
   p.set("specimen.max_equilibrium_steps", std::int64_t(100000));
   p.set("test.max_consolidation_steps", std::int64_t(4000));
   const auto t0 = std::chrono::steady_clock::now();
-  DirectShearTest test(p);
+  DirectShearProtocol test(p);
   Simulation& sim = test.simulation();
   test.generate();
   test.equilibrate();
   test.consolidate();
-  Particles& particles = sim.particles();
+  const Spheres& particles = sim.spheres();
   sim.walls()[test.box().cap].velocity = Vec3::Zero();
   sim.run(3000);
   const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

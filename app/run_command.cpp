@@ -5,7 +5,7 @@
 #include "io/config.hpp"
 #include "io/results_file.hpp"
 #include "measure/curve_summary.hpp"
-#include "protocol/direct_shear_test.hpp"
+#include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -83,7 +83,7 @@ int run_test(const RunOptions& o)
     TerminalProgress progress(o.quiet, &interrupt_requested);
     try
     {
-      DirectShearTest test(parameters, &progress);
+      DirectShearProtocol test(parameters, &progress);
       result = test.run();
     }
     catch (const ConfigError& e)

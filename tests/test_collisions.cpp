@@ -19,18 +19,18 @@ struct Collision
 /// Two equal spheres approaching head-on at +-v along x.
 Collision two_sphere_collision(double r, double v, double beta, double dt)
 {
-  Particles p;
-  p.add(Vec3(-r - 1e-5, 0, 0), r, density, 1.0);
-  p.add(Vec3(r + 1e-5, 0, 0), r, density, 1.0);
-  p.velocity[0] = Vec3(v, 0, 0);
-  p.velocity[1] = Vec3(-v, 0, 0);
-  Simulation sim(std::move(p), {}, law(0.3, 0.25, beta), law(0.0, 0.0), settings(dt));
+  SimulationState p;
+  p.add_sphere(Vec3(-r - 1e-5, 0, 0), r, density, 1.0);
+  p.add_sphere(Vec3(r + 1e-5, 0, 0), r, density, 1.0);
+  p.bodies.velocity[0] = Vec3(v, 0, 0);
+  p.bodies.velocity[1] = Vec3(-v, 0, 0);
+  Simulation sim(std::move(p), law(0.3, 0.25, beta), law(0.0, 0.0), settings(dt));
   Collision c;
   bool touched = false;
   for (int n = 0; n < 1000000; ++n)
   {
     sim.step();
-    const double gap = (sim.particles().position[1] - sim.particles().position[0]).norm() - 2 * r;
+    const double gap = (sim.bodies().position[1] - sim.bodies().position[0]).norm() - 2 * r;
     if (gap < 0)
     {
       touched = true;
@@ -39,22 +39,23 @@ Collision two_sphere_collision(double r, double v, double beta, double dt)
     else if (touched)
       break;
   }
-  c.restitution = (sim.particles().velocity[1].x() - sim.particles().velocity[0].x()) / (2 * v);
+  c.restitution = (sim.bodies().velocity[1].x() - sim.bodies().velocity[0].x()) / (2 * v);
   return c;
 }
 
 Collision wall_collision(double r, double v, double dt)
 {
-  Particles p;
-  p.add(Vec3(0, 0, r + 1e-5), r, density, 1.0);
-  p.velocity[0] = Vec3(0, 0, -v);
-  Simulation sim(std::move(p), {floor_wall()}, law(0.3, 0.25), law(0.0, 0.25), settings(dt));
+  SimulationState p;
+  p.add_sphere(Vec3(0, 0, r + 1e-5), r, density, 1.0);
+  p.bodies.velocity[0] = Vec3(0, 0, -v);
+  p.walls = {floor_wall()};
+  Simulation sim(std::move(p), law(0.3, 0.25), law(0.0, 0.25), settings(dt));
   Collision c;
   bool touched = false;
   for (int n = 0; n < 1000000; ++n)
   {
     sim.step();
-    if (sim.particles().position[0].z() < r)
+    if (sim.bodies().position[0].z() < r)
     {
       touched = true;
       c.duration += dt;
@@ -62,7 +63,7 @@ Collision wall_collision(double r, double v, double dt)
     else if (touched)
       break;
   }
-  c.restitution = sim.particles().velocity[0].z() / v;
+  c.restitution = sim.bodies().velocity[0].z() / v;
   return c;
 }
 } // namespace
@@ -106,12 +107,13 @@ TEST(Collision, WallEdgePushesAlongTheLineFromEdgeToCentre)
   // A sphere just beyond the edge x = 0.05 of the floor, centre below the floor's top surface
   // level + r: the contact is with the edge, so the force points from the edge to the centre.
   const double r = 1e-3;
-  Particles p;
+  SimulationState p;
   const Vec3 centre(0.05 + 0.6 * r, 0, 0.6 * r);
-  p.add(centre, r, density, 1.0);
-  Simulation sim(std::move(p), {floor_wall()}, law(0.3, 0.0), law(0.0, 0.0), settings(1e-8));
+  p.add_sphere(centre, r, density, 1.0);
+  p.walls = {floor_wall()};
+  Simulation sim(std::move(p), law(0.3, 0.0), law(0.0, 0.0), settings(1e-8));
   sim.step();
-  const Vec3 f = sim.particles().force[0];
+  const Vec3 f = sim.bodies().force[0];
   const Vec3 expected_direction = (centre - Vec3(0.05, 0, 0)).normalized();
   EXPECT_GT(f.norm(), 0.0);
   EXPECT_NEAR(f.normalized().dot(expected_direction), 1.0, 1e-9);

@@ -1,6 +1,6 @@
 // Closed-form checks of each slot of the rolling resistance linear law, evaluated directly.
 #include "contact/contact_law.hpp"
-#include "contact/law_registry.hpp"
+#include "io/contact_law_config.hpp"
 #include "contact/stiffness.hpp"
 #include "util/error.hpp"
 

@@ -18,18 +18,19 @@ namespace
 Simulation gas_in_a_box(double mu, double mu_r)
 {
   const ShearBox box = make_shear_box(ShearBoxGeometry{0.012, 0.012, 0.012, 0.003, 0.005});
-  Particles p;
+  SimulationState p;
   SeededRandom random(7);
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j)
       for (int k = 0; k < 4; ++k)
       {
         const double r = random.uniform(1.1e-3, 1.4e-3); // nearly touching: many collisions
-        p.add(Vec3(0.0015 + 0.003 * i, 0.0015 + 0.003 * j, 0.0015 + 0.003 * k), r, density, 1.0);
-        p.velocity.back() = Vec3(random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3));
-        p.spin.back() = Vec3(random.uniform(-50, 50), random.uniform(-50, 50), random.uniform(-50, 50));
+        p.add_sphere(Vec3(0.0015 + 0.003 * i, 0.0015 + 0.003 * j, 0.0015 + 0.003 * k), r, density, 1.0);
+        p.bodies.velocity.back() = Vec3(random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3));
+        p.bodies.spin.back() = Vec3(random.uniform(-50, 50), random.uniform(-50, 50), random.uniform(-50, 50));
       }
-  return Simulation(std::move(p), box.walls, law(mu, mu_r), law(mu, mu_r), settings(5e-8, 9.81));
+  p.walls = box.walls;
+  return Simulation(std::move(p), law(mu, mu_r), law(mu, mu_r), settings(5e-8, 9.81));
 }
 } // namespace
 
@@ -70,59 +71,65 @@ TEST(NeighbourList, FindsExactlyThePairsWithinReachAndKeepsHistory)
   SpecimenSpec spec;
   spec.upper = Vec3(0.025, 0.025, 0.025);
   spec.porosity = 0.6;
-  Particles p = generate_specimen(spec, density, 1.0, 1.0);
-  ASSERT_GT(p.size(), 2048u); // large enough for the threaded path
+  SimulationState p = generate_specimen(spec, density, 1.0, 1.0);
+  std::vector<Vec3>& x = p.bodies.position;
+  const std::vector<double>& radius = p.spheres.radius;
+  ASSERT_GT(x.size(), 2048u); // large enough for the threaded path
   ThreadPool pool(2);
   NeighbourList list;
+  ContactStore store;
   const double skin = 1e-4;
-  list.build(p, {}, skin, pool);
+  list.build(x, radius, {}, skin, 0.0, pool, store);
   std::set<std::pair<std::uint32_t, std::uint32_t>> expected, found;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t j = i + 1; j < p.size(); ++j)
-      if ((p.position[i] - p.position[j]).norm() < p.radius[i] + p.radius[j] + skin)
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::uint32_t j = i + 1; j < x.size(); ++j)
+      if ((x[i] - x[j]).norm() < radius[i] + radius[j] + skin)
         expected.insert({i, j});
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t q = list.pair_begin[i]; q < list.pair_begin[i + 1]; ++q)
-      found.insert({i, list.partner[q]});
+  const ContactTable& pairs = store.pairs;
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::uint32_t q = pairs.begin[i]; q < pairs.begin[i + 1]; ++q)
+      found.insert({i, pairs.other[q]});
   EXPECT_EQ(found, expected);
   // Incoming lists are the transpose of the pair list.
   std::size_t incoming = 0;
-  for (std::uint32_t k = 0; k < p.size(); ++k)
+  for (std::uint32_t k = 0; k < x.size(); ++k)
     for (std::uint32_t q = list.incoming_begin[k]; q < list.incoming_begin[k + 1]; ++q, ++incoming)
-      ASSERT_EQ(list.partner[list.incoming_pair[q]], k);
+      ASSERT_EQ(pairs.other[list.incoming_pair[q]], k);
   EXPECT_EQ(incoming, expected.size());
 
   // History survives a rebuild for pairs that stay listed.
-  for (std::size_t q = 0; q < list.pair_history.size(); ++q)
-    list.pair_history[q].shear_force = Vec3(double(q), 0, 0);
+  for (std::size_t q = 0; q < store.pairs.history.size(); ++q)
+    store.pairs.history[q].shear_force = Vec3(double(q), 0, 0);
   std::map<std::pair<std::uint32_t, std::uint32_t>, double> tagged;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t q = list.pair_begin[i]; q < list.pair_begin[i + 1]; ++q)
-      tagged[{i, list.partner[q]}] = double(q);
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::uint32_t q = pairs.begin[i]; q < pairs.begin[i + 1]; ++q)
+      tagged[{i, pairs.other[q]}] = double(q);
   SeededRandom random(3);
-  for (Vec3& x : p.position)
-    x += Vec3(random.uniform(-2e-5, 2e-5), random.uniform(-2e-5, 2e-5), random.uniform(-2e-5, 2e-5));
-  list.build(p, {}, skin, pool);
+  for (Vec3& xi : x)
+    xi += Vec3(random.uniform(-2e-5, 2e-5), random.uniform(-2e-5, 2e-5), random.uniform(-2e-5, 2e-5));
+  list.build(x, radius, {}, skin, 0.0, pool, store);
   int carried = 0;
-  for (std::uint32_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t q = list.pair_begin[i]; q < list.pair_begin[i + 1]; ++q)
+  for (std::uint32_t i = 0; i < x.size(); ++i)
+    for (std::uint32_t q = pairs.begin[i]; q < pairs.begin[i + 1]; ++q)
     {
-      auto it = tagged.find({i, list.partner[q]});
+      auto it = tagged.find({i, pairs.other[q]});
       const double want = it == tagged.end() ? 0.0 : it->second;
-      ASSERT_EQ(list.pair_history[q].shear_force.x(), want);
+      ASSERT_EQ(pairs.history[q].shear_force.x(), want);
       carried += it != tagged.end();
     }
   EXPECT_GT(carried, 1000);
+  // Some tagged pairs moved out of reach: the build says it dropped state.
+  EXPECT_GT(list.dropped_with_state(), 0u);
 }
 
 TEST(NeighbourList, AsksForARebuildOnlyWhenAContactCouldBeMissed)
 {
-  Particles p;
-  p.add(Vec3(0, 0, 0), 1e-3, density, 1.0);
+  SimulationState p;
+  p.add_sphere(Vec3(0, 0, 0), 1e-3, density, 1.0);
   ThreadPool pool(1);
   NeighbourList list;
   std::vector<Wall> walls{floor_wall()};
-  list.build(p, walls, 2e-4, pool);
+  list.build(p.bodies.position, p.spheres.radius, walls, 2e-4, 0.0, pool, p.contacts);
   EXPECT_FALSE(list.needs_rebuild(0.9e-4, walls));
   EXPECT_TRUE(list.needs_rebuild(1.0e-4, walls));
   walls[0].origin.z() += 1.5e-4; // a wall moving towards the particle

@@ -1,7 +1,7 @@
 // The direct shear protocol on small specimens: the cap servo reaches and holds the target
 // stress, runs are reproducible from the seed and independent of the thread count, and bad
 // time steps are refused with the stiffness that limits them.
-#include "protocol/direct_shear_test.hpp"
+#include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
 #include "util/error.hpp"
 
@@ -45,7 +45,7 @@ TEST(DirectShearProtocol, ServoReachesAndHoldsTheTargetWithinOnePercent)
   p.set("specimen.scale", 3.0);
   p.set("test.normal_stress", 100e3);
   p.set("solver.threads", std::int64_t(1));
-  DirectShearTest test(p);
+  DirectShearProtocol test(p);
   test.generate();
   test.equilibrate();
   test.consolidate();
@@ -71,11 +71,11 @@ TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)
   {
     Parameters p = small_box(threads);
     p.set("specimen.seed", seed);
-    DirectShearTest test(p);
+    DirectShearProtocol test(p);
     EXPECT_EQ(test.simulation().thread_count(), threads);
     test.generate();
     test.advance(1000, true);
-    return test.simulation().particles().position;
+    return test.simulation().bodies().position;
   };
   const auto one = positions_after(1, 5);
   const auto again = positions_after(1, 5);
@@ -95,7 +95,7 @@ TEST(DirectShearProtocol, TooLargeATimeStepIsRefusedNamingTheStiffness)
   p.set("solver.time_step", 1e-5);
   try
   {
-    DirectShearTest test(p);
+    DirectShearProtocol test(p);
     FAIL() << "accepted an unstable time step";
   }
   catch (const ConfigError& e)
@@ -109,7 +109,7 @@ TEST(DirectShearProtocol, DivergingRunStopsWithADiagnosis)
 {
   // Ten times the critical step (beyond 2 sqrt(m/k) for every motion): the packing blows up.
   Parameters p = small_box(1);
-  DirectShearTest test(p);
+  DirectShearProtocol test(p);
   test.simulation().set_time_step(test.result().info.critical_time_step * 10.0);
   EXPECT_THROW(
     {

@@ -8,7 +8,7 @@
 // packing apart (2.0-3.0; from 2.5 on within 2 000 steps). The survey is in
 // docs/time_step.md.
 #include "io/parameters.hpp"
-#include "protocol/direct_shear_test.hpp"
+#include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
 
 #include <gtest/gtest.h>
@@ -39,7 +39,7 @@ Outcome shake_at(double factor, double alpha, std::int64_t steps)
   p.set("test.shear_displacement", 0.002);
   p.set("test.snapshot_displacements", std::vector<double>{0.0});
   p.set("solver.threads", std::int64_t(1));
-  DirectShearTest test(p);
+  DirectShearProtocol test(p);
   test.generate();
   test.equilibrate();
   test.consolidate();
@@ -49,14 +49,14 @@ Outcome shake_at(double factor, double alpha, std::int64_t steps)
   sim.set_local_damping(alpha);
   sim.set_time_step(factor * test.result().info.critical_time_step);
 
-  Particles& particles = sim.particles();
+  Bodies& particles = sim.bodies();
   const double elastic_start = sim.energy().elastic;
   SeededRandom random(7);
   auto random_vector = [&] { return Vec3(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1)); };
   for (std::size_t i = 0; i < particles.size(); ++i)
   {
     particles.velocity[i] = random_vector();
-    particles.spin[i] = random_vector() / particles.radius[i];
+    particles.spin[i] = random_vector() / sim.spheres().radius[i];
   }
   const double scale = std::sqrt(0.1 * elastic_start / sim.energy().kinetic);
   for (std::size_t i = 0; i < particles.size(); ++i)

@@ -15,16 +15,17 @@ constexpr double r = 1e-3, g = 9.81, dt = 2e-7;
 Simulation sphere_on_floor(double mu_wall, double mu_r_wall, const Vec3& v0, const Vec3& w0)
 {
   const double kn = ContactStiffness{emod, 1.0}.normal_particle_wall(r);
-  Particles p;
-  p.add(Vec3(0, 0, r - sphere_mass(r) * g / kn), r, density, 1.0); // at rest on its spring
-  p.velocity[0] = v0;
-  p.spin[0] = w0;
+  SimulationState p;
+  p.add_sphere(Vec3(0, 0, r - sphere_mass(r) * g / kn), r, density, 1.0); // at rest on its spring
+  p.bodies.velocity[0] = v0;
+  p.bodies.spin[0] = w0;
   // A normal dashpot at the wall removes vertical ringing; it does not act tangentially.
   ContactLaw wall{NormalLinear{}, ViscousDamping{0.7, 0.0}, TangentialCoulomb{mu_wall},
                   ContactLaw::Rolling{NoRolling{}}};
   if (mu_r_wall > 0)
     wall.rolling = RollingLinear{mu_r_wall};
-  return Simulation(std::move(p), {floor_wall()}, law(0.3, 0.0), wall, settings(dt, g));
+  p.walls = {floor_wall()};
+  return Simulation(std::move(p), law(0.3, 0.0), wall, settings(dt, g));
 }
 } // namespace
 
@@ -35,10 +36,10 @@ TEST(WallContact, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths)
   const int slip_steps = int(2.0 * v0 / (7.0 * mu * g) / dt); // closed-form end of slip
   sim.run(slip_steps / 2);
   const double t = sim.time();
-  EXPECT_NEAR(sim.particles().velocity[0].x(), v0 - mu * g * t, 0.01 * v0);
+  EXPECT_NEAR(sim.bodies().velocity[0].x(), v0 - mu * g * t, 0.01 * v0);
   sim.run(2 * slip_steps);
-  EXPECT_NEAR(sim.particles().velocity[0].x(), 5.0 / 7.0 * v0, 0.005 * v0);
-  EXPECT_NEAR(sim.particles().spin[0].y() * r, 5.0 / 7.0 * v0, 0.005 * v0);
+  EXPECT_NEAR(sim.bodies().velocity[0].x(), 5.0 / 7.0 * v0, 0.005 * v0);
+  EXPECT_NEAR(sim.bodies().spin[0].y() * r, 5.0 / 7.0 * v0, 0.005 * v0);
 }
 
 TEST(WallContact, RollingResistanceDeceleratesAtMuRGOverSevenFifths)
@@ -46,12 +47,12 @@ TEST(WallContact, RollingResistanceDeceleratesAtMuRGOverSevenFifths)
   const double mu_r = 0.1, v0 = 0.05;
   Simulation sim = sphere_on_floor(0.8, mu_r, Vec3(v0, 0, 0), Vec3(0, v0 / r, 0));
   sim.run(5000); // let the rolling moment reach its limit
-  const double t0 = sim.time(), v_start = sim.particles().velocity[0].x();
+  const double t0 = sim.time(), v_start = sim.bodies().velocity[0].x();
   sim.run(100000);
-  const double decel = (v_start - sim.particles().velocity[0].x()) / (sim.time() - t0);
+  const double decel = (v_start - sim.bodies().velocity[0].x()) / (sim.time() - t0);
   EXPECT_NEAR(decel, mu_r * g / 1.4, 0.02 * mu_r * g / 1.4);
   // Still rolling, not sliding: contact point at rest relative to the floor.
-  EXPECT_NEAR(sim.particles().velocity[0].x(), sim.particles().spin[0].y() * r, 1e-4 * v0);
+  EXPECT_NEAR(sim.bodies().velocity[0].x(), sim.bodies().spin[0].y() * r, 1e-4 * v0);
 }
 
 TEST(WallContact, RestingSphereCarriesItsWeightAndIsInEquilibrium)
@@ -60,5 +61,5 @@ TEST(WallContact, RestingSphereCarriesItsWeightAndIsInEquilibrium)
   sim.run(20000);
   // The force the sphere exerts on the floor is its weight, downwards.
   EXPECT_NEAR(sim.walls()[0].force.z(), -sphere_mass(r) * g, 1e-6 * sphere_mass(r) * g);
-  EXPECT_LT(sim.particles().velocity[0].norm(), 1e-6);
+  EXPECT_LT(sim.bodies().velocity[0].norm(), 1e-6);
 }

@@ -1,6 +1,7 @@
 #pragma once
 // What a contact law needs to know about one contact, computed once per contact per step and
-// passed by const& to each slot of the law; and the history the law carries between steps.
+// passed by const& to each slot of the law, and what the law hands back.
+#include "contact/contact_history.hpp"
 #include "model/vec3.hpp"
 
 namespace shearbox
@@ -16,13 +17,6 @@ struct ContactGeometry
   double normal_stiffness;  ///< N/m, k_n
   double shear_stiffness;   ///< N/m, k_s
   double dt;                ///< s
-};
-
-/// State carried by a contact from one step to the next. Zero for a new contact.
-struct ContactHistory
-{
-  Vec3 shear_force = Vec3::Zero();    ///< N, linear shear spring force on i (incremental)
-  Vec3 rolling_moment = Vec3::Zero(); ///< N m, rolling resistance moment on i (incremental)
 };
 
 /// Result of a contact law on particle i (particle j, or the wall, gets the opposite).

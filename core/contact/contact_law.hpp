@@ -8,6 +8,7 @@
 #include "contact/rolling_linear.hpp"
 #include "contact/tangential_coulomb.hpp"
 
+#include <algorithm>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -36,7 +37,21 @@ struct ContactLaw
   /// Calls f(law) with a ResolvedLaw: the same law with every slot's type known at compile time.
   template <class F>
   decltype(auto) resolve(F&& f) const;
+
+  /// How far beyond touching (m, gap between the surfaces) the law still acts: the neighbour
+  /// lists must list a pair that close. 0 for laws that act only while the spheres overlap.
+  [[nodiscard]] double interaction_range() const;
 };
+
+/// A slot law that acts beyond touching (an adhesive one) says how far with interaction_range().
+template <class Slot>
+constexpr double slot_interaction_range(const Slot& slot)
+{
+  if constexpr (requires { slot.interaction_range(); })
+    return slot.interaction_range();
+  else
+    return 0.0;
+}
 
 template <class N, class D, class T, class R>
 inline ContactResult evaluate_contact(const N& normal, const D& damping, const T& tangential,
@@ -73,6 +88,13 @@ struct ResolvedLaw
   {
     return evaluate_contact(normal, damping, tangential, rolling, g, history);
   }
+
+  /// See ContactLaw::interaction_range(); a compile-time zero for laws acting only in overlap.
+  [[nodiscard]] double interaction_range() const
+  {
+    return std::max({slot_interaction_range(normal), slot_interaction_range(damping),
+                     slot_interaction_range(tangential), slot_interaction_range(rolling)});
+  }
 };
 
 template <class F>
@@ -85,6 +107,11 @@ decltype(auto) ContactLaw::resolve(F&& f) const
                               std::decay_t<decltype(t)>, std::decay_t<decltype(r)>>;
       return f(Law{n, d, t, r});
     });
+}
+
+inline double ContactLaw::interaction_range() const
+{
+  return resolve([](const auto& law) { return law.interaction_range(); });
 }
 
 /// Convenience for tests and one-off evaluations: dispatches and evaluates one contact.

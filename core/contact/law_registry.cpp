@@ -1,67 +1,93 @@
 #include "contact/law_registry.hpp"
 
-#include "util/error.hpp"
-
-#include <fmt/format.h>
-
 #include <functional>
-#include <map>
+#include <stdexcept>
+#include <utility>
 
 namespace shearbox
 {
 namespace
 {
-struct Coefficients
-{
-  double friction;
-  double rolling_friction;
-  double normal_damping;
-  double shear_damping;
-};
-
 template <class Slot>
-using Factory = std::function<Slot(const Coefficients&)>;
+using Table = std::vector<std::pair<std::string, std::function<Slot(const LawCoefficients&)>>>;
 
-template <class Slot>
-Slot make_slot(const std::map<std::string, Factory<Slot>>& table, const std::string& slot,
-               const std::string& name, const Coefficients& c)
+const Table<ContactLaw::Normal>& normal_laws()
 {
-  auto it = table.find(name);
-  if (it == table.end())
-    throw ConfigError(fmt::format("contact.{} = {}: no such law", slot, name));
-  return it->second(c);
+  static const Table<ContactLaw::Normal> table{
+    {"linear", [](const LawCoefficients&) { return NormalLinear{}; }}};
+  return table;
 }
-} // namespace
 
-ContactLaw make_contact_law(const Parameters& p, ContactKind kind)
+const Table<ContactLaw::Damping>& damping_laws()
 {
-  const bool wall = kind == ContactKind::ParticleWall;
-  const Coefficients c{
-    p.real(wall ? "material.wall_friction" : "material.friction"),
-    p.real(wall ? "material.wall_rolling_friction" : "material.rolling_friction"),
-    p.real("material.normal_damping"), p.real("material.shear_damping")};
-
-  static const std::map<std::string, Factory<ContactLaw::Normal>> normal{
-    {"linear", [](const Coefficients&) { return NormalLinear{}; }}};
-  static const std::map<std::string, Factory<ContactLaw::Damping>> damping{
-    {"none", [](const Coefficients&) { return NoDamping{}; }},
+  static const Table<ContactLaw::Damping> table{
     {"viscous",
-     [](const Coefficients& k) -> ContactLaw::Damping
+     [](const LawCoefficients& k) -> ContactLaw::Damping
      {
        // Zero ratios make the dashpots vanish; skip their cost entirely.
        if (k.normal_damping == 0.0 && k.shear_damping == 0.0)
          return NoDamping{};
        return ViscousDamping{k.normal_damping, k.shear_damping};
-     }}};
-  static const std::map<std::string, Factory<ContactLaw::Tangential>> tangential{
-    {"coulomb", [](const Coefficients& k) { return TangentialCoulomb{k.friction}; }}};
-  static const std::map<std::string, Factory<ContactLaw::Rolling>> rolling{
-    {"none", [](const Coefficients&) { return NoRolling{}; }},
-    {"linear", [](const Coefficients& k) { return RollingLinear{k.rolling_friction}; }}};
+     }},
+    {"none", [](const LawCoefficients&) { return NoDamping{}; }}};
+  return table;
+}
 
-  return ContactLaw{make_slot(normal, "normal", p.text("contact.normal"), c),
-                    make_slot(damping, "damping", p.text("contact.damping"), c),
-                    make_slot(tangential, "tangential", p.text("contact.tangential"), c),
-                    make_slot(rolling, "rolling", p.text("contact.rolling"), c)};
+const Table<ContactLaw::Tangential>& tangential_laws()
+{
+  static const Table<ContactLaw::Tangential> table{
+    {"coulomb", [](const LawCoefficients& k) { return TangentialCoulomb{k.friction}; }}};
+  return table;
+}
+
+const Table<ContactLaw::Rolling>& rolling_laws()
+{
+  static const Table<ContactLaw::Rolling> table{
+    {"linear", [](const LawCoefficients& k) { return RollingLinear{k.rolling_friction}; }},
+    {"none", [](const LawCoefficients&) { return NoRolling{}; }}};
+  return table;
+}
+
+template <class Slot>
+std::vector<std::string> names_of(const Table<Slot>& table)
+{
+  std::vector<std::string> names;
+  for (const auto& [name, make] : table)
+    names.push_back(name);
+  return names;
+}
+
+template <class Slot>
+Slot make(const Table<Slot>& table, const char* slot, const std::string& name, const LawCoefficients& k)
+{
+  for (const auto& [known, factory] : table)
+    if (known == name)
+      return factory(k);
+  throw std::invalid_argument(std::string("contact.") + slot + " = " + name + ": no such law");
+}
+} // namespace
+
+const std::vector<std::string>& law_names(LawSlot slot)
+{
+  static const std::vector<std::string> normal = names_of(normal_laws());
+  static const std::vector<std::string> damping = names_of(damping_laws());
+  static const std::vector<std::string> tangential = names_of(tangential_laws());
+  static const std::vector<std::string> rolling = names_of(rolling_laws());
+  switch (slot)
+  {
+    case LawSlot::Normal: return normal;
+    case LawSlot::Damping: return damping;
+    case LawSlot::Tangential: return tangential;
+    case LawSlot::Rolling: return rolling;
+  }
+  return normal;
+}
+
+ContactLaw make_contact_law(const LawNames& names, const LawCoefficients& k)
+{
+  return ContactLaw{make(normal_laws(), "normal", names.normal, k),
+                    make(damping_laws(), "damping", names.damping, k),
+                    make(tangential_laws(), "tangential", names.tangential, k),
+                    make(rolling_laws(), "rolling", names.rolling, k)};
 }
 } // namespace shearbox

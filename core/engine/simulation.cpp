@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <thread>
 #include <utility>
@@ -25,34 +26,53 @@ inline Vec3 damped(const Vec3& f, const Vec3& v, double alpha)
 }
 } // namespace
 
-Simulation::Simulation(Particles particles, std::vector<Wall> walls, ContactLaw particle_law,
-                       ContactLaw wall_law, SimulationSettings settings)
-  : particles_(std::move(particles))
-  , walls_(std::move(walls))
+Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLaw wall_law,
+                       SimulationSettings settings)
+  : state_(std::move(state))
   , particle_law_(std::move(particle_law))
   , wall_law_(std::move(wall_law))
   , settings_(settings)
   , pool_(std::make_unique<ThreadPool>(settings.threads))
 {
-  for (const Wall& w : walls_)
+  require_lone_spheres();
+  for (const Wall& w : state_.walls)
     wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
   thread_max_displacement2_.assign(pool_->size(), 0.0);
   sweep_done_ = std::make_unique<SweepDone[]>(pool_->size());
   update_neighbours(); // so measurements are valid before the first step
 }
 
-void Simulation::radii_changed()
+void Simulation::require_lone_spheres() const
 {
+  if (!state_.lone_spheres_only())
+    throw std::invalid_argument(
+      "the engine integrates lone spheres only: bodies made of several spheres (clumps) have no "
+      "integrator yet");
+}
+
+void Simulation::set_sphere_radius(std::size_t sphere, double radius, double density,
+                                   double density_scale)
+{
+  state_.set_sphere_radius(sphere, radius, density, density_scale);
   // Radius growth counts like motion towards the neighbours: fold it into the rebuild test.
-  radius_growth_ = neighbours_.valid() ? neighbours_.max_radius_growth(particles_) : 0.0;
+  if (neighbours_.valid())
+    radius_growth_ = std::max(radius_growth_, radius - neighbours_.radius_at_build(sphere));
 }
 
 void Simulation::calm()
 {
-  for (Vec3& v : particles_.velocity)
+  for (Vec3& v : state_.bodies.velocity)
     v.setZero();
-  for (Vec3& w : particles_.spin)
+  for (Vec3& w : state_.bodies.spin)
     w.setZero();
+}
+
+void Simulation::reorder(const std::vector<std::uint32_t>& order)
+{
+  state_.reorder(order);
+  require_lone_spheres();
+  neighbours_.invalidate();
+  update_neighbours();
 }
 
 void Simulation::run(std::int64_t n)
@@ -69,37 +89,45 @@ void Simulation::step()
     { wall_law_.resolve([&](const auto& wall_law) { compute_and_move(pair_law, wall_law); }); });
   sum_wall_forces();
   move_walls();
-  time_ += settings_.time_step;
-  ++steps_;
+  state_.time += settings_.time_step;
+  ++state_.step;
 }
 
 void Simulation::update_neighbours()
 {
-  if (!neighbours_.needs_rebuild(max_displacement_ + radius_growth_, walls_))
+  const std::int64_t interval = settings_.neighbour_rebuild_interval;
+  const bool scheduled = interval > 0 && state_.step - last_build_step_ >= interval;
+  if (!scheduled && !neighbours_.needs_rebuild(max_displacement_ + radius_growth_, state_.walls))
     return;
-  neighbours_.build(particles_, walls_, settings_.skin, *pool_);
+  neighbours_.build(state_.bodies.position, state_.spheres.radius, state_.walls, settings_.skin,
+                    particle_law_.interaction_range(), *pool_, state_.contacts);
+  // The engine before the redesign forgot at every rebuild which pairs touched (their history
+  // stayed); kept in this one commit so the redesign can be compared byte for byte with it.
+  std::fill(state_.contacts.pairs.touching.begin(), state_.contacts.pairs.touching.end(), 0);
   // Results are recomputed before use each step; reset them so measurements taken between a
   // rebuild and the next force pass see no stale contacts.
-  pair_results_.assign(neighbours_.partner.size(), PairResult{});
-  pair_in_contact_.assign(neighbours_.partner.size(), 0);
-  wall_results_.assign(neighbours_.wall_index.size(), WallResult{});
+  pair_results_.assign(state_.contacts.pairs.size(), PairResult{});
+  wall_results_.assign(state_.contacts.walls.size(), WallResult{});
   split_work();
   max_displacement_ = 0.0;
   radius_growth_ = 0.0;
+  last_build_step_ = state_.step;
 }
 
 void Simulation::split_work()
 {
   const NeighbourList& nl = neighbours_;
-  const std::size_t n = particles_.size();
+  const ContactTable& pairs = state_.contacts.pairs;
+  const ContactTable& wall_table = state_.contacts.walls;
+  const std::size_t n = state_.spheres.size();
   const unsigned threads = pool_->size();
   // Rough costs in units of one listed pair: a particle's pairs, and its move (its incoming
   // pairs, wall candidates at ~6, its own update at ~8).
-  auto pair_cost = [&](std::size_t i) { return std::size_t(nl.pair_begin[i + 1] - nl.pair_begin[i]) + 2; };
+  auto pair_cost = [&](std::size_t i) { return std::size_t(pairs.begin[i + 1] - pairs.begin[i]) + 2; };
   auto move_cost = [&](std::size_t i)
   {
     return std::size_t(nl.incoming_begin[i + 1] - nl.incoming_begin[i]) +
-           6 * std::size_t(nl.wall_begin[i + 1] - nl.wall_begin[i]) + 8;
+           6 * std::size_t(wall_table.begin[i + 1] - wall_table.begin[i]) + 8;
   };
   auto serial = [&]
   {
@@ -115,7 +143,7 @@ void Simulation::split_work()
     auto partners_before = [&](std::size_t i, std::size_t start)
     {
       return nl.incoming_begin[i] < nl.incoming_begin[i + 1] &&
-             nl.incoming_pair[nl.incoming_begin[i]] < nl.pair_begin[start];
+             nl.incoming_pair[nl.incoming_begin[i]] < pairs.begin[start];
     };
     // Which particles wait depends on the split, and the split on what waits: the sweeps are
     // balanced (the waiting moves come after every sweep has ended); a few rounds settle both,
@@ -189,10 +217,13 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
 template <class PairLaw>
 void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
 {
-  const auto& x = particles_.position;
-  const auto& v = particles_.velocity;
-  const auto& w = particles_.spin;
-  const auto& radius = particles_.radius;
+  // Lone spheres: sphere i is body i.
+  Bodies& bodies = state_.bodies;
+  ContactTable& pairs = state_.contacts.pairs;
+  const auto& x = bodies.position;
+  const auto& v = bodies.velocity;
+  const auto& w = bodies.spin;
+  const auto& radius = state_.spheres.radius;
   const ContactStiffness& stiffness = settings_.stiffness;
   const Vec3 xi = x[i];
   const double ri = radius[i];
@@ -200,24 +231,25 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
   // memory (pair_results_), to be added when the partner moves.
   Vec3 force_i = Vec3::Zero();
   Vec3 torque_i = Vec3::Zero();
-  for (std::uint32_t p = neighbours_.pair_begin[i]; p < neighbours_.pair_begin[i + 1]; ++p)
+  for (std::uint32_t p = pairs.begin[i]; p < pairs.begin[i + 1]; ++p)
   {
-    const std::uint32_t j = neighbours_.partner[p];
+    const std::uint32_t j = pairs.other[p];
     const Vec3 d = xi - x[j];
-    const double rsum = ri + radius[j];
+    const double reach = ri + radius[j] + law.interaction_range();
     const double dist2 = d.squaredNorm();
     // Most listed pairs are not touching: only a contact that just opened is written to.
-    if (dist2 >= rsum * rsum)
+    if (dist2 >= reach * reach)
     {
-      if (pair_in_contact_[p])
+      if (pairs.touching[p])
       {
-        pair_in_contact_[p] = 0;
-        neighbours_.pair_history[p] = ContactHistory{};
+        pairs.touching[p] = 0;
+        pairs.history[p] = ContactHistory{};
         pair_results_[p] = PairResult{};
       }
       continue;
     }
-    pair_in_contact_[p] = 1;
+    pairs.touching[p] = 1;
+    const double rsum = ri + radius[j];
     const double dist = std::sqrt(dist2);
     ContactGeometry g;
     g.normal = d / dist;
@@ -229,13 +261,13 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
     const double inv_rsum = 1.0 / rsum; // shared by R_eff and k_n = pi r^2 E* / (R1 + R2)
     g.effective_radius = ri * radius[j] * inv_rsum;
     if constexpr (PairLaw::needs_effective_mass)
-      g.effective_mass = 1.0 / (particles_.inv_inertial_mass[i] + particles_.inv_inertial_mass[j]);
+      g.effective_mass = 1.0 / (bodies.inv_inertial_mass[i] + bodies.inv_inertial_mass[j]);
     else
       g.effective_mass = 0.0;
     g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j], inv_rsum);
     g.shear_stiffness = stiffness.shear(g.normal_stiffness);
     g.dt = settings_.time_step;
-    const ContactResult c = law(g, neighbours_.pair_history[p]);
+    const ContactResult c = law(g, pairs.history[p]);
     force_i += c.force;
     torque_i += arm_i.cross(c.force) + c.moment;
     PairResult& out = pair_results_[p];
@@ -243,43 +275,47 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
     out.torque_j = arm_j.cross(-c.force) - c.moment;
     out.normal_force = c.normal_force;
   }
-  particles_.force[i] = force_i;
-  particles_.torque[i] = torque_i;
+  bodies.force[i] = force_i;
+  bodies.torque[i] = torque_i;
 }
 
 template <class WallLaw>
 void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_move2)
 {
-  auto& x = particles_.position;
-  auto& v = particles_.velocity;
-  auto& w = particles_.spin;
+  Bodies& bodies = state_.bodies;
+  ContactTable& wall_table = state_.contacts.walls;
+  auto& x = bodies.position;
+  auto& v = bodies.velocity;
+  auto& w = bodies.spin;
   const double dt = settings_.time_step;
   const double alpha = settings_.local_damping;
   const NeighbourList& nl = neighbours_;
   // sum_own_pairs left the sums over i's own pairs; add the pairs in which i is the partner
   // (zero results for pairs apart: no branch to mispredict).
-  Vec3 f = particles_.force[i];
-  Vec3 t = particles_.torque[i];
+  Vec3 f = bodies.force[i];
+  Vec3 t = bodies.torque[i];
   for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
   {
     const PairResult& r = pair_results_[nl.incoming_pair[q]];
     f -= r.force;
     t += r.torque_j;
   }
-  const double ri = particles_.radius[i];
-  for (std::uint32_t e = nl.wall_begin[i]; e < nl.wall_begin[i + 1]; ++e)
+  const double ri = state_.spheres.radius[i];
+  for (std::uint32_t e = wall_table.begin[i]; e < wall_table.begin[i + 1]; ++e)
   {
-    const std::uint32_t wi = nl.wall_index[e];
-    const Wall& wall = walls_[wi];
+    const std::uint32_t wi = wall_table.other[e];
+    const Wall& wall = state_.walls[wi];
     const Vec3 d = x[i] - wall.closest_point(x[i]);
     const double dist2 = d.squaredNorm();
     WallResult& out = wall_results_[e];
     if (dist2 >= ri * ri)
     {
-      neighbours_.wall_history[e] = ContactHistory{};
+      wall_table.history[e] = ContactHistory{};
+      wall_table.touching[e] = 0;
       out = WallResult{};
       continue;
     }
+    wall_table.touching[e] = 1;
     const double dist = std::sqrt(dist2);
     ContactGeometry g;
     // A centre exactly on the wall plane has no closest-point direction: use the face normal.
@@ -290,42 +326,43 @@ void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_mo
     g.relative_spin = w[i];
     g.effective_radius = ri;
     if constexpr (WallLaw::needs_effective_mass)
-      g.effective_mass = 1.0 / particles_.inv_inertial_mass[i];
+      g.effective_mass = 1.0 / bodies.inv_inertial_mass[i];
     else
       g.effective_mass = 0.0;
     g.normal_stiffness = settings_.stiffness.normal_particle_wall(ri);
     g.shear_stiffness = settings_.stiffness.shear(g.normal_stiffness);
     g.dt = dt;
-    const ContactResult c = law(g, neighbours_.wall_history[e]);
+    const ContactResult c = law(g, wall_table.history[e]);
     out = WallResult{c.force, c.normal_force, g.normal_stiffness};
     f += c.force;
     t += arm.cross(c.force) + c.moment;
   }
-  f += particles_.mass[i] * settings_.gravity;
-  particles_.force[i] = f;
-  particles_.torque[i] = t;
+  f += bodies.mass[i] * settings_.gravity;
+  bodies.force[i] = f;
+  bodies.torque[i] = t;
   // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
-  v[i] += damped(f, v[i], alpha) * (particles_.inv_inertial_mass[i] * dt);
-  w[i] += damped(t, w[i], alpha) * (particles_.inv_inertial_moment[i] * dt);
+  // A lone sphere's inertia is isotropic: one principal moment serves all axes.
+  v[i] += damped(f, v[i], alpha) * (bodies.inv_inertial_mass[i] * dt);
+  w[i] += damped(t, w[i], alpha) * (bodies.inv_inertial_moment[i].x() * dt);
   x[i] += v[i] * dt;
   max_move2 = std::max(max_move2, (x[i] - nl.position_at_build(i)).squaredNorm());
 }
 
 void Simulation::sum_wall_forces()
 {
-  for (Wall& w : walls_)
+  for (Wall& w : state_.walls)
   {
     w.force = Vec3::Zero();
     w.stiffness_sum = 0.0;
     w.contact_count = 0;
   }
-  const NeighbourList& nl = neighbours_;
-  for (std::size_t e = 0; e < nl.wall_index.size(); ++e)
+  const ContactTable& wall_table = state_.contacts.walls;
+  for (std::size_t e = 0; e < wall_table.size(); ++e)
   {
     const WallResult& r = wall_results_[e];
     if (r.normal_stiffness == 0.0)
       continue;
-    Wall& w = walls_[nl.wall_index[e]];
+    Wall& w = state_.walls[wall_table.other[e]];
     w.force -= r.force;
     w.stiffness_sum += r.normal_stiffness;
     ++w.contact_count;
@@ -334,7 +371,7 @@ void Simulation::sum_wall_forces()
 
 void Simulation::move_walls()
 {
-  for (Wall& w : walls_)
+  for (Wall& w : state_.walls)
     w.origin += w.velocity * settings_.time_step;
 }
 
@@ -342,8 +379,9 @@ ContactStatistics Simulation::contact_statistics() const
 {
   ContactStatistics s;
   double force_sum = 0.0;
-  for (std::size_t p = 0; p < pair_results_.size(); ++p)
-    if (pair_in_contact_[p])
+  const ContactTable& pairs = state_.contacts.pairs;
+  for (std::size_t p = 0; p < pairs.size(); ++p)
+    if (pairs.touching[p])
     {
       ++s.particle_contacts;
       force_sum += pair_results_[p].force.norm();
@@ -357,21 +395,22 @@ ContactStatistics Simulation::contact_statistics() const
   const auto contacts = s.particle_contacts + s.wall_contacts;
   s.mean_contact_force = contacts ? force_sum / double(contacts) : 0.0;
   double unbalanced = 0.0;
-  for (const Vec3& f : particles_.force)
+  for (const Vec3& f : state_.bodies.force)
     unbalanced += f.norm();
-  s.mean_unbalanced_force = particles_.size() ? unbalanced / double(particles_.size()) : 0.0;
+  const std::size_t n = state_.bodies.size();
+  s.mean_unbalanced_force = n ? unbalanced / double(n) : 0.0;
   return s;
 }
 
 EnergyBudget Simulation::energy() const
 {
   EnergyBudget e;
-  const Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  const Bodies& b = state_.bodies;
+  for (std::size_t i = 0; i < b.size(); ++i)
   {
-    const double inertia = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
-    e.kinetic += 0.5 * p.mass[i] * p.velocity[i].squaredNorm() + 0.5 * inertia * p.spin[i].squaredNorm();
-    e.gravitational -= p.mass[i] * settings_.gravity.dot(p.position[i]);
+    e.kinetic += 0.5 * b.mass[i] * b.velocity[i].squaredNorm() +
+                 0.5 * b.inertia[i].x() * b.spin[i].squaredNorm();
+    e.gravitational -= b.mass[i] * settings_.gravity.dot(b.position[i]);
   }
   // Spring energies: F_n^2 / 2k_n + |F_s|^2 / 2k_s + |M_r|^2 / 2k_r.
   auto spring = [](double fn, const ContactHistory& h, double kn, double ks, double reff)
@@ -380,25 +419,27 @@ EnergyBudget Simulation::energy() const
     return 0.5 * fn * fn / kn + 0.5 * h.shear_force.squaredNorm() / ks +
            (kr > 0.0 ? 0.5 * h.rolling_moment.squaredNorm() / kr : 0.0);
   };
-  const NeighbourList& nl = neighbours_;
+  const ContactTable& pairs = state_.contacts.pairs;
+  const ContactTable& wall_table = state_.contacts.walls;
+  const auto& radius = state_.spheres.radius;
   const ContactStiffness& k = settings_.stiffness;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  for (std::size_t i = 0; i < radius.size(); ++i)
   {
-    for (std::uint32_t q = nl.pair_begin[i]; q < nl.pair_begin[i + 1]; ++q)
+    for (std::uint32_t q = pairs.begin[i]; q < pairs.begin[i + 1]; ++q)
     {
-      if (!pair_in_contact_[q])
+      if (!pairs.touching[q])
         continue;
-      const std::uint32_t j = nl.partner[q];
-      const double kn = k.normal_particle_particle(p.radius[i], p.radius[j]);
-      const double reff = p.radius[i] * p.radius[j] / (p.radius[i] + p.radius[j]);
-      e.elastic += spring(pair_results_[q].normal_force, nl.pair_history[q], kn, k.shear(kn), reff);
+      const std::uint32_t j = pairs.other[q];
+      const double kn = k.normal_particle_particle(radius[i], radius[j]);
+      const double reff = radius[i] * radius[j] / (radius[i] + radius[j]);
+      e.elastic += spring(pair_results_[q].normal_force, pairs.history[q], kn, k.shear(kn), reff);
     }
-    for (std::uint32_t q = nl.wall_begin[i]; q < nl.wall_begin[i + 1]; ++q)
+    for (std::uint32_t q = wall_table.begin[i]; q < wall_table.begin[i + 1]; ++q)
     {
       if (wall_results_[q].normal_stiffness <= 0.0)
         continue;
       const double kn = wall_results_[q].normal_stiffness;
-      e.elastic += spring(wall_results_[q].normal_force, nl.wall_history[q], kn, k.shear(kn), p.radius[i]);
+      e.elastic += spring(wall_results_[q].normal_force, wall_table.history[q], kn, k.shear(kn), radius[i]);
     }
   }
   return e;
@@ -407,98 +448,106 @@ EnergyBudget Simulation::energy() const
 std::size_t Simulation::memory_bytes() const
 {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  const Particles& p = particles_;
-  const NeighbourList& nl = neighbours_;
-  return bytes(p.position) + bytes(p.velocity) + bytes(p.spin) + bytes(p.force) + bytes(p.torque) +
-         bytes(p.radius) + bytes(p.mass) + bytes(p.inv_inertial_mass) + bytes(p.inv_inertial_moment) +
-         bytes(nl.pair_begin) + bytes(nl.partner) + bytes(nl.pair_history) + bytes(nl.incoming_begin) +
-         bytes(nl.incoming_pair) + bytes(nl.wall_begin) + bytes(nl.wall_index) + bytes(nl.wall_history) +
-         bytes(pair_results_) + bytes(pair_in_contact_) + bytes(wall_results_) + bytes(deferred_) +
-         bytes(deferred_list_) + p.size() * (sizeof(Vec3) + sizeof(double)); // at-build copies
+  std::size_t total = 0;
+  state_.bodies.for_each_field([&](const char*, const char*, const auto& a) { total += bytes(a); });
+  state_.spheres.for_each_field([&](const char*, const char*, const auto& a) { total += bytes(a); });
+  for (const ContactTable* t : {&state_.contacts.pairs, &state_.contacts.walls})
+    total += bytes(t->begin) + bytes(t->other) + bytes(t->history) + bytes(t->touching);
+  return total + neighbours_.memory_bytes() + bytes(pair_results_) + bytes(wall_results_) +
+         bytes(deferred_) + bytes(deferred_list_);
 }
 
 double Simulation::max_speed() const
 {
   double m = 0.0;
-  for (const Vec3& v : particles_.velocity)
+  for (const Vec3& v : state_.bodies.velocity)
     m = std::max(m, v.squaredNorm());
   return std::sqrt(m);
 }
 
 void Simulation::check_health(const Vec3& lower, const Vec3& upper) const
 {
-  const Particles& p = particles_;
-  for (std::size_t i = 0; i < p.size(); ++i)
+  const Bodies& b = state_.bodies;
+  const Spheres& spheres = state_.spheres;
+  for (std::size_t i = 0; i < b.size(); ++i)
   {
-    const Vec3& x = p.position[i];
-    if (!x.allFinite() || !p.velocity[i].allFinite() || !p.spin[i].allFinite())
+    const Vec3& x = b.position[i];
+    const double r = spheres.radius[i];
+    if (!x.allFinite() || !b.velocity[i].allFinite() || !b.spin[i].allFinite())
       throw SimulationError(fmt::format(
         "the simulation diverged at step {} (t = {:.6g} s): particle {} has a non-finite position "
         "or velocity. The time step {:.3g} s is probably too large for the contact stiffness "
         "(k_n up to {:.3g} N/m); lower solver.safety_factor or solver.time_step",
-        steps_, time_, i, settings_.time_step,
-        settings_.stiffness.normal_particle_wall(p.radius[i])));
+        state_.step, state_.time, spheres.id[i], settings_.time_step,
+        settings_.stiffness.normal_particle_wall(r)));
     if ((x.array() < lower.array()).any() || (x.array() > upper.array()).any())
       throw SimulationError(fmt::format(
         "particle {} escaped the box at step {} (t = {:.6g} s): position ({:.4g}, {:.4g}, {:.4g}) m "
         "is outside ({:.4g}..{:.4g}, {:.4g}..{:.4g}, {:.4g}..{:.4g}) m. Either the time step "
         "{:.3g} s is too large for k_n = {:.3g} N/m, or the walls leave an opening (check "
         "box.gap_wall_length and box.upper_extension)",
-        i, steps_, time_, x.x(), x.y(), x.z(), lower.x(), upper.x(), lower.y(), upper.y(),
-        lower.z(), upper.z(), settings_.time_step,
-        settings_.stiffness.normal_particle_wall(p.radius[i])));
+        spheres.id[i], state_.step, state_.time, x.x(), x.y(), x.z(), lower.x(), upper.x(),
+        lower.y(), upper.y(), lower.z(), upper.z(), settings_.time_step,
+        settings_.stiffness.normal_particle_wall(r)));
   }
 }
 
-void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference) const
+void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference_by_id) const
 {
-  const Particles& p = particles_;
-  s.step = steps_;
-  s.time = time_;
-  s.position = p.position;
-  s.radius = p.radius;
-  s.velocity = p.velocity;
-  s.spin = p.spin;
-  s.displacement.resize(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i)
-    s.displacement[i] = reference.size() == p.size() ? Vec3(p.position[i] - reference[i]) : Vec3::Zero();
+  const Bodies& b = state_.bodies;
+  const Spheres& spheres = state_.spheres;
+  const std::size_t n = spheres.size();
+  s.step = state_.step;
+  s.time = state_.time;
+  s.position = b.position;
+  s.radius = spheres.radius;
+  s.velocity = b.velocity;
+  s.spin = b.spin;
+  s.displacement.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const SphereId id = spheres.id[i];
+    s.displacement[i] =
+      id < reference_by_id.size() ? Vec3(b.position[i] - reference_by_id[id]) : Vec3::Zero();
+  }
 
-  const NeighbourList& nl = neighbours_;
+  const ContactTable& pairs = state_.contacts.pairs;
   s.contact_pair.clear();
   s.contact_point.clear();
   s.contact_normal.clear();
   s.normal_force.clear();
   s.shear_force.clear();
   s.rolling_moment.clear();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t q = nl.pair_begin[i]; q < nl.pair_begin[i + 1]; ++q)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = pairs.begin[i]; q < pairs.begin[i + 1]; ++q)
     {
-      if (!pair_in_contact_[q])
+      if (!pairs.touching[q])
         continue;
       const PairResult& r = pair_results_[q];
-      const std::uint32_t j = nl.partner[q];
-      const Vec3 d = p.position[i] - p.position[j];
+      const std::uint32_t j = pairs.other[q];
+      const Vec3 d = b.position[i] - b.position[j];
       const double dist = d.norm();
-      const Vec3 n = d / dist;
-      const double overlap = p.radius[i] + p.radius[j] - dist;
+      const Vec3 normal = d / dist;
+      const double overlap = spheres.radius[i] + spheres.radius[j] - dist;
       s.contact_pair.push_back({std::int32_t(i), std::int32_t(j)});
-      s.contact_normal.push_back(n);
-      s.contact_point.push_back(p.position[j] + (p.radius[j] - 0.5 * overlap) * n);
+      s.contact_normal.push_back(normal);
+      s.contact_point.push_back(b.position[j] + (spheres.radius[j] - 0.5 * overlap) * normal);
       s.normal_force.push_back(r.normal_force);
-      s.shear_force.push_back(nl.pair_history[q].shear_force);
-      s.rolling_moment.push_back(nl.pair_history[q].rolling_moment);
+      s.shear_force.push_back(pairs.history[q].shear_force);
+      s.rolling_moment.push_back(pairs.history[q].rolling_moment);
     }
+  const ContactTable& wall_table = state_.contacts.walls;
   s.wall_contact.clear();
   s.wall_normal_force.clear();
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (std::uint32_t q = nl.wall_begin[i]; q < nl.wall_begin[i + 1]; ++q)
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = wall_table.begin[i]; q < wall_table.begin[i + 1]; ++q)
       if (wall_results_[q].normal_stiffness > 0.0)
       {
-        s.wall_contact.push_back({std::int32_t(i), std::int32_t(nl.wall_index[q])});
+        s.wall_contact.push_back({std::int32_t(i), std::int32_t(wall_table.other[q])});
         s.wall_normal_force.push_back(wall_results_[q].normal_force);
       }
   s.walls.clear();
-  for (const Wall& w : walls_)
+  for (const Wall& w : state_.walls)
     s.walls.push_back(w.geometry());
 }
 } // namespace shearbox

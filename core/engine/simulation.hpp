@@ -1,19 +1,18 @@
 #pragma once
-// The DEM engine: spheres, rigid walls, a contact law and the time loop. One step is a readable
-// sequence of named actions (after MercuryDPM):
-//   update neighbour lists if due -> per particle, in index order: contact forces with its
+// The DEM engine: it advances a SimulationState (bodies, spheres, walls, contact store, clock)
+// under a contact law. One step is a readable sequence of named actions (after MercuryDPM):
+//   update neighbour lists if due -> per sphere, in index order: contact forces with its
 //   listed partners, then sum forces, wall contacts, gravity, local damping, central-difference
 //   update -> sum wall forces -> move walls.
-// Everything it computes for a particle depends only on that particle's inputs at the start of
-// the step, and every sum is taken in a fixed order, so results are identical for any thread
-// count.
+// Everything it computes for a sphere depends only on that sphere's inputs at the start of the
+// step, and every sum is taken in a fixed order, so results are identical for any thread count
+// and for any neighbour-list schedule.
 #include "contact/contact_law.hpp"
 #include "contact/stiffness.hpp"
 #include "measure/snapshot.hpp"
-#include "model/particles.hpp"
-#include "model/wall.hpp"
 #include "neighbour/neighbour_list.hpp"
 #include "parallel/thread_pool.hpp"
+#include "state/simulation_state.hpp"
 
 #include <atomic>
 #include <cstdint>
@@ -30,15 +29,18 @@ struct SimulationSettings
   double skin = 1e-4;            ///< m, Verlet skin
   ContactStiffness stiffness;
   unsigned threads = 1;          ///< 0 = all cores
+  /// Also rebuild the neighbour lists every this many steps (0: only when a contact could be
+  /// missed). Changes no result; for checking exactly that.
+  std::int64_t neighbour_rebuild_interval = 0;
 };
 
 /// Counts and sums over the current contacts (computed on request, serially, in fixed order).
 struct ContactStatistics
 {
-  std::int64_t particle_contacts = 0; ///< particle pairs in touch
+  std::int64_t particle_contacts = 0; ///< sphere pairs in touch
   std::int64_t wall_contacts = 0;
   double mean_contact_force = 0.0;    ///< N, over all contacts
-  double mean_unbalanced_force = 0.0; ///< N, mean |contact + gravity force| over particles
+  double mean_unbalanced_force = 0.0; ///< N, mean |contact + gravity force| over bodies
   [[nodiscard]] double unbalanced_ratio() const
   {
     return mean_contact_force > 0.0 ? mean_unbalanced_force / mean_contact_force : 0.0;
@@ -56,51 +58,59 @@ struct EnergyBudget
 class Simulation
 {
 public:
-  Simulation(Particles particles, std::vector<Wall> walls, ContactLaw particle_law,
-             ContactLaw wall_law, SimulationSettings settings);
+  /// Takes the state (bodies, spheres, walls, contact store, clock) to advance. Every body must be
+  /// a lone sphere: bodies of several spheres (clumps) have no integrator yet.
+  Simulation(SimulationState state, ContactLaw particle_law, ContactLaw wall_law,
+             SimulationSettings settings);
 
   /// Advances one time step.
   void step();
   /// Advances n steps.
   void run(std::int64_t n);
 
-  [[nodiscard]] const Particles& particles() const { return particles_; }
-  /// Mutable access for protocols (radius growth, positions); call invalidate_neighbours() after
-  /// moving particles by more than the skin.
-  Particles& particles() { return particles_; }
-  [[nodiscard]] const std::vector<Wall>& walls() const { return walls_; }
-  std::vector<Wall>& walls() { return walls_; }
+  [[nodiscard]] const SimulationState& state() const { return state_; }
+  [[nodiscard]] const Bodies& bodies() const { return state_.bodies; }
+  /// Mutable access for protocols (positions, velocities); call invalidate_neighbours() after
+  /// moving bodies by more than the skin.
+  Bodies& bodies() { return state_.bodies; }
+  [[nodiscard]] const Spheres& spheres() const { return state_.spheres; }
+  [[nodiscard]] const std::vector<Wall>& walls() const { return state_.walls; }
+  std::vector<Wall>& walls() { return state_.walls; }
   [[nodiscard]] const SimulationSettings& settings() const { return settings_; }
   void set_time_step(double dt) { settings_.time_step = dt; }
   void set_local_damping(double alpha) { settings_.local_damping = alpha; }
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
   void set_particle_law(ContactLaw law) { particle_law_ = std::move(law); }
+  /// Changes the radius of a lone sphere (and its mass and inertia); radius growth counts like
+  /// motion towards the neighbours when the lists decide whether to rebuild.
+  void set_sphere_radius(std::size_t sphere, double radius, double density, double density_scale);
   /// Sets every velocity and spin to zero (PFC's "calm"): removes the kinetic energy that
   /// growing particles pump into the packing.
   void calm();
   void invalidate_neighbours() { neighbours_.invalidate(); }
-  /// Tells the engine radii changed (mass, inertia already set through Particles::set_radius).
-  void radii_changed();
+  /// Keeps the bodies listed in `order`, in that order, removing the others with their spheres
+  /// and contacts (SimulationState::reorder); the neighbour lists are rebuilt at the next step.
+  void reorder(const std::vector<std::uint32_t>& order);
 
-  [[nodiscard]] double time() const { return time_; }
-  [[nodiscard]] std::int64_t step_count() const { return steps_; }
+  [[nodiscard]] double time() const { return state_.time; }
+  [[nodiscard]] std::int64_t step_count() const { return state_.step; }
   [[nodiscard]] unsigned thread_count() const { return pool_->size(); }
   [[nodiscard]] const NeighbourList& neighbours() const { return neighbours_; }
 
   [[nodiscard]] ContactStatistics contact_statistics() const;
   [[nodiscard]] EnergyBudget energy() const;
-  /// Bytes held by the engine's arrays (particles, neighbour lists, contact results).
+  /// Bytes held by the engine's arrays (state, neighbour lists, contact results).
   [[nodiscard]] std::size_t memory_bytes() const;
-  /// The largest particle speed, m/s.
+  /// The largest body speed, m/s.
   [[nodiscard]] double max_speed() const;
 
-  /// Throws SimulationError with a diagnosis if the state is not finite or particles left the
+  /// Throws SimulationError with a diagnosis if the state is not finite or bodies left the
   /// region [lower, upper].
   void check_health(const Vec3& lower, const Vec3& upper) const;
 
-  /// Fills the particle, contact and wall parts of a snapshot. `reference` (may be empty) gives
-  /// the positions displacements are measured from.
-  void fill_snapshot(Snapshot& snapshot, const std::vector<Vec3>& reference) const;
+  /// Fills the particle, contact and wall parts of a snapshot. `reference_by_id` (may be empty)
+  /// gives, for each sphere id, the position displacements are measured from.
+  void fill_snapshot(Snapshot& snapshot, const std::vector<Vec3>& reference_by_id) const;
 
 private:
   /// What a pair contact hands to its partner j (particle i sums its own side in the pair loop).
@@ -119,6 +129,7 @@ private:
   };
 
   void update_neighbours();
+  void require_lone_spheres() const;
   /// Per-thread particle ranges of about equal work, and the particles that must wait for a
   /// pair another thread computes (see compute_and_move); set at each neighbour rebuild.
   void split_work();
@@ -135,17 +146,15 @@ private:
   void sum_wall_forces();
   void move_walls();
 
-  Particles particles_;
-  std::vector<Wall> walls_;
+  SimulationState state_;
   std::vector<Vec3> wall_normals_;
   ContactLaw particle_law_;
   ContactLaw wall_law_;
   SimulationSettings settings_;
   std::unique_ptr<ThreadPool> pool_;
   NeighbourList neighbours_;
-  std::vector<PairResult> pair_results_;     ///< per listed pair, zero where not in contact
-  std::vector<std::uint8_t> pair_in_contact_; ///< per listed pair: touching in the last step
-  std::vector<WallResult> wall_results_;
+  std::vector<PairResult> pair_results_; ///< per entry of the pair table, zero where apart
+  std::vector<WallResult> wall_results_; ///< per entry of the wall table
   std::vector<double> thread_max_displacement2_;
   std::vector<std::size_t> motion_split_;    ///< per-thread particle ranges of the sweep
   std::vector<std::uint8_t> deferred_;        ///< per particle: moves after the earlier sweeps
@@ -159,7 +168,6 @@ private:
   std::unique_ptr<SweepDone[]> sweep_done_;
   double max_displacement_ = 0.0; ///< since the last neighbour build, from the last step
   double radius_growth_ = 0.0;    ///< largest radius increase since the last neighbour build
-  double time_ = 0.0;
-  std::int64_t steps_ = 0;
+  std::int64_t last_build_step_ = 0;
 };
 } // namespace shearbox

@@ -5,17 +5,19 @@
 
 namespace shearbox
 {
-TimeStepEstimate estimate_time_step(const Particles& particles, const ContactStiffness& stiffness)
+TimeStepEstimate estimate_time_step(const SimulationState& state, const ContactStiffness& stiffness)
 {
   TimeStepEstimate best;
   best.critical = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i < particles.size(); ++i)
+  const Bodies& bodies = state.bodies;
+  for (std::size_t i = 0; i < state.spheres.size(); ++i)
   {
-    const double r = particles.radius[i];
+    const double r = state.spheres.radius[i];
+    const std::uint32_t b = state.spheres.body[i];
     const double kn = stiffness.normal_particle_wall(r);
     const double ks = stiffness.shear(kn);
-    const double m = 1.0 / particles.inv_inertial_mass[i];
-    const double inertia = 1.0 / particles.inv_inertial_moment[i];
+    const double m = 1.0 / bodies.inv_inertial_mass[b];
+    const double inertia = 1.0 / bodies.inv_inertial_moment[b].maxCoeff(); // smallest moment
     const double translation = std::sqrt(m / std::max(kn, ks));
     const double rotation = std::sqrt(inertia / (2.0 * ks * r * r));
     const double dt = std::min(translation, rotation);

@@ -5,7 +5,7 @@
 // smallest sqrt(inertia / stiffness) over all particles and both motions; the automatic step is a
 // safety factor times that.
 #include "contact/stiffness.hpp"
-#include "model/particles.hpp"
+#include "state/simulation_state.hpp"
 
 namespace shearbox
 {
@@ -16,5 +16,6 @@ struct TimeStepEstimate
   double lightest_mass = 0.0;     ///< kg (inertial) of the particle that sets it
 };
 
-TimeStepEstimate estimate_time_step(const Particles& particles, const ContactStiffness& stiffness);
+/// The estimate for the spheres of `state` (their bodies' masses and smallest principal moment).
+TimeStepEstimate estimate_time_step(const SimulationState& state, const ContactStiffness& stiffness);
 } // namespace shearbox

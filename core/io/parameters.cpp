@@ -1,5 +1,6 @@
 #include "io/parameters.hpp"
 
+#include "contact/law_registry.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -67,13 +68,14 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("material.shear_damping", 0.0, "-",
                    "Shear viscous dashpot, fraction beta_s of critical damping (off while sliding)",
                    0.0, 1.0));
-  // --- contact law slots (see core/contact/law_registry.cpp) ---
-  t.push_back(text("contact.normal", "linear", "Normal force law", {"linear"}));
+  // --- contact law slots: the names come from core/contact/law_registry.cpp ---
+  t.push_back(text("contact.normal", "linear", "Normal force law", law_names(LawSlot::Normal)));
   t.push_back(text("contact.damping", "viscous",
                    "Damping law (viscous dashpots with material.*_damping; 0 disables them)",
-                   {"viscous", "none"}));
-  t.push_back(text("contact.tangential", "coulomb", "Tangential force law", {"coulomb"}));
-  t.push_back(text("contact.rolling", "linear", "Rolling resistance law", {"linear", "none"}));
+                   law_names(LawSlot::Damping)));
+  t.push_back(text("contact.tangential", "coulomb", "Tangential force law",
+                   law_names(LawSlot::Tangential)));
+  t.push_back(text("contact.rolling", "linear", "Rolling resistance law", law_names(LawSlot::Rolling)));
   // --- specimen ---
   t.push_back(real("specimen.porosity", 0.41, "-",
                    "Target porosity of the generated specimen in the closed box", 0.33, 0.6));
@@ -160,6 +162,10 @@ std::vector<ParameterSpec> make_table()
                    "Verlet skin of the neighbour lists; 0 = automatic (0.05 x smallest diameter)",
                    0.0, inf, 0.0, 0.05, looks_mm));
   t.push_back(integer("solver.threads", 0, "Worker threads; 0 = all cores", 0, 1024));
+  t.push_back(integer("solver.neighbour_rebuild_interval", 0,
+                      "Also rebuild the neighbour lists every this many steps; 0 = only when a "
+                      "contact could be missed. Changes no result (a check of exactly that)",
+                      0, 1e12));
   // --- output ---
   t.push_back(integer("output.curve_points", 400,
                       "Number of recorded points over the shear stage (plus every stage change)", 2,

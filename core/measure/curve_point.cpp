@@ -62,14 +62,6 @@ const Field& field_at(std::size_t index)
 }
 } // namespace
 
-const std::vector<std::string>& stage_names()
-{
-  static const std::vector<std::string> names = {
-    "generation", "equilibration", "consolidation", "shear"
-  };
-  return names;
-}
-
 const std::vector<CurveColumn>& curve_columns()
 {
   static const std::vector<CurveColumn> columns = []

@@ -1,5 +1,7 @@
 #pragma once
 // One row of the recorded time series of a direct shear test.
+#include "measure/stage.hpp"
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -24,9 +26,6 @@ struct CurvePoint
   double cap_height = 0.0;            ///< m, cap position above the box floor
   double lower_box_shear_stress = 0.0; ///< Pa, the same from the lower box reaction (a check)
 };
-
-/// Stage names in CurvePoint::stage order.
-const std::vector<std::string>& stage_names();
 
 /// Column names and units of the series, in the order of curve_column().
 struct CurveColumn

@@ -2,6 +2,7 @@
 // An immutable picture of the whole specimen at one instant: what the figures (force chains,
 // displacement vectors) and the GUI render. Built by the engine, never shared with it.
 #include "model/vec3.hpp"
+#include "model/wall_geometry.hpp"
 
 #include <array>
 #include <cstdint>
@@ -10,15 +11,6 @@
 
 namespace shearbox
 {
-/// A rigid rectangle: corner `origin`, spanned by edges `edge_u` and `edge_v`.
-struct WallGeometry
-{
-  std::string name;
-  Vec3 origin = Vec3::Zero();
-  Vec3 edge_u = Vec3::Zero();
-  Vec3 edge_v = Vec3::Zero();
-};
-
 struct Snapshot
 {
   std::string stage;            ///< "generation", "equilibration", "consolidation", "shear"

@@ -1,6 +1,7 @@
 #include "neighbour/neighbour_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <numeric>
 
@@ -80,29 +81,37 @@ struct CellGrid
   }
 };
 
-/// Copies the history of entries that exist in both lists. Both key lists are sorted.
-void carry_history(const std::uint32_t* old_key, const ContactHistory* old_history,
-                   std::size_t old_count, const std::uint32_t* new_key,
-                   ContactHistory* new_history, std::size_t new_count)
+/// Carries the state of the contacts of one sphere that exist in both lists (both key lists
+/// sorted); returns how many contacts with state the new list no longer has.
+std::size_t carry_state(const ContactTable& old, std::uint32_t old_begin, std::uint32_t old_end,
+                        const std::uint32_t* new_key, ContactHistory* new_history,
+                        std::uint8_t* new_touching, std::uint32_t new_count)
 {
-  std::size_t a = 0;
-  for (std::size_t b = 0; b < new_count; ++b)
+  auto has_state = [&](std::uint32_t a) { return old.touching[a] || !old.history[a].is_zero(); };
+  std::size_t dropped = 0;
+  std::uint32_t a = old_begin;
+  for (std::uint32_t b = 0; b < new_count; ++b)
   {
-    while (a < old_count && old_key[a] < new_key[b])
-      ++a;
-    new_history[b] = (a < old_count && old_key[a] == new_key[b]) ? old_history[a] : ContactHistory{};
+    for (; a < old_end && old.other[a] < new_key[b]; ++a)
+      dropped += has_state(a);
+    const bool kept = a < old_end && old.other[a] == new_key[b];
+    new_history[b] = kept ? old.history[a] : ContactHistory{};
+    new_touching[b] = kept ? old.touching[a] : 0;
+    a += kept;
   }
+  for (; a < old_end; ++a)
+    dropped += has_state(a);
+  return dropped;
 }
 
-/// Rebuilds one CSR list with its contact history: candidates(i, emit) emits the keys (partner
-/// particle or wall) of item i. Counted, then filled, in parallel over items; each item's keys
-/// are sorted so the history of entries present before and after is found by a merge.
+/// Re-lays one contact table onto new keys: candidates(i, emit) emits the keys (partner sphere or
+/// wall) of sphere i. Counted, then filled, in parallel over spheres; each sphere's keys are
+/// sorted so the state of contacts present before and after is found by a merge.
 template <class Candidates>
-void rebuild_with_history(std::size_t n, ThreadPool& pool, Candidates&& candidates,
-                          std::vector<std::uint32_t>& begin, std::vector<std::uint32_t>& key,
-                          std::vector<ContactHistory>& history)
+std::size_t relayout(std::size_t n, ThreadPool& pool, Candidates&& candidates, ContactTable& table)
 {
-  std::vector<std::uint32_t> new_begin(n + 1, 0);
+  ContactTable next;
+  next.begin.assign(n + 1, 0);
   pool.parallel_for(n,
                     [&](std::size_t b, std::size_t e, unsigned)
                     {
@@ -110,64 +119,55 @@ void rebuild_with_history(std::size_t n, ThreadPool& pool, Candidates&& candidat
                       {
                         std::uint32_t count = 0;
                         candidates(i, [&](std::uint32_t) { ++count; });
-                        new_begin[i + 1] = count;
+                        next.begin[i + 1] = count;
                       }
                     });
-  std::partial_sum(new_begin.begin(), new_begin.end(), new_begin.begin());
-  std::vector<std::uint32_t> new_key(new_begin[n]);
-  std::vector<ContactHistory> new_history(new_begin[n]);
-  const bool had_list = begin.size() == n + 1;
+  std::partial_sum(next.begin.begin(), next.begin.end(), next.begin.begin());
+  next.other.resize(next.begin[n]);
+  next.history.resize(next.begin[n]);
+  next.touching.resize(next.begin[n]);
+  const bool had_table = table.begin.size() == n + 1;
+  std::atomic<std::size_t> dropped{0};
   pool.parallel_for(n,
                     [&](std::size_t b, std::size_t e, unsigned)
                     {
+                      std::size_t lost = 0;
                       for (std::size_t i = b; i < e; ++i)
                       {
-                        std::uint32_t* out = new_key.data() + new_begin[i];
+                        const std::uint32_t at = next.begin[i];
+                        std::uint32_t* out = next.other.data() + at;
                         std::uint32_t k = 0;
                         candidates(i, [&](std::uint32_t j) { out[k++] = j; });
                         std::sort(out, out + k);
-                        if (had_list)
-                          carry_history(key.data() + begin[i], history.data() + begin[i],
-                                        begin[i + 1] - begin[i], out, new_history.data() + new_begin[i], k);
+                        if (had_table)
+                          lost += carry_state(table, table.begin[i], table.begin[i + 1], out,
+                                              next.history.data() + at, next.touching.data() + at, k);
                       }
+                      dropped += lost;
                     });
-  begin = std::move(new_begin);
-  key = std::move(new_key);
-  history = std::move(new_history);
+  if (!had_table)
+    for (std::size_t a = 0; a < table.size(); ++a)
+      dropped += table.touching[a] || !table.history[a].is_zero();
+  table = std::move(next);
+  return dropped;
 }
 } // namespace
 
-void NeighbourList::build(const Particles& particles, const std::vector<Wall>& walls, double skin,
-                          ThreadPool& pool)
+void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r,
+                          const std::vector<Wall>& walls, double skin, double pair_range,
+                          ThreadPool& pool, ContactStore& store)
 {
   skin_ = skin;
-  build_pairs(particles, pool);
-  build_walls(particles, walls, pool);
-  position_at_build_ = particles.position;
-  radius_at_build_ = particles.radius;
-  wall_origin_at_build_.clear();
-  for (const Wall& w : walls)
-    wall_origin_at_build_.push_back(w.origin);
-  valid_ = true;
-  ++builds_;
-}
-
-void NeighbourList::build_pairs(const Particles& particles, ThreadPool& pool)
-{
-  const std::size_t n = particles.size();
-  const auto& x = particles.position;
-  const auto& r = particles.radius;
+  const std::size_t n = x.size();
   const double rmax = n ? *std::max_element(r.begin(), r.end()) : 0.0;
   CellGrid grid;
-  grid.build(x, 2.0 * rmax + skin_);
-
+  grid.build(x, 2.0 * rmax + pair_range + skin_);
   auto near = [&](std::uint32_t i, std::uint32_t j)
   {
-    const double reach = r[i] + r[j] + skin_;
+    const double reach = r[i] + r[j] + pair_range + skin_;
     return j > i && (x[i] - x[j]).squaredNorm() < reach * reach;
   };
-
-  rebuild_with_history(
+  dropped_with_state_ = relayout(
     n, pool,
     [&](std::size_t i, auto&& emit)
     {
@@ -178,9 +178,10 @@ void NeighbourList::build_pairs(const Particles& particles, ThreadPool& pool)
                              emit(j);
                          });
     },
-    pair_begin, partner, pair_history);
+    store.pairs);
 
-  // Incoming pairs per particle, in pair order so the force sums have a fixed order.
+  // Incoming pairs per sphere, in pair order so the force sums have a fixed order.
+  const std::vector<std::uint32_t>& partner = store.pairs.other;
   incoming_begin.assign(n + 1, 0);
   for (std::uint32_t j : partner)
     ++incoming_begin[j + 1];
@@ -189,45 +190,56 @@ void NeighbourList::build_pairs(const Particles& particles, ThreadPool& pool)
   std::vector<std::uint32_t> fill(incoming_begin.begin(), incoming_begin.end() - 1);
   for (std::uint32_t p = 0; p < partner.size(); ++p)
     incoming_pair[fill[partner[p]]++] = p;
-}
 
-void NeighbourList::build_walls(const Particles& particles, const std::vector<Wall>& walls,
-                                ThreadPool& pool)
-{
-  auto near = [&](std::size_t i, const Wall& w)
+  auto near_wall = [&](std::size_t i, const Wall& w)
   {
-    const double reach = particles.radius[i] + skin_;
-    return (particles.position[i] - w.closest_point(particles.position[i])).squaredNorm() < reach * reach;
+    const double reach = r[i] + skin_;
+    return (x[i] - w.closest_point(x[i])).squaredNorm() < reach * reach;
   };
-  rebuild_with_history(
-    particles.size(), pool,
+  dropped_with_state_ += relayout(
+    n, pool,
     [&](std::size_t i, auto&& emit)
     {
       for (std::uint32_t w = 0; w < walls.size(); ++w)
-        if (near(i, walls[w]))
+        if (near_wall(i, walls[w]))
           emit(w);
     },
-    wall_begin, wall_index, wall_history);
+    store.walls);
+
+  position_at_build_ = x;
+  radius_at_build_ = r;
+  wall_origin_at_build_.clear();
+  for (const Wall& w : walls)
+    wall_origin_at_build_.push_back(w.origin);
+  valid_ = true;
+  ++builds_;
 }
 
-double NeighbourList::max_radius_growth(const Particles& particles) const
+double NeighbourList::max_radius_growth(const std::vector<double>& radius) const
 {
   double g = 0.0;
-  for (std::size_t i = 0; i < particles.size() && i < radius_at_build_.size(); ++i)
-    g = std::max(g, particles.radius[i] - radius_at_build_[i]);
+  for (std::size_t i = 0; i < radius.size() && i < radius_at_build_.size(); ++i)
+    g = std::max(g, radius[i] - radius_at_build_[i]);
   return g;
 }
 
-bool NeighbourList::needs_rebuild(double max_particle_displacement,
+bool NeighbourList::needs_rebuild(double max_sphere_displacement,
                                   const std::vector<Wall>& walls) const
 {
   if (!valid_ || walls.size() != wall_origin_at_build_.size())
     return true;
-  if (2.0 * max_particle_displacement >= skin_)
+  if (2.0 * max_sphere_displacement >= skin_)
     return true;
   double wall_move = 0.0;
   for (std::size_t w = 0; w < walls.size(); ++w)
     wall_move = std::max(wall_move, (walls[w].origin - wall_origin_at_build_[w]).norm());
-  return max_particle_displacement + wall_move >= skin_;
+  return max_sphere_displacement + wall_move >= skin_;
+}
+
+std::size_t NeighbourList::memory_bytes() const
+{
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(incoming_begin) + bytes(incoming_pair) + bytes(position_at_build_) +
+         bytes(radius_at_build_) + bytes(wall_origin_at_build_);
 }
 } // namespace shearbox

@@ -3,7 +3,7 @@
 // at the top) moves in +x; upper box (4 sides, open at both ends) is fixed; the cap closes the top
 // and is servo-controlled. Two horizontal walls at the shear plane close the gaps that open
 // beside it: the left one moves with the lower box, the right one belongs to the upper box.
-#include "model/wall.hpp"
+#include "state/wall.hpp"
 
 #include <vector>
 

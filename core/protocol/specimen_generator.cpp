@@ -42,7 +42,7 @@ std::vector<double> sample_diameters(const SpecimenSpec& spec, SeededRandom& ran
   return d;
 }
 
-Particles generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
+SimulationState generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
                             double initial_fraction)
 {
   SeededRandom random(spec.seed);
@@ -108,9 +108,9 @@ Particles generate_specimen(const SpecimenSpec& spec, double density, double den
   };
   std::stable_sort(placed.begin(), placed.end(),
                    [&](const Placed& p, const Placed& q) { return key(p) < key(q); });
-  Particles particles;
+  SimulationState state;
   for (const Placed& p : placed)
-    particles.add(p.x, initial_fraction * p.r, density, density_scale);
-  return particles;
+    state.add_sphere(p.x, initial_fraction * p.r, density, density_scale);
+  return state;
 }
 } // namespace shearbox

@@ -6,7 +6,7 @@
 // as much as the porosity demands, and lets the packing relax (radius expansion). Placing them
 // at full size regardless of overlap, as PFC's "ball distribute" does, gives near-coincident
 // pairs whose forces launch particles through the walls.
-#include "model/particles.hpp"
+#include "state/simulation_state.hpp"
 
 #include <cstdint>
 #include <string>
@@ -50,7 +50,8 @@ std::vector<double> sample_diameters(const SpecimenSpec& spec, SeededRandom& ran
 
 /// Spheres of `initial_fraction` of their sampled size at random centres inside the box (centres
 /// at least a full radius from each wall, shrunk spheres not overlapping where that can be found
-/// in a bounded number of tries), sorted by position so neighbours are close in memory.
-Particles generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
+/// in a bounded number of tries), sorted by position so neighbours are close in memory; as a
+/// state of lone spheres with ids 0, 1, ... in that order and no walls.
+SimulationState generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
                             double initial_fraction);
 } // namespace shearbox

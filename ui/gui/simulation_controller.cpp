@@ -1,6 +1,6 @@
 #include "gui/simulation_controller.hpp"
 
-#include "protocol/direct_shear_test.hpp"
+#include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
 
 #include <QMetaObject>
@@ -131,7 +131,7 @@ void SimulationController::work(Parameters parameters)
 {
   try
   {
-    DirectShearTest test(parameters, observer_.get());
+    DirectShearProtocol test(parameters, observer_.get());
     auto result = std::make_shared<const RunResult>(test.run());
     const std::lock_guard lock(mutex_);
     result_ = std::move(result);

@@ -1,5 +1,5 @@
 #pragma once
-// Runs one DirectShearTest on a worker thread and hands what it produces to the GUI thread through
+// Runs one DirectShearProtocol on a worker thread and hands what it produces to the GUI thread through
 // a mailbox: the newest live snapshot (immutable, shared), the recorded curve points, the latest
 // progress and the messages. The GUI never touches the engine; the worker never touches Qt widgets.
 // Pause and single step block the worker inside an observer callback on a condition variable;

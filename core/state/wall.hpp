@@ -2,8 +2,8 @@
 // A rigid, finite, planar wall: the rectangle origin + s edge_u + t edge_v, s, t in [0, 1]
 // (edge_u perpendicular to edge_v). Walls translate with a prescribed velocity; the force the
 // particles exert on them is summed each step for stresses and the servo.
-#include "measure/snapshot.hpp"
 #include "model/vec3.hpp"
+#include "model/wall_geometry.hpp"
 
 #include <algorithm>
 #include <string>

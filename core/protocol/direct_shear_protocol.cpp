@@ -1,0 +1,678 @@
+#include "protocol/direct_shear_protocol.hpp"
+
+#include "io/contact_law_config.hpp"
+#include "integrate/time_step.hpp"
+#include "protocol/specimen_generator.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <ctime>
+#include <numbers>
+
+namespace shearbox
+{
+namespace
+{
+constexpr double initial_radius_fraction = 0.6; ///< radius expansion starts here
+constexpr std::int64_t poll_interval = 200;     ///< steps between observer polls and checks
+constexpr std::int64_t growth_interval = 10;    ///< steps between radius increments
+/// Equilibration: first pressed to within 5 % of the target at the generation friction (the
+/// densification knob), held for this many checks, then in equilibrium at the material friction.
+constexpr double near_target = 0.05;
+constexpr int pressed_hold = 5;
+/// Consolidation converges once the stress stays within tolerance this many checks in a row.
+constexpr int tolerance_hold = 20;
+/// A particle that moves this fraction of the smallest radius in one step is a sign of
+/// divergence: contact detection assumes much smaller steps.
+constexpr double step_motion_limit = 0.2;
+
+std::string iso_time_now()
+{
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+/// Height of the loose cloud the spheres are grown in: same solid volume at the generation
+/// porosity.
+double generation_height(const Parameters& p)
+{
+  return p.real("box.height") * (1.0 - p.real("specimen.porosity")) /
+         (1.0 - p.real("specimen.generation_porosity"));
+}
+
+ShearBoxGeometry box_geometry(const Parameters& p)
+{
+  const double H = p.real("box.height");
+  const double dmax = p.real("specimen.diameter_max") * p.real("specimen.scale");
+  // The upper box must also enclose the taller generation cloud.
+  const double extension = std::max(p.real("box.upper_extension"), generation_height(p) - H + dmax);
+  return {p.real("box.length"), p.real("box.width"), H, extension, p.real("box.gap_wall_length")};
+}
+
+SpecimenSpec specimen_spec(const Parameters& p, const ShearBoxGeometry& box)
+{
+  const double scale = p.real("specimen.scale");
+  SpecimenSpec spec;
+  spec.diameter_min = p.real("specimen.diameter_min") * scale;
+  spec.diameter_max = p.real("specimen.diameter_max") * scale;
+  spec.distribution = p.text("specimen.size_distribution") == "mass" ? SizeDistribution::UniformByMass
+                                                                       : SizeDistribution::UniformByNumber;
+  spec.seed = std::uint64_t(p.integer("specimen.seed"));
+  spec.upper = Vec3(box.length, box.width, generation_height(p));
+  // The cloud's volume sets the particle count; use the nominal box for it.
+  spec.porosity = 1.0 - (1.0 - p.real("specimen.porosity")) * box.height / spec.upper.z();
+  return spec;
+}
+
+SimulationSettings engine_settings(const Parameters& p)
+{
+  SimulationSettings settings;
+  settings.stiffness = {p.real("material.emod"), p.real("material.stiffness_ratio")};
+  settings.gravity = Vec3(0, 0, -p.real("solver.gravity"));
+  settings.local_damping = p.real("material.local_damping");
+  const double dmin = p.real("specimen.diameter_min") * p.real("specimen.scale");
+  settings.skin = p.real("solver.skin") > 0 ? p.real("solver.skin") : 0.05 * dmin;
+  settings.threads = unsigned(p.integer("solver.threads"));
+  settings.neighbour_rebuild_interval = p.integer("solver.neighbour_rebuild_interval");
+  return settings;
+}
+
+/// The material law with the generation friction in place of the material friction.
+ContactLaw generation_law(const Parameters& p)
+{
+  Parameters generation = p;
+  generation.set("material.friction", p.real("specimen.generation_friction"));
+  generation.set("material.rolling_friction", p.real("specimen.generation_rolling_friction"));
+  return make_contact_law(generation, ContactKind::ParticleParticle);
+}
+
+StressServo test_servo(const Parameters& p)
+{
+  return {p.real("test.normal_stress"), p.real("test.servo_relaxation"),
+          p.real("test.servo_max_velocity"), p.real("test.servo_max_velocity")};
+}
+} // namespace
+
+DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserver* observer,
+                                         ShearBox box)
+  : parameters_(parameters), observer_(observer), box_(std::move(box)), servo_(test_servo(parameters))
+{
+}
+
+DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserver* observer)
+  : DirectShearProtocol(parameters, observer, make_shear_box(box_geometry(parameters)))
+{
+  const Parameters& p = parameters_;
+  p.validate();
+  const SpecimenSpec spec = specimen_spec(p, box_.geometry);
+  const double density = p.real("material.density");
+  const double density_scale = p.real("solver.density_scale");
+  SimulationState state = generate_specimen(spec, density, density_scale, initial_radius_fraction);
+  // The spheres start small and grow to full size; the time step is set for full-size spheres
+  // (their contacts are the stiffest).
+  SimulationState full_size = state;
+  progress_.full_radius_by_id.assign(state.next_sphere_id, 0.0);
+  for (std::size_t s = 0; s < state.spheres.size(); ++s)
+  {
+    const double full = state.spheres.radius[s] / initial_radius_fraction;
+    progress_.full_radius_by_id[state.spheres.id[s]] = full;
+    full_size.set_sphere_radius(s, full, density, density_scale);
+  }
+
+  SimulationSettings settings = engine_settings(p);
+  const TimeStepEstimate estimate = estimate_time_step(full_size, settings.stiffness);
+  const double requested = p.real("solver.time_step");
+  if (requested > estimate.critical)
+    throw ConfigError(fmt::format(
+      "solver.time_step = {:.3g} s is above the critical time step {:.3g} s for k_n = {:.3g} N/m "
+      "and particle mass {:.3g} kg; use at most {:.3g} s, or 0 for the automatic step",
+      requested, estimate.critical, estimate.stiffest_normal, estimate.lightest_mass,
+      estimate.critical));
+  settings.time_step = requested > 0 ? requested : p.real("solver.safety_factor") * estimate.critical;
+
+  state.walls = box_.walls;
+  simulation_ = std::make_unique<Simulation>(std::move(state),
+                                             make_contact_law(p, ContactKind::ParticleParticle),
+                                             make_contact_law(p, ContactKind::ParticleWall), settings);
+
+  result_.parameters = parameters_;
+  result_.info.shearbox_version = SHEARBOX_VERSION;
+  result_.info.particle_count = std::int64_t(simulation_->spheres().size());
+  result_.info.time_step = settings.time_step;
+  result_.info.critical_time_step = estimate.critical;
+  result_.info.density_scale = density_scale;
+  result_.info.solid_volume = solid_volume();
+  result_.info.threads = simulation_->thread_count();
+  progress_.pending_snapshots = p.real_list("test.snapshot_displacements");
+  std::sort(progress_.pending_snapshots.begin(), progress_.pending_snapshots.end());
+  announce();
+}
+
+DirectShearProtocol::DirectShearProtocol(RunCheckpoint checkpoint, RunObserver* observer)
+  : DirectShearProtocol(checkpoint.parameters, observer,
+                        make_shear_box(box_geometry(checkpoint.parameters)))
+{
+  const Parameters& p = parameters_;
+  p.validate();
+  SimulationSettings settings = engine_settings(p);
+  settings.time_step = checkpoint.time_step;
+  simulation_ = std::make_unique<Simulation>(std::move(checkpoint.state),
+                                             make_contact_law(p, ContactKind::ParticleParticle),
+                                             make_contact_law(p, ContactKind::ParticleWall), settings);
+  progress_ = std::move(checkpoint.progress);
+  result_ = std::move(checkpoint.result);
+  result_.info.threads = simulation_->thread_count();
+  wall_seconds_before_ = result_.info.wall_seconds;
+  apply_stage_settings();
+  announce();
+}
+
+void DirectShearProtocol::announce() const
+{
+  if (!observer_)
+    return;
+  const Parameters& p = parameters_;
+  const double scale = p.real("specimen.scale");
+  const RunInfo& info = result_.info;
+  observer_->on_message(fmt::format(
+    "{} particles (D {:.4g}-{:.4g} mm, {} distribution), time step {:.3g} s = {:.2f} x critical "
+    "{:.3g} s, {} threads",
+    simulation_->spheres().size(), p.real("specimen.diameter_min") * scale * 1e3,
+    p.real("specimen.diameter_max") * scale * 1e3,
+    p.text("specimen.size_distribution") == "mass" ? "by mass" : "by number", info.time_step,
+    info.time_step / info.critical_time_step, info.critical_time_step, simulation_->thread_count()));
+  if (info.density_scale != 1.0)
+    observer_->on_message(fmt::format(
+      "DENSITY SCALING is on: inertial masses are x{:g} (gravity uses the real mass); dynamic "
+      "effects are exaggerated, check that results are quasi-static",
+      info.density_scale));
+}
+
+double DirectShearProtocol::solid_volume() const
+{
+  double v = 0.0;
+  for (SphereId id : simulation_->spheres().id)
+  {
+    const double r = progress_.full_radius_by_id[id];
+    v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  return v;
+}
+
+RunCheckpoint DirectShearProtocol::checkpoint() const
+{
+  RunCheckpoint c{parameters_, simulation_->state(), simulation_->settings().time_step, progress_,
+                  result_};
+  c.result.info.wall_seconds =
+    wall_seconds_before_ +
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  c.result.info.steps = simulation_->step_count();
+  return c;
+}
+
+RunResult DirectShearProtocol::run(const RunLimit& limit)
+{
+  started_ = last_report_ = std::chrono::steady_clock::now();
+  last_report_step_ = simulation_->step_count();
+  std::string paused;
+  try
+  {
+    while (!progress_.finished)
+    {
+      const Stage stage = progress_.stage;
+      if (!run_stage(limit))
+        break;
+      if (limit.after_stage == stage && !progress_.finished)
+      {
+        paused = fmt::format("paused: after {}", stage_name(stage));
+        break;
+      }
+    }
+  }
+  catch (const SimulationError& e)
+  {
+    finish_info(std::string("failed: ") + e.what());
+    throw;
+  }
+  if (!progress_.finished && !stopped_ && paused.empty())
+    paused = fmt::format("paused: at step {}", simulation_->step_count());
+  record();
+  finish_info(progress_.finished ? "complete" : stopped_ ? "interrupted" : paused);
+  report(true);
+  return result_;
+}
+
+void DirectShearProtocol::finish_info(const std::string& status)
+{
+  result_.info.status = status;
+  result_.info.wall_seconds =
+    wall_seconds_before_ +
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  result_.info.steps = simulation_->step_count();
+  result_.info.created = iso_time_now();
+}
+
+void DirectShearProtocol::apply_stage_settings()
+{
+  const Parameters& p = parameters_;
+  Simulation& sim = *simulation_;
+  const Vec3 gravity(0, 0, -p.real("solver.gravity"));
+  servo_ = test_servo(p);
+  switch (progress_.stage)
+  {
+    case Stage::Generation:
+      // Radius expansion without gravity: growing under gravity, the spheres would first settle
+      // into a bed that then has to expand as a whole, fast enough to launch its top layer.
+      sim.set_particle_law(generation_law(p));
+      sim.set_gravity(Vec3::Zero());
+      break;
+    case Stage::Equilibration:
+      // The cap comes down at most at the deposition velocity while the cloud settles.
+      servo_.max_velocity = servo_.approach_velocity = p.real("specimen.deposition_velocity");
+      sim.set_particle_law(progress_.pressed_checks < pressed_hold
+                             ? generation_law(p)
+                             : make_contact_law(p, ContactKind::ParticleParticle));
+      sim.set_gravity(gravity);
+      break;
+    case Stage::Consolidation:
+    case Stage::Shear:
+      sim.set_particle_law(make_contact_law(p, ContactKind::ParticleParticle));
+      sim.set_gravity(gravity);
+      break;
+  }
+}
+
+void DirectShearProtocol::enter_stage()
+{
+  Simulation& sim = *simulation_;
+  progress_.stage_entered = true;
+  apply_stage_settings();
+  switch (progress_.stage)
+  {
+    case Stage::Generation:
+    {
+      // Radius expansion in a cloud looser than any jammed packing, with the cap held above it:
+      // the spheres only push their neighbours aside and no collective motion is needed.
+      Wall& cap = sim.walls()[box_.cap];
+      cap.origin.z() = generation_height(parameters_);
+      cap.velocity = Vec3::Zero();
+      record();
+      break;
+    }
+    case Stage::Equilibration:
+    case Stage::Consolidation:
+      break;
+    case Stage::Shear:
+    {
+      progress_.lower_box_origin_x = sim.walls()[0].origin.x();
+      progress_.cap_height_at_shear = sim.walls()[box_.cap].origin.z();
+      progress_.shear_reference_by_id.assign(sim.state().next_sphere_id, Vec3::Zero());
+      for (std::size_t s = 0; s < sim.spheres().size(); ++s)
+        progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.bodies().position[sim.spheres().body[s]];
+      result_.info.specimen_height = progress_.cap_height_at_shear;
+      ShearBox::set_lower_box_velocity(sim.walls(), Vec3(parameters_.real("test.shear_velocity"), 0, 0));
+      record();
+      progress_.next_record =
+        parameters_.real("test.shear_displacement") / double(parameters_.integer("output.curve_points"));
+      save_snapshot();
+      break;
+    }
+  }
+}
+
+bool DirectShearProtocol::stage_done() const
+{
+  const Parameters& p = parameters_;
+  switch (progress_.stage)
+  {
+    case Stage::Generation:
+      return progress_.stage_steps >= p.integer("specimen.growth_steps");
+    case Stage::Equilibration:
+      return progress_.converged || progress_.stage_steps >= p.integer("specimen.max_equilibrium_steps");
+    case Stage::Consolidation:
+      return progress_.converged || progress_.stage_steps >= p.integer("test.max_consolidation_steps");
+    case Stage::Shear:
+      return shear_displacement() >= p.real("test.shear_displacement") - 1e-15;
+  }
+  return true;
+}
+
+void DirectShearProtocol::run_chunk()
+{
+  const Parameters& p = parameters_;
+  Simulation& sim = *simulation_;
+  switch (progress_.stage)
+  {
+    case Stage::Generation:
+    {
+      const std::int64_t steps = p.integer("specimen.growth_steps");
+      const double density = p.real("material.density");
+      const double density_scale = p.real("solver.density_scale");
+      const double f = std::min(1.0, initial_radius_fraction +
+                                       (1.0 - initial_radius_fraction) *
+                                         double(progress_.stage_steps + growth_interval) / double(steps));
+      for (std::size_t s = 0; s < sim.spheres().size(); ++s)
+        sim.set_sphere_radius(s, f * progress_.full_radius_by_id[sim.spheres().id[s]], density,
+                              density_scale);
+      advance(growth_interval, false);
+      break;
+    }
+    case Stage::Equilibration:
+    {
+      advance(poll_interval, true);
+      if (progress_.pressed_checks < pressed_hold)
+      {
+        const bool near = std::abs(cap_stress() - servo_.target) < near_target * servo_.target;
+        progress_.pressed_checks = near ? progress_.pressed_checks + 1 : 0;
+        if (progress_.pressed_checks == pressed_hold)
+          apply_stage_settings(); // the material friction from now on
+      }
+      else
+        progress_.converged =
+          sim.contact_statistics().unbalanced_ratio() < p.real("specimen.equilibrium_ratio");
+      break;
+    }
+    case Stage::Consolidation:
+    {
+      advance(poll_interval, true);
+      const double tolerance = p.real("test.stress_tolerance");
+      const bool stress_ok = std::abs(cap_stress() - servo_.target) <= tolerance * servo_.target;
+      progress_.in_tolerance = stress_ok ? progress_.in_tolerance + 1 : 0;
+      progress_.converged = progress_.in_tolerance >= tolerance_hold &&
+                            sim.contact_statistics().unbalanced_ratio() < p.real("specimen.equilibrium_ratio");
+      break;
+    }
+    case Stage::Shear:
+    {
+      // Step until the box has moved the target; the chunks end on the recorded points and on
+      // the target.
+      const double target = p.real("test.shear_displacement");
+      const double velocity = p.real("test.shear_velocity");
+      const double spacing = target / double(p.integer("output.curve_points"));
+      const double dt = sim.settings().time_step;
+      const double d = shear_displacement();
+      const std::int64_t left = std::int64_t(std::ceil((target - d) / (velocity * dt)));
+      const std::int64_t chunk = std::min<std::int64_t>(
+        {poll_interval, left,
+         std::max<std::int64_t>(1, std::int64_t(std::ceil((progress_.next_record - d) / (velocity * dt))))});
+      advance(chunk, true);
+      if (shear_displacement() >= progress_.next_record - 1e-12 * target)
+      {
+        record();
+        progress_.next_record += spacing;
+      }
+      save_snapshot();
+      break;
+    }
+  }
+}
+
+void DirectShearProtocol::leave_stage()
+{
+  Simulation& sim = *simulation_;
+  switch (progress_.stage)
+  {
+    case Stage::Generation:
+      sim.calm();
+      break;
+    case Stage::Equilibration:
+      if (!progress_.converged && observer_)
+        observer_->on_message(fmt::format(
+          "warning: equilibration stopped after {} steps without reaching an unbalanced-force "
+          "ratio of {:g} (sigma_n = {:.4g} kPa); raise specimen.max_equilibrium_steps if this "
+          "matters",
+          progress_.stage_steps, parameters_.real("specimen.equilibrium_ratio"), cap_stress() / 1e3));
+      record();
+      break;
+    case Stage::Consolidation:
+      if (!progress_.converged && observer_)
+        observer_->on_message(fmt::format(
+          "warning: consolidation did not converge in {} steps (sigma_n = {:.4g} kPa, target "
+          "{:.4g} kPa); shearing anyway",
+          progress_.stage_steps, cap_stress() / 1e3, servo_.target / 1e3));
+      record();
+      break;
+    case Stage::Shear:
+      ShearBox::set_lower_box_velocity(sim.walls(), Vec3::Zero());
+      break;
+  }
+  progress_.stage_entered = false;
+  progress_.stage_steps = 0;
+  progress_.converged = false;
+  if (progress_.stage == Stage::Shear)
+    progress_.finished = true;
+  else
+  {
+    progress_.stage = Stage(int(progress_.stage) + 1);
+    apply_stage_settings();
+  }
+}
+
+bool DirectShearProtocol::run_stage(const RunLimit& limit)
+{
+  if (!progress_.stage_entered)
+    enter_stage();
+  while (!stage_done())
+  {
+    run_chunk();
+    if (stopped_)
+      return false;
+    if (chunk_callback_)
+      chunk_callback_(*this);
+    if (limit.at_step && simulation_->step_count() >= *limit.at_step)
+      return false;
+  }
+  leave_stage();
+  return true;
+}
+
+void DirectShearProtocol::generate()
+{
+  if (progress_.stage == Stage::Generation)
+    run_stage({});
+}
+
+void DirectShearProtocol::equilibrate()
+{
+  if (progress_.stage == Stage::Equilibration)
+    run_stage({});
+}
+
+void DirectShearProtocol::consolidate()
+{
+  if (progress_.stage == Stage::Consolidation)
+    run_stage({});
+}
+
+void DirectShearProtocol::shear()
+{
+  if (progress_.stage == Stage::Shear && !progress_.finished)
+    run_stage({});
+}
+
+void DirectShearProtocol::begin_shear()
+{
+  if (progress_.stage == Stage::Shear && !progress_.stage_entered)
+    enter_stage();
+}
+
+bool DirectShearProtocol::advance(std::int64_t steps, bool servo)
+{
+  for (std::int64_t k = 0; k < steps; ++k)
+  {
+    if (servo)
+      servo_cap();
+    simulation_->step();
+  }
+  progress_.stage_steps += steps;
+  check_health();
+  if (progress_.stage != Stage::Shear &&
+      simulation_->step_count() - progress_.last_stage_record >= parameters_.integer("output.stage_record_interval"))
+    record();
+  report();
+  return !poll_observer();
+}
+
+void DirectShearProtocol::servo_cap()
+{
+  Wall& cap = simulation_->walls()[box_.cap];
+  cap.velocity = Vec3(0, 0, servo_.velocity(cap_stress(), shear_area(), cap.stiffness_sum,
+                                            simulation_->settings().time_step));
+}
+
+double DirectShearProtocol::shear_area() const
+{
+  return box_.geometry.width * (box_.geometry.length - shear_displacement());
+}
+
+double DirectShearProtocol::shear_displacement() const
+{
+  return progress_.stage == Stage::Shear && progress_.stage_entered
+           ? simulation_->walls()[0].origin.x() - progress_.lower_box_origin_x
+           : 0.0;
+}
+
+double DirectShearProtocol::shear_stress() const
+{
+  // eq. (2): horizontal force on the upper box (its side and gap walls, and the cap it holds).
+  const std::vector<Wall>& walls = simulation_->walls();
+  return (ShearBox::assembly_force(walls, WallAssembly::UpperBox).x() +
+          ShearBox::assembly_force(walls, WallAssembly::Cap).x()) /
+         shear_area();
+}
+
+double DirectShearProtocol::cap_stress() const
+{
+  return simulation_->walls()[box_.cap].force.z() / shear_area();
+}
+
+CurvePoint DirectShearProtocol::measure() const
+{
+  const Simulation& sim = *simulation_;
+  const std::vector<Wall>& walls = sim.walls();
+  const ContactStatistics contacts = sim.contact_statistics();
+  const double area = shear_area();
+  const double cap_z = walls[box_.cap].origin.z();
+  const bool shearing = progress_.stage == Stage::Shear && progress_.stage_entered;
+  CurvePoint c;
+  c.step = sim.step_count();
+  c.time = sim.time();
+  c.stage = int(progress_.stage);
+  c.shear_displacement = shear_displacement();
+  c.normal_stress = cap_stress();
+  c.shear_stress = shear_stress();
+  c.lower_box_shear_stress = -ShearBox::assembly_force(walls, WallAssembly::LowerBox).x() / area;
+  c.cap_height = cap_z;
+  if (shearing)
+  {
+    const double h0 = progress_.cap_height_at_shear;
+    c.vertical_displacement = cap_z - h0;
+    c.shear_strain = c.shear_displacement / h0;
+    c.volumetric_strain = c.vertical_displacement / h0;
+  }
+  c.porosity = 1.0 - result_.info.solid_volume / (box_.geometry.length * box_.geometry.width * cap_z);
+  const std::size_t n = sim.bodies().size();
+  c.coordination_number = n ? 2.0 * double(contacts.particle_contacts) / double(n) : 0.0;
+  c.unbalanced_ratio = contacts.unbalanced_ratio();
+  c.kinetic_energy = sim.energy().kinetic;
+  return c;
+}
+
+void DirectShearProtocol::record()
+{
+  const CurvePoint c = measure();
+  if (!result_.curve.empty() && result_.curve.back().step == c.step && result_.curve.back().stage == c.stage)
+    return;
+  result_.curve.push_back(c);
+  progress_.last_stage_record = c.step;
+  if (observer_)
+    observer_->on_curve_point(c);
+}
+
+void DirectShearProtocol::save_snapshot()
+{
+  const double d = shear_displacement();
+  const double tolerance = 1e-9 * parameters_.real("box.length");
+  std::vector<double>& pending = progress_.pending_snapshots;
+  if (pending.empty() || d < pending.front() - tolerance)
+    return;
+  while (!pending.empty() && d >= pending.front() - tolerance)
+    pending.erase(pending.begin());
+  auto snapshot = std::make_shared<Snapshot>();
+  snapshot->stage = stage_name(progress_.stage);
+  snapshot->shear_displacement = d;
+  simulation_->fill_snapshot(*snapshot, progress_.shear_reference_by_id);
+  result_.snapshots.push_back(*snapshot);
+  if (observer_)
+    observer_->on_snapshot(std::move(snapshot));
+}
+
+void DirectShearProtocol::check_health() const
+{
+  const ShearBoxGeometry& g = box_.geometry;
+  const double margin = 2.0 * parameters_.real("specimen.diameter_max") * parameters_.real("specimen.scale");
+  const Vec3 lower(-g.gap_wall_length - margin, -margin, -margin);
+  const Vec3 upper(g.length + g.gap_wall_length + margin, g.width + margin,
+                   g.height + g.upper_extension + margin);
+  simulation_->check_health(lower, upper);
+  const double v = simulation_->max_speed();
+  const double dt = simulation_->settings().time_step;
+  const auto& radius = simulation_->spheres().radius;
+  const double r_min = *std::min_element(radius.begin(), radius.end());
+  if (v * dt > step_motion_limit * r_min)
+    throw SimulationError(fmt::format(
+      "kinetic energy blow-up at step {} (t = {:.6g} s): a particle moves at {:.3g} m/s, {:.2g} "
+      "of the smallest radius per step. The time step {:.3g} s is too large for k_n up to {:.3g} "
+      "N/m (critical {:.3g} s), or the loading is far too fast",
+      simulation_->step_count(), simulation_->time(), v, v * dt / r_min, dt,
+      simulation_->settings().stiffness.normal_particle_wall(r_min), result_.info.critical_time_step));
+}
+
+bool DirectShearProtocol::poll_observer()
+{
+  if (!observer_)
+    return false;
+  if (observer_->wants_snapshot())
+  {
+    auto snapshot = std::make_shared<Snapshot>();
+    snapshot->stage = stage_name(progress_.stage);
+    snapshot->shear_displacement = shear_displacement();
+    simulation_->fill_snapshot(*snapshot, progress_.shear_reference_by_id);
+    observer_->on_snapshot(std::move(snapshot));
+  }
+  stopped_ = observer_->stop_requested();
+  return stopped_;
+}
+
+void DirectShearProtocol::report(bool force)
+{
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_report_).count();
+  if (!observer_ || (!force && since < 0.5))
+    return;
+  const Simulation& sim = *simulation_;
+  if (since > 0)
+    steps_per_second_ = double(sim.step_count() - last_report_step_) / since;
+  last_report_ = now;
+  last_report_step_ = sim.step_count();
+  Progress p;
+  p.stage = stage_name(progress_.stage);
+  p.step = sim.step_count();
+  p.time = sim.time();
+  p.shear_displacement = shear_displacement();
+  p.target_displacement = parameters_.real("test.shear_displacement");
+  p.normal_stress = cap_stress();
+  p.shear_stress = shear_stress();
+  p.steps_per_second = steps_per_second_;
+  if (progress_.stage == Stage::Shear && steps_per_second_ > 0)
+    p.eta_seconds = (p.target_displacement - p.shear_displacement) /
+                    (parameters_.real("test.shear_velocity") * sim.settings().time_step) / steps_per_second_;
+  observer_->on_progress(p);
+}
+} // namespace shearbox

@@ -1,0 +1,31 @@
+#pragma once
+// Where a direct shear protocol stands: its stage and the counters its loops keep. Together with
+// the engine state and what was recorded, this is all a run needs to continue from a checkpoint.
+#include "measure/stage.hpp"
+#include "model/vec3.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace shearbox
+{
+struct ProtocolProgress
+{
+  Stage stage = Stage::Generation;
+  bool stage_entered = false;  ///< the stage's one-time set-up (cap, records, reference) is done
+  bool finished = false;       ///< every stage done
+  std::int64_t stage_steps = 0; ///< steps taken in the current stage
+  std::int64_t last_stage_record = 0; ///< step of the last periodic record before shear
+  int pressed_checks = 0;      ///< equilibration: checks in a row with sigma_n near the target
+  bool converged = false;      ///< equilibration and consolidation: the stage's goal was reached
+  int in_tolerance = 0;        ///< consolidation: checks in a row with sigma_n within tolerance
+  double lower_box_origin_x = 0.0;  ///< m, shear: lower floor x at the start of shear
+  double cap_height_at_shear = 0.0; ///< m, shear: h0
+  double next_record = 0.0;         ///< m, shear: displacement of the next recorded point
+  std::vector<double> pending_snapshots; ///< m, shear: snapshot displacements still to come
+  /// Per sphere id: the full radius the generation grows it to (m).
+  std::vector<double> full_radius_by_id;
+  /// Per sphere id: its position at the start of shear (displacements are measured from it).
+  std::vector<Vec3> shear_reference_by_id;
+};
+} // namespace shearbox
