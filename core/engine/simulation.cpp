@@ -101,9 +101,6 @@ void Simulation::update_neighbours()
     return;
   neighbours_.build(state_.bodies.position, state_.spheres.radius, state_.walls, settings_.skin,
                     particle_law_.interaction_range(), *pool_, state_.contacts);
-  // The engine before the redesign forgot at every rebuild which pairs touched (their history
-  // stayed); kept in this one commit so the redesign can be compared byte for byte with it.
-  std::fill(state_.contacts.pairs.touching.begin(), state_.contacts.pairs.touching.end(), 0);
   // Results are recomputed before use each step; reset them so measurements taken between a
   // rebuild and the next force pass see no stale contacts.
   pair_results_.assign(state_.contacts.pairs.size(), PairResult{});
