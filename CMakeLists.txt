@@ -11,6 +11,7 @@ endif()
 option(SHEARBOX_BUILD_TESTS "Build the test suite" ON)
 option(SHEARBOX_NATIVE "Tune for the build machine (-march=native)" OFF)
 option(SHEARBOX_TSAN "Build with ThreadSanitizer" OFF)
+option(SHEARBOX_ASAN "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SHEARBOX_BUILD_UI "Build the figure export (VTK, OSMesa) and the desktop app (Qt)" ON)
 
 # Our own code compiles without warnings; third-party headers are included as system headers.
@@ -21,6 +22,12 @@ endif()
 if(SHEARBOX_TSAN)
   add_compile_options(-fsanitize=thread -g -O1)
   add_link_options(-fsanitize=thread)
+endif()
+if(SHEARBOX_ASAN)
+  # Any undefined behaviour stops the run, so a test cannot pass over it.
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g -O1)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

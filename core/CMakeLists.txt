@@ -1,7 +1,21 @@
 # shearbox_core: the DEM engine and the direct shear protocol. Eigen + HDF5 + toml++, never Qt/VTK.
 file(GLOB_RECURSE SHEARBOX_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(shearbox_core STATIC ${SHEARBOX_CORE_SOURCES})
+file(GLOB_RECURSE SHEARBOX_CORE_HEADERS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp)
+
+# The engine's digest (sources and the settings that decide its arithmetic), kept in checkpoints.
+set(SHEARBOX_DIGEST_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/engine_digest.hpp)
+set(SHEARBOX_DIGEST_SETTINGS
+  "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} ${CMAKE_CXX_FLAGS} native=${SHEARBOX_NATIVE} tsan=${SHEARBOX_TSAN} asan=${SHEARBOX_ASAN}")
+add_custom_command(
+  OUTPUT ${SHEARBOX_DIGEST_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SHEARBOX_DIGEST_HEADER}
+          "-DSETTINGS=${SHEARBOX_DIGEST_SETTINGS}" -P ${PROJECT_SOURCE_DIR}/cmake/engine_digest.cmake
+  DEPENDS ${SHEARBOX_CORE_SOURCES} ${SHEARBOX_CORE_HEADERS} ${PROJECT_SOURCE_DIR}/cmake/engine_digest.cmake
+  COMMENT "Engine digest for checkpoints")
+
+add_library(shearbox_core STATIC ${SHEARBOX_CORE_SOURCES} ${SHEARBOX_DIGEST_HEADER})
 target_include_directories(shearbox_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(shearbox_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(shearbox_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 target_link_libraries(shearbox_core
   PUBLIC Eigen3::Eigen fmt::fmt Threads::Threads

@@ -141,6 +141,7 @@ Snapshot make_snapshot(const std::string& stage, std::int64_t step, std::size_t 
     const double t = 0.1 * i + static_cast<double>(step) * 1e-6;
     s.position.push_back(vec(0.01 * i, 0.02 + t, 0.003 * i * i));
     s.radius.push_back(6e-4 + 1e-5 * i);
+    s.id.push_back(100 + i);
     s.velocity.push_back(vec(-t, 2 * t, 1e-9));
     s.spin.push_back(vec(i, -i, 0.5));
     s.displacement.push_back(vec(1e-7 * i, 0.0, -1e-6));
@@ -217,6 +218,7 @@ void expect_same(const Snapshot& a, const Snapshot& b)
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(a.time, b.time);
   EXPECT_EQ(a.shear_displacement, b.shear_displacement);
+  EXPECT_EQ(a.id, b.id);
   EXPECT_TRUE(a.position == b.position);
   EXPECT_EQ(a.radius, b.radius);
   EXPECT_TRUE(a.velocity == b.velocity);
@@ -689,4 +691,17 @@ TEST_F(ResultsFileTest, CsvFollowsTheOverwriteRule)
   EXPECT_EQ(read_bytes(path).rfind("shear_displacement_mm,", 0), 0U);
 }
 } // namespace
+TEST(ResultsFileFormat, VersionOneFilesReadWithIdsEqualToTheRows)
+{
+  // tests/data/demo_results.h5 was written in format version 1, before snapshots held ids.
+  const RunResult r =
+    read_results(fs::path(SHEARBOX_SOURCE_DIR) / "tests" / "data" / "demo_results.h5");
+  ASSERT_FALSE(r.snapshots.empty());
+  for (const Snapshot& s : r.snapshots)
+  {
+    ASSERT_EQ(s.id.size(), s.radius.size());
+    for (std::size_t i = 0; i < s.id.size(); ++i)
+      ASSERT_EQ(s.id[i], std::int64_t(i));
+  }
+}
 } // namespace shearbox

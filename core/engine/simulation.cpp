@@ -496,6 +496,7 @@ void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference_b
   const std::size_t n = spheres.size();
   s.step = state_.step;
   s.time = state_.time;
+  s.id.assign(spheres.id.begin(), spheres.id.end());
   s.position = b.position;
   s.radius = spheres.radius;
   s.velocity = b.velocity;

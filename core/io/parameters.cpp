@@ -170,6 +170,10 @@ std::vector<ParameterSpec> make_table()
   t.push_back(integer("output.curve_points", 400,
                       "Number of recorded points over the shear stage (plus every stage change)", 2,
                       1e8));
+  t.push_back(real("output.checkpoint_interval", 300.0, "s",
+                   "Write a checkpoint to continue the run from (shearbox run --resume) every this "
+                   "many seconds of wall time; 0 = never",
+                   0.0, 1e9));
   t.push_back(integer("output.stage_record_interval", 2000,
                       "Record a point every this many steps during generation and consolidation",
                       1, 1e12));

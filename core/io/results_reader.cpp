@@ -5,6 +5,7 @@
 #include "io/hdf5_arrays.hpp"
 #include "io/hdf5_attributes.hpp"
 #include "io/hdf5_errors.hpp"
+#include "io/results_content.hpp"
 #include "io/results_schema.hpp"
 #include "util/error.hpp"
 
@@ -160,7 +161,7 @@ std::vector<WallGeometry> read_walls(const H5::Group& snapshot)
   return result;
 }
 
-Snapshot read_snapshot(const H5::Group& group)
+Snapshot read_snapshot(const H5::Group& group, std::int64_t version)
 {
   Snapshot snapshot;
   snapshot.stage = read_text_attr(group, "stage");
@@ -171,6 +172,11 @@ Snapshot read_snapshot(const H5::Group& group)
   const H5::Group particles = open_group(group, "particles");
   snapshot.position = read_vec3_array(particles, "position");
   snapshot.radius = read_real_array(particles, "radius");
+  if (version >= 2)
+    snapshot.id = read_rows<std::int64_t>(particles, "id", 0, H5::PredType::NATIVE_INT64);
+  else // ids were the rows
+    for (std::size_t i = 0; i < snapshot.radius.size(); ++i)
+      snapshot.id.push_back(std::int64_t(i));
   snapshot.velocity = read_vec3_array(particles, "velocity");
   snapshot.spin = read_vec3_array(particles, "spin");
   snapshot.displacement = read_vec3_array(particles, "displacement");
@@ -194,13 +200,13 @@ Snapshot read_snapshot(const H5::Group& group)
   return snapshot;
 }
 
-std::vector<Snapshot> read_snapshots(const H5::Group& root)
+std::vector<Snapshot> read_snapshots(const H5::Group& root, std::int64_t version)
 {
   const H5::Group group = open_group(root, "snapshots");
   std::vector<Snapshot> snapshots;
   const hsize_t count = group.getNumObjs();
   for (std::size_t i = 0; i < count; ++i)
-    snapshots.push_back(read_snapshot(open_group(group, results_schema::snapshot_name(i))));
+    snapshots.push_back(read_snapshot(open_group(group, results_schema::snapshot_name(i)), version));
   return snapshots;
 }
 
@@ -217,14 +223,19 @@ RunResult read_hdf5(const H5::H5File& file)
                                   "version {} (a newer shearbox may have written the file)",
                                   version,
                                   results_schema::format_version));
-  RunResult result;
-  result.parameters = read_parameters(file);
-  result.info = read_run_info(file);
-  result.curve = read_series(file);
-  result.snapshots = read_snapshots(file);
-  return result;
+  return results_content::read(file, version);
 }
 } // namespace
+
+RunResult results_content::read(const H5::Group& root, std::int64_t format_version)
+{
+  RunResult result;
+  result.parameters = read_parameters(root);
+  result.info = read_run_info(root);
+  result.curve = read_series(root);
+  result.snapshots = read_snapshots(root, format_version);
+  return result;
+}
 
 RunResult read_results(const std::filesystem::path& path)
 {

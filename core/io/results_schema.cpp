@@ -30,7 +30,8 @@ std::string snapshot_problem(const Snapshot& snapshot)
   const char* radius = "particles/radius";
   const char* pair = "contacts/pair";
   for (const std::string& problem :
-       { rows("particles/position", snapshot.position.size(), radius, particles),
+       { rows("particles/id", snapshot.id.size(), radius, particles),
+         rows("particles/position", snapshot.position.size(), radius, particles),
          rows("particles/velocity", snapshot.velocity.size(), radius, particles),
          rows("particles/spin", snapshot.spin.size(), radius, particles),
          rows("particles/displacement", snapshot.displacement.size(), radius, particles),

@@ -13,7 +13,8 @@
 namespace shearbox::results_schema
 {
 inline constexpr const char* format_name = "shearbox-results";
-inline constexpr std::int64_t format_version = 1;
+/// 2: snapshots hold particles/id (version 1 files are read with ids equal to the rows).
+inline constexpr std::int64_t format_version = 2;
 
 /// "0000", "0001", ...: the group of snapshot `index` under /snapshots.
 std::string snapshot_name(std::size_t index);

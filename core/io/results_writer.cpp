@@ -5,6 +5,7 @@
 #include "io/hdf5_arrays.hpp"
 #include "io/hdf5_attributes.hpp"
 #include "io/hdf5_errors.hpp"
+#include "io/results_content.hpp"
 #include "io/results_schema.hpp"
 #include "util/error.hpp"
 
@@ -25,7 +26,7 @@ namespace
 namespace fs = std::filesystem;
 using namespace hdf5;
 
-void write_parameters(H5::H5File& file, const Parameters& parameters)
+void write_parameters(H5::Group& file, const Parameters& parameters)
 {
   H5::Group values = file.createGroup("parameters");
   H5::Group units = file.createGroup("parameters_units");
@@ -52,7 +53,7 @@ void write_parameters(H5::H5File& file, const Parameters& parameters)
   }
 }
 
-void write_run_info(H5::H5File& file, const RunInfo& info)
+void write_run_info(H5::Group& file, const RunInfo& info)
 {
   H5::Group run = file.createGroup("run");
   H5::Group units = file.createGroup("run_units");
@@ -75,7 +76,7 @@ void write_run_info(H5::H5File& file, const RunInfo& info)
   }
 }
 
-void write_series(H5::H5File& file, const std::vector<CurvePoint>& curve)
+void write_series(H5::Group& file, const std::vector<CurvePoint>& curve)
 {
   H5::Group series = file.createGroup("series");
   write_text_list_attr(series, "stage_names", stage_names());
@@ -111,6 +112,7 @@ void write_snapshot(H5::Group& parent, const std::string& name, const Snapshot& 
   write_real_attr(group, "shear_displacement", snapshot.shear_displacement);
 
   H5::Group particles = group.createGroup("particles");
+  write_int_array(particles, "id", snapshot.id, "-");
   write_vec3_array(particles, "position", snapshot.position, "m");
   write_real_array(particles, "radius", snapshot.radius, "m");
   write_vec3_array(particles, "velocity", snapshot.velocity, "m/s");
@@ -154,12 +156,7 @@ void write_file(const fs::path& file_path, const RunResult& result)
   H5::H5File file(file_path.string(), H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
   write_text_attr(file, "format", results_schema::format_name);
   write_int_attr(file, "format_version", results_schema::format_version);
-  write_parameters(file, result.parameters);
-  write_run_info(file, result.info);
-  write_series(file, result.curve);
-  H5::Group snapshots = file.createGroup("snapshots");
-  for (std::size_t i = 0; i < result.snapshots.size(); ++i)
-    write_snapshot(snapshots, results_schema::snapshot_name(i), result.snapshots[i]);
+  results_content::write(file, result);
   file.close();
 }
 
@@ -179,14 +176,30 @@ void write_hdf5(const fs::path& file_path, const RunResult& result)
 }
 } // namespace
 
-void write_results(const std::filesystem::path& path, const RunResult& result, bool overwrite)
+void results_content::write(H5::Group& root, const RunResult& result)
 {
-  check_target(path, overwrite);
-  // A result that could not be read back is refused before anything is written.
+  write_parameters(root, result.parameters);
+  write_run_info(root, result.info);
+  write_series(root, result.curve);
+  H5::Group snapshots = root.createGroup("snapshots");
+  for (std::size_t i = 0; i < result.snapshots.size(); ++i)
+    write_snapshot(snapshots, results_schema::snapshot_name(i), result.snapshots[i]);
+}
+
+std::string results_content::problem(const RunResult& result)
+{
   std::string problem = results_schema::curve_problem(result.curve);
   for (std::size_t i = 0; i < result.snapshots.size() && problem.empty(); ++i)
     if (const std::string p = results_schema::snapshot_problem(result.snapshots[i]); !p.empty())
       problem = fmt::format("snapshot {}: {}", i, p);
+  return problem;
+}
+
+void write_results(const std::filesystem::path& path, const RunResult& result, bool overwrite)
+{
+  check_target(path, overwrite);
+  // A result that could not be read back is refused before anything is written.
+  const std::string problem = results_content::problem(result);
   if (!problem.empty())
     throw ResultsFileError(fmt::format("cannot write {}: {}", path.string(), problem));
   // Only write_hdf5 holds the HDF5 lock: other threads' writers flush and rename meanwhile.

@@ -18,7 +18,8 @@ struct Snapshot
   double time = 0.0;            ///< s
   double shear_displacement = 0.0; ///< m, lower box displacement since the start of shear
 
-  // Particles, index = particle id.
+  // Particles (spheres), one row each; contacts refer to rows.
+  std::vector<std::int64_t> id;   ///< stable sphere id of each row (follows a grain through reordering)
   std::vector<Vec3> position;     ///< m
   std::vector<double> radius;     ///< m
   std::vector<Vec3> velocity;     ///< m/s

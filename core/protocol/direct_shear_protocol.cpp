@@ -242,10 +242,19 @@ RunResult DirectShearProtocol::run(const RunLimit& limit)
   }
   if (!progress_.finished && !stopped_ && paused.empty())
     paused = fmt::format("paused: at step {}", simulation_->step_count());
-  record();
   finish_info(progress_.finished ? "complete" : stopped_ ? "interrupted" : paused);
   report(true);
-  return result_;
+  if (progress_.finished)
+  {
+    record();
+    return result_;
+  }
+  // A run that continues later must not record here (an uninterrupted run would not); what it
+  // hands back ends with the state it stopped in, unless the last point already shows it.
+  RunResult so_far = result_;
+  if (so_far.curve.empty() || so_far.curve.back().step != simulation_->step_count())
+    so_far.curve.push_back(measure());
+  return so_far;
 }
 
 void DirectShearProtocol::finish_info(const std::string& status)

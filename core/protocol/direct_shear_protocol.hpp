@@ -9,8 +9,9 @@
 // in the same process or from a checkpoint, exactly as if it had never stopped.
 #include "engine/simulation.hpp"
 #include "io/parameters.hpp"
-#include "io/results_file.hpp"
 #include "protocol/protocol_progress.hpp"
+#include "protocol/run_checkpoint.hpp"
+#include "protocol/run_result.hpp"
 #include "protocol/run_observer.hpp"
 #include "protocol/shear_box.hpp"
 #include "protocol/stress_servo.hpp"
@@ -27,17 +28,6 @@ struct RunLimit
 {
   std::optional<Stage> after_stage;
   std::optional<std::int64_t> at_step; ///< checked between chunks: may stop up to a chunk later
-};
-
-/// Everything a run needs to continue: the parameters it runs, the engine state and settings,
-/// the protocol's progress and what it recorded so far.
-struct RunCheckpoint
-{
-  Parameters parameters;
-  SimulationState state;
-  double time_step = 0.0;
-  ProtocolProgress progress;
-  RunResult result;
 };
 
 class DirectShearProtocol

@@ -27,5 +27,25 @@ struct ProtocolProgress
   std::vector<double> full_radius_by_id;
   /// Per sphere id: its position at the start of shear (displacements are measured from it).
   std::vector<Vec3> shear_reference_by_id;
+
+  /// Calls f(name, member) for every member, so that saving and loading cannot forget one.
+  template <class F>
+  void for_each_field(F&& f)
+  {
+    f("stage", stage);
+    f("stage_entered", stage_entered);
+    f("finished", finished);
+    f("stage_steps", stage_steps);
+    f("last_stage_record", last_stage_record);
+    f("pressed_checks", pressed_checks);
+    f("converged", converged);
+    f("in_tolerance", in_tolerance);
+    f("lower_box_origin_x", lower_box_origin_x);
+    f("cap_height_at_shear", cap_height_at_shear);
+    f("next_record", next_record);
+    f("pending_snapshots", pending_snapshots);
+    f("full_radius_by_id", full_radius_by_id);
+    f("shear_reference_by_id", shear_reference_by_id);
+  }
 };
 } // namespace shearbox

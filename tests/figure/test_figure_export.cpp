@@ -180,6 +180,7 @@ RunResult two_chain_result()
   s.position = {Vec3(0.010, 0.01, 0.005), Vec3(0.020, 0.01, 0.005), Vec3(0.010, 0.01, 0.015),
                 Vec3(0.020, 0.01, 0.015)};
   s.radius = {0.001, 0.001, 0.001, 0.001};
+  s.id = {0, 1, 2, 3};
   s.velocity = s.spin = s.displacement = std::vector<Vec3>(4, Vec3::Zero());
   s.contact_pair = {{0, 1}, {2, 3}};
   s.contact_point = {Vec3(0.015, 0.01, 0.005), Vec3(0.015, 0.01, 0.015)};

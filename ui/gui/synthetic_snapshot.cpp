@@ -30,6 +30,7 @@ Snapshot synthetic_snapshot(const SyntheticSpec& spec)
         const Vec3 jitter = 0.15 * Vec3(unit(random) - 0.5, unit(random) - 0.5, unit(random) - 0.5);
         s.position.push_back(Vec3((i + 0.5 + jitter.x()) * step.x(), (j + 0.5 + jitter.y()) * step.y(),
                                   (k + 0.5 + jitter.z()) * step.z()));
+        s.id.push_back(std::int64_t(s.radius.size()));
         s.radius.push_back(spec.radius_min + (spec.radius_max - spec.radius_min) * unit(random));
         s.velocity.push_back(Vec3(0.05 * (k + 0.5) / nz, 0.0, 0.001 * (unit(random) - 0.5)));
         s.spin.push_back(Vec3(0.0, 10.0 * (unit(random) - 0.5), 0.0));

@@ -1,0 +1,264 @@
+#include "io/state_file.hpp"
+
+#include "io/hdf5_arrays.hpp"
+#include "io/hdf5_attributes.hpp"
+#include "io/hdf5_errors.hpp"
+
+#include <fmt/format.h>
+
+#include <type_traits>
+
+namespace shearbox
+{
+namespace
+{
+using namespace hdf5;
+
+static_assert(sizeof(Quat) == 4 * sizeof(double)); // stored as its coefficients x, y, z, w
+
+// One overload per element type of the state's arrays.
+void write_field(H5::Group& g, const char* name, const char* unit, const std::vector<double>& v)
+{
+  write_real_array(g, name, v, unit);
+}
+void write_field(H5::Group& g, const char* name, const char* unit, const std::vector<Vec3>& v)
+{
+  write_vec3_array(g, name, v, unit);
+}
+void write_field(H5::Group& g, const char* name, const char* unit, const std::vector<Quat>& v)
+{
+  H5::DataSet dataset = write_array(g, name, H5::PredType::IEEE_F64LE, H5::PredType::NATIVE_DOUBLE,
+                                    v.empty() ? nullptr : v.front().coeffs().data(), v.size(), 4, unit);
+  write_text_attr(dataset, "columns", "x, y, z, w");
+}
+void write_field(H5::Group& g, const char* name, const char* unit,
+                 const std::vector<std::uint32_t>& v)
+{
+  write_array(g, name, H5::PredType::STD_U32LE, H5::PredType::NATIVE_UINT32, v.data(), v.size(), 0,
+              unit, Compression::Large);
+}
+void write_field(H5::Group& g, const char* name, const char* unit,
+                 const std::vector<std::uint8_t>& v)
+{
+  write_array(g, name, H5::PredType::STD_U8LE, H5::PredType::NATIVE_UINT8, v.data(), v.size(), 0,
+              unit, Compression::Large);
+}
+
+template <class T>
+std::vector<T> read_field(const H5::Group& g, const char* name)
+{
+  if constexpr (std::is_same_v<T, double>)
+    return read_real_array(g, name);
+  else if constexpr (std::is_same_v<T, Vec3>)
+    return read_vec3_array(g, name);
+  else if constexpr (std::is_same_v<T, Quat>)
+    return read_rows<Quat>(g, name, 4, H5::PredType::NATIVE_DOUBLE);
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return read_rows<std::uint32_t>(g, name, 0, H5::PredType::NATIVE_UINT32);
+  else
+    return read_rows<std::uint8_t>(g, name, 0, H5::PredType::NATIVE_UINT8);
+}
+
+/// Reads every array of `part` (Bodies or Spheres) from `g`; all must have `rows` rows.
+template <class Part>
+void read_part(const H5::Group& g, Part& part, std::size_t rows)
+{
+  part.for_each_field(
+    [&](const char* name, const char*, auto& array)
+    {
+      using T = typename std::decay_t<decltype(array)>::value_type;
+      array = read_field<T>(g, name);
+      if (array.size() != rows)
+        throw FileProblem(fmt::format("{}/{} has {} rows, expected {}", g.getObjName(), name,
+                                      array.size(), rows));
+    });
+}
+
+void write_walls(H5::Group& g, const std::vector<Wall>& walls)
+{
+  std::vector<std::string> names;
+  std::vector<double> assembly, stiffness_sum, contact_count;
+  std::vector<Vec3> origin, edge_u, edge_v, velocity, force;
+  for (const Wall& w : walls)
+  {
+    names.push_back(w.name);
+    assembly.push_back(double(int(w.assembly)));
+    origin.push_back(w.origin);
+    edge_u.push_back(w.edge_u);
+    edge_v.push_back(w.edge_v);
+    velocity.push_back(w.velocity);
+    force.push_back(w.force);
+    stiffness_sum.push_back(w.stiffness_sum);
+    contact_count.push_back(double(w.contact_count));
+  }
+  write_text_list_attr(g, "names", names);
+  write_real_array(g, "assembly", assembly, "-");
+  write_vec3_array(g, "origin", origin, "m");
+  write_vec3_array(g, "edge_u", edge_u, "m");
+  write_vec3_array(g, "edge_v", edge_v, "m");
+  write_vec3_array(g, "velocity", velocity, "m/s");
+  write_vec3_array(g, "force", force, "N");
+  write_real_array(g, "stiffness_sum", stiffness_sum, "N/m");
+  write_real_array(g, "contact_count", contact_count, "-");
+}
+
+std::vector<Wall> read_walls(const H5::Group& g)
+{
+  const std::vector<std::string> names = read_text_list_attr(g, "names");
+  const auto assembly = read_real_array(g, "assembly");
+  const auto origin = read_vec3_array(g, "origin");
+  const auto edge_u = read_vec3_array(g, "edge_u");
+  const auto edge_v = read_vec3_array(g, "edge_v");
+  const auto velocity = read_vec3_array(g, "velocity");
+  const auto force = read_vec3_array(g, "force");
+  const auto stiffness_sum = read_real_array(g, "stiffness_sum");
+  const auto contact_count = read_real_array(g, "contact_count");
+  const std::size_t n = names.size();
+  for (std::size_t size : {assembly.size(), origin.size(), edge_u.size(), edge_v.size(),
+                           velocity.size(), force.size(), stiffness_sum.size(), contact_count.size()})
+    if (size != n)
+      throw FileProblem(fmt::format("{}: {} wall names but an array of {} rows", g.getObjName(), n, size));
+  std::vector<Wall> walls(n);
+  for (std::size_t w = 0; w < n; ++w)
+  {
+    if (assembly[w] < 0 || assembly[w] > double(int(WallAssembly::Cap)))
+      throw FileProblem(fmt::format("{}: wall {} has no assembly {}", g.getObjName(), w, assembly[w]));
+    walls[w] = Wall{names[w], WallAssembly(int(assembly[w])), origin[w], edge_u[w], edge_v[w],
+                    velocity[w], force[w], stiffness_sum[w], int(contact_count[w])};
+  }
+  return walls;
+}
+
+/// The contacts of a table that carry state, keyed by sphere ids (pairs) or sphere id and wall.
+void write_contacts(H5::Group& g, const ContactTable& table, const std::vector<SphereId>& id, bool pairs)
+{
+  const std::vector<ContactEntry> entries = table.entries_with_state();
+  std::vector<std::uint32_t> first, second;
+  std::vector<std::uint8_t> touching;
+  for (const ContactEntry& e : entries)
+  {
+    first.push_back(id[e.first]);
+    second.push_back(pairs ? id[e.second] : e.second);
+    touching.push_back(e.touching ? 1 : 0);
+  }
+  write_field(g, "first_id", "-", first);
+  write_field(g, pairs ? "second_id" : "wall", "-", second);
+  write_field(g, "touching", "-", touching);
+  for (const ContactHistoryField& f : contact_history_fields())
+    std::visit(
+      [&](auto member)
+      {
+        using T = std::decay_t<decltype(ContactHistory{}.*member)>;
+        std::vector<T> values;
+        for (const ContactEntry& e : entries)
+          values.push_back(e.history.*member);
+        write_field(g, f.name, f.unit, values);
+      },
+      f.member);
+}
+
+ContactTable read_contacts(const H5::Group& g, const std::vector<std::uint32_t>& index_of_id,
+                           std::size_t sphere_count, bool pairs)
+{
+  const auto first = read_field<std::uint32_t>(g, "first_id");
+  const auto second = read_field<std::uint32_t>(g, pairs ? "second_id" : "wall");
+  const auto touching = read_field<std::uint8_t>(g, "touching");
+  const std::size_t n = first.size();
+  if (second.size() != n || touching.size() != n)
+    throw FileProblem(fmt::format("{}: contact arrays of different lengths", g.getObjName()));
+  auto index = [&](std::uint32_t id)
+  {
+    if (id >= index_of_id.size() || index_of_id[id] == SimulationState::no_sphere)
+      throw FileProblem(fmt::format("{}: a contact refers to sphere id {}, which the state does not hold",
+                                    g.getObjName(), id));
+    return index_of_id[id];
+  };
+  std::vector<ContactEntry> entries(n);
+  for (std::size_t k = 0; k < n; ++k)
+  {
+    entries[k].first = index(first[k]);
+    entries[k].second = pairs ? index(second[k]) : second[k];
+    entries[k].touching = touching[k] != 0;
+    if (pairs && entries[k].second < entries[k].first)
+      throw FileProblem(fmt::format("{}: pair ({}, {}) is not stored owner first", g.getObjName(),
+                                    first[k], second[k]));
+  }
+  for (const ContactHistoryField& f : contact_history_fields())
+    std::visit(
+      [&](auto member)
+      {
+        using T = std::decay_t<decltype(ContactHistory{}.*member)>;
+        const std::vector<T> values = read_field<T>(g, f.name);
+        if (values.size() != n)
+          throw FileProblem(fmt::format("{}/{} has {} rows, expected {}", g.getObjName(), f.name,
+                                        values.size(), n));
+        for (std::size_t k = 0; k < n; ++k)
+          entries[k].history.*member = values[k];
+      },
+      f.member);
+  try
+  {
+    return ContactTable::from_entries(sphere_count, std::move(entries));
+  }
+  catch (const std::invalid_argument& e)
+  {
+    throw FileProblem(fmt::format("{}: {}", g.getObjName(), e.what()));
+  }
+}
+} // namespace
+
+void write_state(H5::Group& group, const SimulationState& s)
+{
+  write_real_attr(group, "time", s.time);
+  write_int_attr(group, "step", s.step);
+  write_int_attr(group, "next_sphere_id", std::int64_t(s.next_sphere_id));
+  H5::Group bodies = group.createGroup("bodies");
+  s.bodies.for_each_field([&](const char* name, const char* unit, const auto& array)
+                          { write_field(bodies, name, unit, array); });
+  H5::Group spheres = group.createGroup("spheres");
+  s.spheres.for_each_field([&](const char* name, const char* unit, const auto& array)
+                           { write_field(spheres, name, unit, array); });
+  H5::Group walls = group.createGroup("walls");
+  write_walls(walls, s.walls);
+  H5::Group contacts = group.createGroup("contacts");
+  H5::Group pairs = contacts.createGroup("pairs");
+  write_contacts(pairs, s.contacts.pairs, s.spheres.id, true);
+  H5::Group wall_contacts = contacts.createGroup("walls");
+  write_contacts(wall_contacts, s.contacts.walls, s.spheres.id, false);
+}
+
+SimulationState read_state(const H5::Group& group)
+{
+  SimulationState s;
+  s.time = read_real_attr(group, "time");
+  s.step = read_int_attr(group, "step");
+  const std::int64_t next_id = read_int_attr(group, "next_sphere_id");
+  if (next_id < 0 || next_id > std::int64_t(SimulationState::no_sphere))
+    throw FileProblem(fmt::format("{}: next_sphere_id {} out of range", group.getObjName(), next_id));
+  s.next_sphere_id = SphereId(next_id);
+  const H5::Group bodies = open_group(group, "bodies");
+  read_part(bodies, s.bodies, read_vec3_array(bodies, "position").size());
+  const H5::Group spheres = open_group(group, "spheres");
+  read_part(spheres, s.spheres, read_real_array(spheres, "radius").size());
+  for (std::size_t i = 0; i < s.spheres.size(); ++i)
+  {
+    if (s.spheres.body[i] >= s.bodies.size() || (i > 0 && s.spheres.body[i] < s.spheres.body[i - 1]))
+      throw FileProblem(fmt::format("{}: sphere {} belongs to body {} of {} (members must be "
+                                    "contiguous and in body order)",
+                                    spheres.getObjName(), i, s.spheres.body[i], s.bodies.size()));
+    if (s.spheres.id[i] >= s.next_sphere_id)
+      throw FileProblem(fmt::format("{}: sphere id {} is not below next_sphere_id {}",
+                                    spheres.getObjName(), s.spheres.id[i], s.next_sphere_id));
+  }
+  s.walls = read_walls(open_group(group, "walls"));
+  const std::vector<std::uint32_t> index_of_id = s.sphere_index_by_id();
+  const H5::Group contacts = open_group(group, "contacts");
+  s.contacts.pairs = read_contacts(open_group(contacts, "pairs"), index_of_id, s.spheres.size(), true);
+  s.contacts.walls = read_contacts(open_group(contacts, "walls"), index_of_id, s.spheres.size(), false);
+  for (std::uint32_t w : s.contacts.walls.other)
+    if (w >= s.walls.size())
+      throw FileProblem(fmt::format("{}: a wall contact refers to wall {} of {}",
+                                    contacts.getObjName(), w, s.walls.size()));
+  return s;
+}
+} // namespace shearbox

@@ -1,0 +1,269 @@
+// Checkpoints: a run stopped at any point of any stage, saved to a file, read back and continued
+// gives the same curves and snapshots to the bit as a run that never stopped; every field of the
+// state and the protocol's progress survives the file; a checkpoint of another build, another
+// configuration or a damaged file is refused with the reason.
+#include "io/checkpoint_file.hpp"
+#include "io/config.hpp"
+#include "io/hdf5_attributes.hpp"
+#include "io/hdf5_errors.hpp"
+#include "protocol/direct_shear_protocol.hpp"
+#include "util/error.hpp"
+
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+using namespace shearbox;
+namespace fs = std::filesystem;
+
+namespace
+{
+/// The demo box, 1.5 mm of shear: about 100 000 steps over all four stages.
+Parameters short_demo()
+{
+  Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/resources/configs/demo.toml");
+  p.set("test.shear_displacement", 0.0015);
+  p.set("test.snapshot_displacements", std::vector<double>{0.0, 0.0005, 0.0015});
+  p.set("solver.threads", std::int64_t(1));
+  return p;
+}
+
+class CheckpointTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    std::random_device random;
+    dir_ = fs::temp_directory_path() / ("shearbox_checkpoint_" + std::to_string(random()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override
+  {
+    std::error_code ignored;
+    fs::remove_all(dir_, ignored);
+  }
+  fs::path dir_;
+};
+
+void expect_same_run(const RunResult& a, const RunResult& b)
+{
+  ASSERT_EQ(a.curve.size(), b.curve.size());
+  for (std::size_t k = 0; k < a.curve.size(); ++k)
+    for (std::size_t c = 0; c < curve_columns().size(); ++c)
+      ASSERT_EQ(curve_column(a.curve[k], c), curve_column(b.curve[k], c))
+        << curve_columns()[c].name << " at point " << k;
+  ASSERT_EQ(a.snapshots.size(), b.snapshots.size());
+  for (std::size_t k = 0; k < a.snapshots.size(); ++k)
+  {
+    EXPECT_EQ(a.snapshots[k].id, b.snapshots[k].id);
+    EXPECT_EQ(a.snapshots[k].position, b.snapshots[k].position);
+    EXPECT_EQ(a.snapshots[k].displacement, b.snapshots[k].displacement);
+    EXPECT_EQ(a.snapshots[k].normal_force, b.snapshots[k].normal_force);
+    EXPECT_EQ(a.snapshots[k].rolling_moment, b.snapshots[k].rolling_moment);
+  }
+  EXPECT_EQ(a.info.steps, b.info.steps);
+  EXPECT_EQ(a.info.status, b.info.status);
+}
+} // namespace
+
+TEST_F(CheckpointTest, ARunContinuedFromAFileAtAnyStageEqualsOneThatNeverStopped)
+{
+  DirectShearProtocol whole(short_demo());
+  const RunResult reference = whole.run();
+  ASSERT_EQ(reference.info.status, "complete");
+  // Stop points inside generation, equilibration, consolidation and shear; each run is continued
+  // with another thread count, which changes no result either.
+  std::vector<std::int64_t> stops;
+  for (Stage s : {Stage::Generation, Stage::Equilibration, Stage::Consolidation, Stage::Shear})
+  {
+    std::int64_t first = -1, last = -1;
+    for (const CurvePoint& c : reference.curve)
+      if (c.stage == int(s))
+      {
+        first = first < 0 ? c.step : first;
+        last = c.step;
+      }
+    ASSERT_GT(last, first) << stage_name(s);
+    stops.push_back((first + last) / 2);
+  }
+  for (std::int64_t stop : stops)
+  {
+    DirectShearProtocol first(short_demo());
+    const RunResult part = first.run(RunLimit{std::nullopt, stop});
+    ASSERT_EQ(part.info.status.rfind("paused", 0), 0u) << part.info.status;
+    const fs::path file = dir_ / "checkpoint.h5";
+    write_checkpoint(file, first.checkpoint());
+    RunCheckpoint loaded = read_checkpoint(file);
+    loaded.parameters.set("solver.threads", std::int64_t(2));
+    DirectShearProtocol continued(std::move(loaded));
+    expect_same_run(reference, continued.run());
+  }
+}
+
+TEST_F(CheckpointTest, ARunPausesAfterANamedStage)
+{
+  DirectShearProtocol test(short_demo());
+  const RunResult r = test.run(RunLimit{Stage::Consolidation, std::nullopt});
+  EXPECT_EQ(r.info.status, "paused: after consolidation");
+  EXPECT_EQ(test.progress().stage, Stage::Shear);
+  EXPECT_FALSE(test.progress().stage_entered);
+  EXPECT_EQ(r.curve.back().stage, int(Stage::Consolidation));
+  EXPECT_EQ(test.result().curve.back().stage, int(Stage::Consolidation));
+}
+
+TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
+{
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 60000}); // in the shear stage
+  RunCheckpoint c = test.checkpoint();
+  ASSERT_EQ(c.progress.stage, Stage::Shear);
+  // Values no run would give, so a field read back from its default cannot pass.
+  c.state.bodies.orientation[3] = Quat(0.5, 0.5, -0.5, 0.5);
+  c.state.bodies.inertia[4] = Vec3(1, 2, 3);
+  c.state.spheres.offset[5] = Vec3::Zero();
+  c.state.walls[2].stiffness_sum = 12345.0;
+  c.state.walls[2].contact_count = 77;
+  c.progress.pressed_checks = 3;
+  c.progress.in_tolerance = 11;
+  c.progress.converged = true;
+  c.progress.next_record = 0.123;
+  const fs::path file = dir_ / "c.h5";
+  write_checkpoint(file, c);
+  const RunCheckpoint r = read_checkpoint(file);
+
+  c.state.bodies.for_each_field(
+    [&](const char* name, const char*, const auto& array)
+    {
+      r.state.bodies.for_each_field(
+        [&](const char* other, const char*, const auto& read)
+        {
+          if constexpr (std::is_same_v<decltype(array), decltype(read)>)
+          {
+            if (std::string(name) == other)
+            {
+              ASSERT_EQ(array.size(), read.size()) << name;
+              for (std::size_t i = 0; i < array.size(); ++i)
+                if constexpr (std::is_same_v<std::decay_t<decltype(array[0])>, Quat>)
+                  ASSERT_EQ(array[i].coeffs(), read[i].coeffs()) << name << " " << i;
+                else
+                  ASSERT_EQ(array[i], read[i]) << name << " " << i;
+            }
+          }
+        });
+    });
+  EXPECT_EQ(r.state.spheres.id, c.state.spheres.id);
+  EXPECT_EQ(r.state.spheres.radius, c.state.spheres.radius);
+  EXPECT_EQ(r.state.spheres.body, c.state.spheres.body);
+  EXPECT_EQ(r.state.time, c.state.time);
+  EXPECT_EQ(r.state.step, c.state.step);
+  EXPECT_EQ(r.state.next_sphere_id, c.state.next_sphere_id);
+  ASSERT_EQ(r.state.walls.size(), c.state.walls.size());
+  for (std::size_t w = 0; w < c.state.walls.size(); ++w)
+  {
+    EXPECT_EQ(r.state.walls[w].name, c.state.walls[w].name);
+    EXPECT_EQ(r.state.walls[w].assembly, c.state.walls[w].assembly);
+    EXPECT_EQ(r.state.walls[w].origin, c.state.walls[w].origin);
+    EXPECT_EQ(r.state.walls[w].velocity, c.state.walls[w].velocity);
+    EXPECT_EQ(r.state.walls[w].force, c.state.walls[w].force);
+    EXPECT_EQ(r.state.walls[w].stiffness_sum, c.state.walls[w].stiffness_sum);
+    EXPECT_EQ(r.state.walls[w].contact_count, c.state.walls[w].contact_count);
+  }
+  // The contacts with state, in the same order with the same history.
+  for (auto table : {&ContactStore::pairs, &ContactStore::walls})
+  {
+    const auto a = (c.state.contacts.*table).entries_with_state();
+    const auto b = (r.state.contacts.*table).entries_with_state();
+    ASSERT_EQ(a.size(), b.size());
+    ASSERT_GT(a.size(), 50u);
+    for (std::size_t k = 0; k < a.size(); ++k)
+    {
+      EXPECT_EQ(a[k].first, b[k].first);
+      EXPECT_EQ(a[k].second, b[k].second);
+      EXPECT_EQ(a[k].touching, b[k].touching);
+      EXPECT_EQ(a[k].history.shear_force, b[k].history.shear_force);
+      EXPECT_EQ(a[k].history.rolling_moment, b[k].history.rolling_moment);
+    }
+  }
+  ProtocolProgress x = c.progress, y = r.progress;
+  x.for_each_field(
+    [&](const char* name, const auto& value)
+    {
+      y.for_each_field(
+        [&](const char* other, const auto& read)
+        {
+          if constexpr (std::is_same_v<decltype(value), decltype(read)>)
+          {
+            if (std::string(name) == other)
+            {
+              EXPECT_TRUE(value == read) << name;
+            }
+          }
+        });
+    });
+  EXPECT_EQ(r.time_step, c.time_step);
+  EXPECT_EQ(r.result.curve.size(), c.result.curve.size());
+  EXPECT_EQ(r.result.snapshots.size(), c.result.snapshots.size());
+  EXPECT_TRUE(differing_parameters(r.parameters, c.parameters).empty());
+}
+
+TEST_F(CheckpointTest, ACheckpointOfAnotherBuildIsRefused)
+{
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 2000});
+  const fs::path file = dir_ / "c.h5";
+  write_checkpoint(file, test.checkpoint());
+  {
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    f.removeAttr("engine_digest");
+    hdf5::write_text_attr(f, "engine_digest", "0123456789abcdef");
+  }
+  try
+  {
+    read_checkpoint(file);
+    FAIL() << "accepted a checkpoint of another build";
+  }
+  catch (const ResultsFileError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("another build"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("0123456789ab"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CheckpointTest, DamagedOrForeignFilesAreRefusedWithTheReason)
+{
+  const fs::path missing = dir_ / "none.h5";
+  EXPECT_THROW(read_checkpoint(missing), ResultsFileError);
+  const fs::path text = dir_ / "text.h5";
+  std::ofstream(text) << "not hdf5";
+  try
+  {
+    read_checkpoint(text);
+    FAIL();
+  }
+  catch (const ResultsFileError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("not an HDF5 file"), std::string::npos) << e.what();
+  }
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 2000});
+  const fs::path file = dir_ / "c.h5";
+  write_checkpoint(file, test.checkpoint());
+  fs::resize_file(file, fs::file_size(file) / 2);
+  EXPECT_THROW(read_checkpoint(file), ResultsFileError);
+}
+
+TEST(CheckpointParameters, OnlyKeysThatChangeNoResultMayDiffer)
+{
+  Parameters a, b;
+  b.set("solver.threads", std::int64_t(7));
+  b.set("output.checkpoint_interval", 10.0);
+  EXPECT_TRUE(differing_parameters(a, b).empty());
+  b.set("material.friction", 0.5);
+  const auto d = differing_parameters(a, b);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0], "material.friction: 0.3 -> 0.5");
+}
