@@ -1,10 +1,13 @@
 // The thread pool's splits: a split by work gives each thread about the same weight, and the
 // ranges cover every item exactly once, whatever the weights.
+#include "parallel/core_share.hpp"
 #include "parallel/thread_pool.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 using namespace shearbox;
@@ -41,4 +44,22 @@ TEST(ThreadPool, SplitRangesCoverEveryItemOnce)
   EXPECT_EQ(std::accumulate(visits.begin(), visits.end(), 0), int(n));
   for (int v : visits)
     ASSERT_EQ(v, 1);
+}
+
+TEST(ThreadPool, AllCoresMeansThisTestsShareWhenSeveralRunAtOnce)
+{
+  const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
+  EXPECT_EQ(ThreadPool(0).size(), hardware);
+  {
+    const ConcurrentRuns two(2);
+    EXPECT_EQ(automatic_thread_count(), std::max(1u, hardware / 2));
+    EXPECT_EQ(ThreadPool(0).size(), std::max(1u, hardware / 2));
+    {
+      const ConcurrentRuns many(4 * hardware);
+      EXPECT_EQ(ThreadPool(0).size(), 1u); // never less than one
+    }
+    EXPECT_EQ(automatic_thread_count(), std::max(1u, hardware / 2));
+  }
+  EXPECT_EQ(ThreadPool(3).size(), 3u); // an explicit count is kept
+  EXPECT_EQ(automatic_thread_count(), hardware);
 }

@@ -1,5 +1,7 @@
 #include "engine/simulation.hpp"
 
+#include "engine/wall_seams.hpp"
+
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -14,6 +16,10 @@ namespace shearbox
 {
 namespace
 {
+/// The most walls the engine takes (the shear box has 12): a sphere's wall touches are sorted out
+/// in a fixed array of this size.
+constexpr int max_wall_touches = 16;
+
 /// PFC local damping on one degree of freedom: F_d = -alpha |F| sign(v).
 inline double damped(double f, double v, double alpha)
 {
@@ -35,6 +41,9 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
   , pool_(std::make_unique<ThreadPool>(settings.threads))
 {
   require_lone_spheres();
+  if (state_.walls.size() > std::size_t(max_wall_touches))
+    throw std::invalid_argument(fmt::format("{} walls: the engine takes at most {}",
+                                            state_.walls.size(), max_wall_touches));
   for (const Wall& w : state_.walls)
     wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
   thread_max_displacement2_.assign(pool_->size(), 0.0);
@@ -298,20 +307,38 @@ void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_mo
     t += r.torque_j;
   }
   const double ri = state_.spheres.radius[i];
+  // The walls the sphere overlaps, then the seams between walls sorted out (engine/wall_seams.hpp),
+  // then their forces, in candidate order.
+  WallTouch touches[max_wall_touches];
+  std::uint32_t touch_entry[max_wall_touches];
+  int count = 0;
   for (std::uint32_t e = wall_table.begin[i]; e < wall_table.begin[i + 1]; ++e)
   {
     const std::uint32_t wi = wall_table.other[e];
-    const Wall& wall = state_.walls[wi];
-    const Vec3 d = x[i] - wall.closest_point(x[i]);
-    const double dist2 = d.squaredNorm();
-    WallResult& out = wall_results_[e];
-    if (dist2 >= ri * ri)
+    bool on_face = false;
+    const Vec3 point = state_.walls[wi].closest_point(x[i], on_face);
+    if ((x[i] - point).squaredNorm() < ri * ri)
     {
-      wall_table.history[e] = ContactHistory{};
-      wall_table.touching[e] = 0;
-      out = WallResult{};
+      touches[count] = WallTouch{wi, point, on_face, true};
+      touch_entry[count++] = e;
+    }
+    else
+      clear_wall_contact(e);
+  }
+  if (count > 1)
+    drop_seam_contacts(touches, count, state_.walls, 1e-9 * ri);
+  for (int k = 0; k < count; ++k)
+  {
+    const std::uint32_t e = touch_entry[k];
+    if (!touches[k].keep)
+    {
+      clear_wall_contact(e);
       continue;
     }
+    const std::uint32_t wi = touches[k].wall;
+    const Wall& wall = state_.walls[wi];
+    const Vec3 d = x[i] - touches[k].point;
+    const double dist2 = d.squaredNorm();
     wall_table.touching[e] = 1;
     const double dist = std::sqrt(dist2);
     ContactGeometry g;
@@ -330,7 +357,7 @@ void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_mo
     g.shear_stiffness = settings_.stiffness.shear(g.normal_stiffness);
     g.dt = dt;
     const ContactResult c = law(g, wall_table.history[e]);
-    out = WallResult{c.force, c.normal_force, g.normal_stiffness};
+    wall_results_[e] = WallResult{c.force, c.normal_force, g.normal_stiffness};
     f += c.force;
     t += arm.cross(c.force) + c.moment;
   }
@@ -343,6 +370,14 @@ void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_mo
   w[i] += damped(t, w[i], alpha) * (bodies.inv_inertial_moment[i].x() * dt);
   x[i] += v[i] * dt;
   max_move2 = std::max(max_move2, (x[i] - nl.position_at_build(i)).squaredNorm());
+}
+
+void Simulation::clear_wall_contact(std::uint32_t entry)
+{
+  ContactTable& wall_table = state_.contacts.walls;
+  wall_table.history[entry] = ContactHistory{};
+  wall_table.touching[entry] = 0;
+  wall_results_[entry] = WallResult{};
 }
 
 void Simulation::sum_wall_forces()

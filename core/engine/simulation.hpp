@@ -143,6 +143,8 @@ private:
   /// Adds the pairs in which i is the partner and i's wall contacts, then moves i.
   template <class WallLaw>
   void move_particle(std::size_t i, const WallLaw& law, double& max_move2);
+  /// A wall candidate apart (or a seam): no history, no force.
+  void clear_wall_contact(std::uint32_t entry);
   void sum_wall_forces();
   void move_walls();
 

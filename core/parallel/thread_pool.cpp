@@ -1,11 +1,13 @@
 #include "parallel/thread_pool.hpp"
 
+#include "parallel/core_share.hpp"
+
 namespace shearbox
 {
 ThreadPool::ThreadPool(unsigned threads)
 {
   if (threads == 0)
-    threads = std::max(1u, std::thread::hardware_concurrency());
+    threads = automatic_thread_count();
   for (unsigned i = 1; i < threads; ++i)
     workers_.emplace_back([this, i] { worker_loop(i); });
 }

@@ -15,7 +15,8 @@ namespace shearbox
 class ThreadPool
 {
 public:
-  /// `threads` = total threads including the caller; 0 = hardware concurrency.
+  /// `threads` = total threads including the caller; 0 = this test's share of the cores
+  /// (automatic_thread_count()).
   explicit ThreadPool(unsigned threads = 0);
   ~ThreadPool();
   ThreadPool(const ThreadPool&) = delete;

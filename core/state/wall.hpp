@@ -35,9 +35,19 @@ struct Wall
   /// Closest point of the rectangle to `x`: on a face, an edge or a corner.
   [[nodiscard]] Vec3 closest_point(const Vec3& x) const
   {
+    bool on_face = false;
+    return closest_point(x, on_face);
+  }
+  /// The same; `on_face` tells whether `x` projects onto the inside of the rectangle (else the
+  /// point is on an edge or a corner).
+  [[nodiscard]] Vec3 closest_point(const Vec3& x, bool& on_face) const
+  {
     const Vec3 d = x - origin;
-    const double s = std::clamp(d.dot(edge_u) / edge_u.squaredNorm(), 0.0, 1.0);
-    const double t = std::clamp(d.dot(edge_v) / edge_v.squaredNorm(), 0.0, 1.0);
+    const double su = d.dot(edge_u) / edge_u.squaredNorm();
+    const double tv = d.dot(edge_v) / edge_v.squaredNorm();
+    const double s = std::clamp(su, 0.0, 1.0);
+    const double t = std::clamp(tv, 0.0, 1.0);
+    on_face = s == su && t == tv;
     return origin + s * edge_u + t * edge_v;
   }
 
