@@ -34,12 +34,14 @@ TEST(WallContact, SlidingSphereDeceleratesAtMuGThenRollsAtFiveSevenths)
   const double mu = 0.3, v0 = 0.05;
   Simulation sim = sphere_on_floor(mu, 0.0, Vec3(v0, 0, 0), Vec3::Zero());
   const int slip_steps = int(2.0 * v0 / (7.0 * mu * g) / dt); // closed-form end of slip
+  sim.run(slip_steps / 10); // let the vertical ringing die under the normal dashpot
+  const double t0 = sim.time(), v_start = sim.bodies().velocity[0].x();
   sim.run(slip_steps / 2);
-  const double t = sim.time();
-  EXPECT_NEAR(sim.bodies().velocity[0].x(), v0 - mu * g * t, 0.01 * v0);
+  const double decel = (v_start - sim.bodies().velocity[0].x()) / (sim.time() - t0);
+  EXPECT_NEAR(decel / (mu * g), 1.0, 5e-4); // mu itself, to 0.05 %
   sim.run(2 * slip_steps);
-  EXPECT_NEAR(sim.bodies().velocity[0].x(), 5.0 / 7.0 * v0, 0.005 * v0);
-  EXPECT_NEAR(sim.bodies().spin[0].y() * r, 5.0 / 7.0 * v0, 0.005 * v0);
+  EXPECT_NEAR(sim.bodies().velocity[0].x(), 5.0 / 7.0 * v0, 0.001 * v0);
+  EXPECT_NEAR(sim.bodies().spin[0].y() * r, 5.0 / 7.0 * v0, 0.001 * v0);
 }
 
 TEST(WallContact, RollingResistanceDeceleratesAtMuRGOverSevenFifths)

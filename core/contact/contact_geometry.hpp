@@ -12,6 +12,9 @@ struct ContactGeometry
   double overlap;           ///< m, > 0 in contact
   Vec3 relative_velocity;   ///< m/s, velocity of i relative to j at the contact point
   Vec3 relative_spin;       ///< rad/s, spin of i minus spin of j (0 for a wall)
+  /// rad/s, the mean spin of the two bodies about the normal, (w_i + w_j) . n / 2 (a wall does not
+  /// spin): the contact frame turns at this rate, and the stored tangential vectors with it.
+  double twist_spin;
   double effective_radius;  ///< m, 1/R = 1/R1 + 1/R2 (R2 = infinity at a wall), eq. (6)
   double effective_mass;    ///< kg, m1 m2 / (m1 + m2) (m1 at a wall), for dashpots
   double normal_stiffness;  ///< N/m, k_n

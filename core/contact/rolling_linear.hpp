@@ -19,7 +19,7 @@ struct RollingLinear
 
   void update(const ContactGeometry& g, double normal_force, Vec3& moment) const
   {
-    TangentialCoulomb::rotate_into_plane(g.normal, moment);
+    TangentialCoulomb::follow_contact_frame(g, moment);
     const Vec3 bend_rate = g.relative_spin - g.relative_spin.dot(g.normal) * g.normal;
     const double rolling_stiffness = g.shear_stiffness * g.effective_radius * g.effective_radius;
     moment -= rolling_stiffness * g.dt * bend_rate;

@@ -16,7 +16,7 @@ struct TangentialCoulomb
   bool update(const ContactGeometry& g, const Vec3& tangential_velocity, double normal_force,
               Vec3& shear_force) const
   {
-    rotate_into_plane(g.normal, shear_force);
+    follow_contact_frame(g, shear_force);
     shear_force -= g.shear_stiffness * g.dt * tangential_velocity;
     const double limit = friction * normal_force;
     const double magnitude2 = shear_force.squaredNorm();
@@ -26,6 +26,27 @@ struct TangentialCoulomb
       return true;
     }
     return false;
+  }
+
+  /// Turns a stored tangential vector with the contact frame (Cundall & Strack 1979; PFC): into the
+  /// new tangent plane as the pair rolls over each other, then about the normal by the pair's mean
+  /// spin about it, so a pair spinning rigidly about its normal carries its springs along.
+  static void follow_contact_frame(const ContactGeometry& g, Vec3& v)
+  {
+    rotate_into_plane(g.normal, v);
+    turn_about_normal(g.normal, g.twist_spin * g.dt, v);
+  }
+
+  /// Rotates v (in the plane normal to `normal`) by `angle` about `normal`: v cos a + n x v sin a.
+  static void turn_about_normal(const Vec3& normal, double angle, Vec3& v)
+  {
+    if (angle == 0.0)
+      return;
+    // A step turns the frame by micro-radians: the series are exact to round-off there.
+    const double a2 = angle * angle;
+    const double c = a2 < 1e-6 ? 1.0 - 0.5 * a2 * (1.0 - a2 / 12.0) : std::cos(angle);
+    const double s = a2 < 1e-6 ? angle * (1.0 - a2 / 6.0 * (1.0 - a2 / 20.0)) : std::sin(angle);
+    v = c * v + s * normal.cross(v);
   }
 
   /// Removes the normal component of a stored tangential vector and restores its length, so the

@@ -264,6 +264,7 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
     const Vec3 arm_j = (radius[j] - 0.5 * g.overlap) * g.normal;
     g.relative_velocity = v[i] + w[i].cross(arm_i) - v[j] - w[j].cross(arm_j);
     g.relative_spin = w[i] - w[j];
+    g.twist_spin = 0.5 * (w[i] + w[j]).dot(g.normal);
     const double inv_rsum = 1.0 / rsum; // shared by R_eff and k_n = pi r^2 E* / (R1 + R2)
     g.effective_radius = ri * radius[j] * inv_rsum;
     if constexpr (PairLaw::needs_effective_mass)
@@ -348,6 +349,7 @@ void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_mo
     const Vec3 arm = -(ri - 0.5 * g.overlap) * g.normal;
     g.relative_velocity = v[i] + w[i].cross(arm) - wall.velocity;
     g.relative_spin = w[i];
+    g.twist_spin = 0.5 * w[i].dot(g.normal);
     g.effective_radius = ri;
     if constexpr (WallLaw::needs_effective_mass)
       g.effective_mass = 1.0 / bodies.inv_inertial_mass[i];
