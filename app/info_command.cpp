@@ -3,6 +3,7 @@
 
 #include "io/results_file.hpp"
 #include "measure/curve_summary.hpp"
+#include "measure/inertial_number.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -46,6 +47,10 @@ int print_info(const std::string& path, bool all_parameters)
              p.real("specimen.porosity"), p.real("specimen.diameter_min") * 1e3,
              p.real("specimen.diameter_max") * 1e3, p.real("specimen.scale"),
              p.text("specimen.size_distribution"), p.integer("specimen.seed"));
+  const double inertial = inertial_number(p, i.specimen_height);
+  fmt::print("  inertial number   I = {:.2g} ({})\n", inertial,
+             inertial < quasi_static_inertial_number ? "quasi-static: below 1e-3"
+                                                     : "ABOVE 1e-3: shearing too fast to be quasi-static");
   const CurveSummary s = summarize_curve(r.curve);
   if (s.has_shear)
   {
@@ -54,7 +59,11 @@ int print_info(const std::string& path, bool all_parameters)
                s.peak_shear_stress / 1e3, s.peak_displacement * 1e3, s.peak_stress_ratio);
     fmt::print("  residual          tau {:.2f} kPa, tau/sigma_n {:.3f} (last 20 % of the shear)\n",
                s.residual_shear_stress / 1e3, s.residual_stress_ratio);
-    fmt::print("  mean sigma_n      {:.2f} kPa during shear\n", s.mean_normal_stress / 1e3);
+    const double target = p.real("test.normal_stress");
+    fmt::print("  mean sigma_n      {:.2f} kPa during shear ({:+.2f} % of the target), largest "
+               "excursion {:.1f} % of the mean\n",
+               s.mean_normal_stress / 1e3, 100.0 * (s.mean_normal_stress - target) / target,
+               100.0 * s.max_normal_stress_excursion);
     fmt::print("  max contraction   {:.4f} mm (at {:.2f} mm)\n", s.max_contraction * 1e3,
                s.max_contraction_displacement * 1e3);
     fmt::print("  max dilation      {:.4f} mm; final vertical displacement {:+.4f} mm at {:.2f} mm\n",

@@ -18,7 +18,8 @@ set -euo pipefail
 
 SCRIPT_DIR=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 REPO=$(cd "$SCRIPT_DIR/.." && pwd)
-PEERS=${SHEARBOX_PEERS_DIR:-/work/shared/peers}
+# The peer inputs live in the repository (bench/liggghts/); SHEARBOX_PEERS_DIR overrides.
+PEERS=${SHEARBOX_PEERS_DIR:-$SCRIPT_DIR/liggghts}
 
 SHEARBOX=""
 WORK="$REPO/build/bench-liggghts"
@@ -120,7 +121,7 @@ elif [[ $RUN_SHEARBOX -eq 1 ]]; then
     SHEARBOX=$(cd "$(dirname "$SHEARBOX")" && pwd)/$(basename "$SHEARBOX")
 fi
 
-for f in gen_data.py liggghts/prep.in liggghts/bench.in liggghts/common_model.in liggghts/plate0.stl; do
+for f in gen_data.py prep.in bench.in common_model.in plate0.stl; do
     [[ -f "$PEERS/$f" ]] || die "peer input $PEERS/$f missing"
 done
 
@@ -131,9 +132,9 @@ if [[ $REPORT_ONLY -eq 0 ]]; then
     # keep the scratch dir out of git even where build/ is not ignored
     [[ -e "$WORK/.gitignore" ]] || echo '*' > "$WORK/.gitignore"
     # copy (not link) the peer inputs; install -m gives writable copies of the read-only originals
-    install -m 0644 "$PEERS/gen_data.py" "$PEERS/liggghts/prep.in" "$PEERS/liggghts/bench.in" \
-        "$PEERS/liggghts/common_model.in" "$PEERS/liggghts/plate0.stl" "$WORK/"
-    if [[ -f "$PEERS/liggghts/mkstl.py" ]]; then install -m 0644 "$PEERS/liggghts/mkstl.py" "$WORK/"; fi
+    install -m 0644 "$PEERS/gen_data.py" "$PEERS/prep.in" "$PEERS/bench.in" \
+        "$PEERS/common_model.in" "$PEERS/plate0.stl" "$WORK/"
+    if [[ -f "$PEERS/mkstl.py" ]]; then install -m 0644 "$PEERS/mkstl.py" "$WORK/"; fi
 
     # run_liggghts NAME NP ARGS...  -> runs in WORK, NAME.log / NAME.screen, records wall time
     run_liggghts() {

@@ -39,6 +39,32 @@ TEST(StressServo, MovesTheCapAgainstTheStressErrorAndClipsItsSpeed)
   EXPECT_NEAR(v * 1e-7 * 1e7 / 1e-3, 0.5 * 0.1e3, 1e-9);
 }
 
+TEST(StressServo, IntegralActionHoldsTheTargetOnARisingSpecimen)
+{
+  // A cap pressing a spring whose other end rises at u (a dilating specimen):
+  // sigma = k (h0 + u t - z) / A. Proportional control alone lags by u k dt / (relaxation A);
+  // with integral action the error goes to zero.
+  const double k = 2e9, area = 3.6e-3, dt = 5e-7, u = 6e-3, target = 40e3;
+  auto final_error = [&](double integral_steps)
+  {
+    const StressServo servo{target, 0.5, 0.05, 0.05, integral_steps};
+    double z = -target * area / k, memory = 0.0, t = 0.0, error = 0.0;
+    for (int n = 0; n < 20000; ++n)
+    {
+      const double sigma = k * (u * t - z) / area;
+      error = sigma - target;
+      z += servo.velocity(sigma, area, k, dt, memory) * dt;
+      t += dt;
+    }
+    return error;
+  };
+  const double lag = u * k * dt / (0.5 * area);
+  EXPECT_NEAR(final_error(0.0), lag, 1e-3 * lag); // the closed form of the lag
+  EXPECT_GT(lag, 0.05 * target);                  // a real lag: 8 % here
+  EXPECT_LT(std::abs(final_error(200.0)), 1e-6 * target);
+  EXPECT_LT(std::abs(final_error(1000.0)), 1e-6 * target);
+}
+
 TEST(DirectShearProtocol, ServoReachesAndHoldsTheTargetWithinOnePercent)
 {
   Parameters p; // the full box with x3 grains (about 700): quick to consolidate
@@ -61,6 +87,7 @@ TEST(DirectShearProtocol, ServoReachesAndHoldsTheTargetWithinOnePercent)
   const CurvePoint c = test.measure();
   EXPECT_LT(c.unbalanced_ratio, 1e-2);
   EXPECT_GT(c.coordination_number, 3.0);
+  std::printf("POROSITY %.5f COORD %.4f\n", c.porosity, c.coordination_number);
   EXPECT_GT(c.porosity, 0.33);
   EXPECT_LT(c.porosity, 0.50);
 }
@@ -146,4 +173,34 @@ TEST(SpecimenGenerator, SizesAreUniformByNumberOrByMass)
     mean += d / double(by_number.size());
   }
   EXPECT_NEAR(mean, 1.675e-3, 0.01e-3);
+}
+
+TEST(SpecimenGenerator, BallDistributePlacesFullSizeSpheresAndRelaxesTheirOverlaps)
+{
+  Parameters p; // the full box with x3 grains
+  p.set("specimen.scale", 3.0);
+  p.set("specimen.method", std::string("distribute"));
+  p.set("solver.threads", std::int64_t(1));
+  DirectShearProtocol test(p);
+  // Placed regardless of overlap at full size in the box itself: the porosity is the target.
+  const Simulation& sim = test.simulation();
+  auto largest_overlap = [&]
+  {
+    double worst = 0.0;
+    const auto& x = sim.bodies().position;
+    const auto& r = sim.spheres().radius;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      for (std::size_t j = i + 1; j < x.size(); ++j)
+        worst = std::max(worst, (r[i] + r[j] - (x[i] - x[j]).norm()) / std::min(r[i], r[j]));
+    return worst;
+  };
+  EXPECT_GT(largest_overlap(), 0.5); // near-coincident pairs at first
+  EXPECT_NEAR(test.measure().porosity, 0.41, 0.002); // the last sphere tips it over
+  test.generate();
+  EXPECT_LT(largest_overlap(), 0.2); // relaxing, without an explosion (check_health passed)
+  test.equilibrate();
+  test.consolidate();
+  EXPECT_LT(largest_overlap(), 0.05);
+  EXPECT_NEAR(test.cap_stress(), p.real("test.normal_stress"), 0.01 * p.real("test.normal_stress"));
+  EXPECT_LT(test.measure().unbalanced_ratio, 1e-2);
 }

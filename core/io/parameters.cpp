@@ -52,11 +52,14 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("material.rolling_friction", 0.25, "-",
                    "Rolling resistance coefficient mu_r: the rolling moment is capped at mu_r R_eff F_n", 0.0, 100.0, 0.0,
                    2.0));
-  t.push_back(real("material.wall_friction", 0.0, "-", "Particle-wall Coulomb friction coefficient",
+  t.push_back(real("material.wall_friction", 0.0, "-",
+                   "Particle-wall Coulomb friction coefficient (Table 2 of the reference: 0)", 0.0,
+                   100.0, 0.0, 2.0));
+  t.push_back(real("material.wall_rolling_friction", 0.0, "-",
+                   "Particle-wall rolling resistance coefficient (R_eff = R at a wall); 0 = smooth "
+                   "walls: the reference gives particle-wall friction 0 and no wall rolling "
+                   "resistance",
                    0.0, 100.0, 0.0, 2.0));
-  t.push_back(real("material.wall_rolling_friction", 0.25, "-",
-                   "Particle-wall rolling resistance coefficient (R_eff = R at a wall)", 0.0, 100.0,
-                   0.0, 2.0));
   t.push_back(real("material.density", 2600.0, "kg/m^3", "Particle density", 1.0, inf, 100.0,
                    25000.0, "looks like g/cm^3: density is in kg/m^3 (2.6 g/cm^3 = 2600)"));
   t.push_back(real("material.local_damping", 0.5, "-",
@@ -91,6 +94,12 @@ std::vector<ParameterSpec> make_table()
                    0.1, 20.0, 1.0, 5.0));
   t.push_back(integer("specimen.seed", 1, "Random seed of the generation (same seed, same specimen)",
                       0, 9e18));
+  t.push_back(text("specimen.method", "expansion",
+                   "How the specimen is made: 'expansion' grows spheres from 60 % of their size in "
+                   "a loose cloud taller than the box (specimen.generation_porosity); 'distribute' "
+                   "places them at full size in the box regardless of overlap and relaxes the "
+                   "overlaps calming every step, as the reference's PFC 'ball distribute' did",
+                   {"expansion", "distribute"}));
   t.push_back(real("specimen.generation_friction", 0.1, "-",
                    "Particle friction while the spheres grow; lower values pack denser (the knob "
                    "for dense, medium and loose specimens)",
@@ -102,7 +111,8 @@ std::vector<ParameterSpec> make_table()
                    "taller at first); must be above specimen.porosity and below jamming",
                    0.4, 0.9));
   t.push_back(integer("specimen.growth_steps", 10000,
-                      "Steps over which radii grow from 60 % to full size in the loose cloud", 100,
+                      "Steps of the generation stage: radii grow from 60 % to full size in the loose "
+                      "cloud (expansion), or the overlaps relax (distribute)", 100,
                       1e9));
   t.push_back(real("specimen.deposition_velocity", 0.5, "m/s",
                    "Largest cap speed while the grown cloud settles under gravity and is pressed "
@@ -140,6 +150,11 @@ std::vector<ParameterSpec> make_table()
                    1e-3, 1.0));
   t.push_back(real("test.servo_max_velocity", 0.05, "m/s", "Largest cap speed the servo may use",
                    1e-9, inf, 1e-5, 10.0));
+  t.push_back(integer("test.servo_integral_steps", 200,
+                      "Integral action of the cap servo during consolidation and shear: its "
+                      "integral velocity grows by the proportional velocity / this many steps, so "
+                      "a dilating specimen is held at the target stress; 0 = proportional only",
+                      0, 1e9));
   t.push_back(real("test.stress_tolerance", 0.01, "-",
                    "Consolidation ends when the relative stress error stays below this", 1e-6,
                    0.5));

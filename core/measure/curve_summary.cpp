@@ -1,6 +1,7 @@
 #include "measure/curve_summary.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace shearbox
 {
@@ -37,6 +38,10 @@ CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residu
   s.peak_displacement = peak->shear_displacement;
   s.peak_stress_ratio = peak->normal_stress > 0 ? peak->shear_stress / peak->normal_stress : 0.0;
   s.mean_normal_stress = normal_sum / double(shear.size());
+  for (const CurvePoint* c : shear)
+    s.max_normal_stress_excursion =
+      std::max(s.max_normal_stress_excursion,
+               std::abs(c->normal_stress - s.mean_normal_stress) / s.mean_normal_stress);
   s.final_shear_displacement = shear.back()->shear_displacement;
   s.final_vertical_displacement = shear.back()->vertical_displacement;
 

@@ -15,6 +15,8 @@ struct CurveSummary
   double residual_shear_stress = 0.0; ///< Pa, mean over the last `residual_fraction` of the shear
   double residual_stress_ratio = 0.0;
   double mean_normal_stress = 0.0;  ///< Pa, over the shear stage
+  /// Largest |sigma_n - mean| / mean over the recorded shear points: how steadily the servo held.
+  double max_normal_stress_excursion = 0.0;
   double max_contraction = 0.0;     ///< m, largest cap descent (>= 0)
   double max_contraction_displacement = 0.0; ///< m
   double max_dilation = 0.0;        ///< m, largest cap rise above the start of shear (>= 0)

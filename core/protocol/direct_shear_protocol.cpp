@@ -15,7 +15,7 @@ namespace shearbox
 {
 namespace
 {
-constexpr double initial_radius_fraction = 0.6; ///< radius expansion starts here
+constexpr double expansion_start = 0.6; ///< radius expansion starts at this fraction of the size
 constexpr std::int64_t poll_interval = 200;     ///< steps between observer polls and checks
 constexpr std::int64_t growth_interval = 10;    ///< steps between radius increments
 /// Equilibration: first pressed to within 5 % of the target at the generation friction (the
@@ -38,10 +38,17 @@ std::string iso_time_now()
   return buf;
 }
 
-/// Height of the loose cloud the spheres are grown in: same solid volume at the generation
-/// porosity.
+bool distributed(const Parameters& p) { return p.text("specimen.method") == "distribute"; }
+
+/// Size at which the spheres are placed, as a fraction of their full size.
+double initial_radius_fraction(const Parameters& p) { return distributed(p) ? 1.0 : expansion_start; }
+
+/// Height of the region the spheres are placed in: for radius expansion a loose cloud of the same
+/// solid volume at the generation porosity; for "ball distribute" the box itself.
 double generation_height(const Parameters& p)
 {
+  if (distributed(p))
+    return p.real("box.height");
   return p.real("box.height") * (1.0 - p.real("specimen.porosity")) /
          (1.0 - p.real("specimen.generation_porosity"));
 }
@@ -67,6 +74,7 @@ SpecimenSpec specimen_spec(const Parameters& p, const ShearBoxGeometry& box)
   spec.upper = Vec3(box.length, box.width, generation_height(p));
   // The cloud's volume sets the particle count; use the nominal box for it.
   spec.porosity = 1.0 - (1.0 - p.real("specimen.porosity")) * box.height / spec.upper.z();
+  spec.avoid_overlap = !distributed(p);
   return spec;
 }
 
@@ -95,7 +103,8 @@ ContactLaw generation_law(const Parameters& p)
 StressServo test_servo(const Parameters& p)
 {
   return {p.real("test.normal_stress"), p.real("test.servo_relaxation"),
-          p.real("test.servo_max_velocity"), p.real("test.servo_max_velocity")};
+          p.real("test.servo_max_velocity"), p.real("test.servo_max_velocity"),
+          double(p.integer("test.servo_integral_steps"))};
 }
 } // namespace
 
@@ -113,14 +122,15 @@ DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserv
   const SpecimenSpec spec = specimen_spec(p, box_.geometry);
   const double density = p.real("material.density");
   const double density_scale = p.real("solver.density_scale");
-  SimulationState state = generate_specimen(spec, density, density_scale, initial_radius_fraction);
+  const double fraction = initial_radius_fraction(p);
+  SimulationState state = generate_specimen(spec, density, density_scale, fraction);
   // The spheres start small and grow to full size; the time step is set for full-size spheres
   // (their contacts are the stiffest).
   SimulationState full_size = state;
   progress_.full_radius_by_id.assign(state.next_sphere_id, 0.0);
   for (std::size_t s = 0; s < state.spheres.size(); ++s)
   {
-    const double full = state.spheres.radius[s] / initial_radius_fraction;
+    const double full = state.spheres.radius[s] / fraction;
     progress_.full_radius_by_id[state.spheres.id[s]] = full;
     full_size.set_sphere_radius(s, full, density, density_scale);
   }
@@ -284,6 +294,7 @@ void DirectShearProtocol::apply_stage_settings()
     case Stage::Equilibration:
       // The cap comes down at most at the deposition velocity while the cloud settles.
       servo_.max_velocity = servo_.approach_velocity = p.real("specimen.deposition_velocity");
+      servo_.integral_steps = 0.0; // the cap comes down as fast as allowed: nothing to remember
       sim.set_particle_law(progress_.pressed_checks < pressed_hold
                              ? generation_law(p)
                              : make_contact_law(p, ContactKind::ParticleParticle));
@@ -315,7 +326,9 @@ void DirectShearProtocol::enter_stage()
       break;
     }
     case Stage::Equilibration:
+      break;
     case Stage::Consolidation:
+      progress_.servo_integral_velocity = 0.0;
       break;
     case Stage::Shear:
     {
@@ -360,12 +373,19 @@ void DirectShearProtocol::run_chunk()
   {
     case Stage::Generation:
     {
+      if (distributed(p))
+      {
+        // Spheres placed at full size regardless of overlap push apart; calming every step (PFC's
+        // "cycle 1 calm") lets the overlaps relax without launching anything through the walls.
+        advance_steps(growth_interval, false, true);
+        break;
+      }
       const std::int64_t steps = p.integer("specimen.growth_steps");
       const double density = p.real("material.density");
       const double density_scale = p.real("solver.density_scale");
-      const double f = std::min(1.0, initial_radius_fraction +
-                                       (1.0 - initial_radius_fraction) *
-                                         double(progress_.stage_steps + growth_interval) / double(steps));
+      const double f = std::min(1.0, expansion_start + (1.0 - expansion_start) *
+                                                         double(progress_.stage_steps + growth_interval) /
+                                                         double(steps));
       for (std::size_t s = 0; s < sim.spheres().size(); ++s)
         sim.set_sphere_radius(s, f * progress_.full_radius_by_id[sim.spheres().id[s]], density,
                               density_scale);
@@ -513,8 +533,15 @@ void DirectShearProtocol::begin_shear()
 
 bool DirectShearProtocol::advance(std::int64_t steps, bool servo)
 {
+  return advance_steps(steps, servo, false);
+}
+
+bool DirectShearProtocol::advance_steps(std::int64_t steps, bool servo, bool calm)
+{
   for (std::int64_t k = 0; k < steps; ++k)
   {
+    if (calm)
+      simulation_->calm();
     if (servo)
       servo_cap();
     simulation_->step();
@@ -532,7 +559,8 @@ void DirectShearProtocol::servo_cap()
 {
   Wall& cap = simulation_->walls()[box_.cap];
   cap.velocity = Vec3(0, 0, servo_.velocity(cap_stress(), shear_area(), cap.stiffness_sum,
-                                            simulation_->settings().time_step));
+                                            simulation_->settings().time_step,
+                                            progress_.servo_integral_velocity));
 }
 
 double DirectShearProtocol::shear_area() const

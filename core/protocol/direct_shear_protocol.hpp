@@ -97,6 +97,7 @@ private:
   /// Runs the current stage on until it ends (true), a stop is requested or the limit's step is
   /// reached (false).
   bool run_stage(const RunLimit& limit);
+  bool advance_steps(std::int64_t steps, bool servo, bool calm);
   void servo_cap();
   void record();
   void save_snapshot();

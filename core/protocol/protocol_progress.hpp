@@ -19,6 +19,7 @@ struct ProtocolProgress
   int pressed_checks = 0;      ///< equilibration: checks in a row with sigma_n near the target
   bool converged = false;      ///< equilibration and consolidation: the stage's goal was reached
   int in_tolerance = 0;        ///< consolidation: checks in a row with sigma_n within tolerance
+  double servo_integral_velocity = 0.0; ///< m/s, the cap servo's integral part
   double lower_box_origin_x = 0.0;  ///< m, shear: lower floor x at the start of shear
   double cap_height_at_shear = 0.0; ///< m, shear: h0
   double next_record = 0.0;         ///< m, shear: displacement of the next recorded point
@@ -40,6 +41,7 @@ struct ProtocolProgress
     f("pressed_checks", pressed_checks);
     f("converged", converged);
     f("in_tolerance", in_tolerance);
+    f("servo_integral_velocity", servo_integral_velocity);
     f("lower_box_origin_x", lower_box_origin_x);
     f("cap_height_at_shear", cap_height_at_shear);
     f("next_record", next_record);

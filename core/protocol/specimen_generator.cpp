@@ -67,7 +67,7 @@ SimulationState generate_specimen(const SpecimenSpec& spec, double density, doub
   };
   std::vector<Placed> placed;
   placed.reserve(diameters.size());
-  constexpr int tries = 200;
+  const int tries = spec.avoid_overlap ? 200 : 1;
   for (double d : diameters)
   {
     const double r = 0.5 * d;
@@ -77,6 +77,8 @@ SimulationState generate_specimen(const SpecimenSpec& spec, double density, doub
       x = Vec3(random.uniform(spec.lower.x() + r, spec.upper.x() - r),
                random.uniform(spec.lower.y() + r, spec.upper.y() - r),
                random.uniform(spec.lower.z() + r, spec.upper.z() - r));
+      if (!spec.avoid_overlap)
+        break;
       const auto c = cell_of(x);
       bool clash = false;
       for (std::size_t iz = c[2] ? c[2] - 1 : 0; iz <= std::min(c[2] + 1, nz - 1) && !clash; ++iz)

@@ -29,6 +29,8 @@ struct SpecimenSpec
   std::uint64_t seed = 1;
   Vec3 lower = Vec3::Zero(); ///< box corners the specimen fills
   Vec3 upper = Vec3::Zero();
+  /// false: centres uniformly at random regardless of overlap, as PFC's "ball distribute" does.
+  bool avoid_overlap = true;
 };
 
 /// A deterministic 64-bit generator (splitmix64) so the same seed gives the same specimen on every
@@ -49,8 +51,8 @@ private:
 std::vector<double> sample_diameters(const SpecimenSpec& spec, SeededRandom& random);
 
 /// Spheres of `initial_fraction` of their sampled size at random centres inside the box (centres
-/// at least a full radius from each wall, shrunk spheres not overlapping where that can be found
-/// in a bounded number of tries), sorted by position so neighbours are close in memory; as a
+/// at least a full radius from each wall; with avoid_overlap, shrunk spheres not overlapping where
+/// that can be found in a bounded number of tries), sorted by position so neighbours are close in memory; as a
 /// state of lone spheres with ids 0, 1, ... in that order and no walls.
 SimulationState generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
                             double initial_fraction);
