@@ -1,8 +1,10 @@
 // The whole direct shear test, end to end through the real command-line program: the 160 kPa
 // calibration with x3 up-scaled grains (about 700 spheres), generation to 8 mm of shear, on a
-// medium-dense specimen (pressed at particle friction 0.2 and rolling resistance 0.25), the state
-// that contracts and then dilates. The config's own dense specimen dilates from the start, as the
-// reference says of dense specimens; docs/validation_runs.md compares states, seeds and scales.
+// medium-dense specimen (pressed at particle friction 0.15 and rolling resistance 0.25, seed 2),
+// the state that contracts and then dilates. The config's own dense specimen dilates from the
+// start, as the reference says of dense specimens. With five grains over the height the state is
+// a noisy function of the preparation and the seed; docs/validation_runs.md compares states, seeds
+// and scales.
 #include "io/results_file.hpp"
 #include "measure/curve_summary.hpp"
 
@@ -24,8 +26,9 @@ TEST(UpscaledCalibration, MediumDenseSpecimenContractsThenDilates)
   fs::create_directories(dir);
   const std::string command = std::string(SHEARBOX_BINARY) + " run " + SHEARBOX_SOURCE_DIR +
                               "/resources/configs/calibration_160kPa_x3.toml"
-                              " --set specimen.generation_friction=0.2"
-                              " --set specimen.generation_rolling_friction=0.25 --out " +
+                              " --set specimen.generation_friction=0.15"
+                              " --set specimen.generation_rolling_friction=0.25"
+                              " --set specimen.seed=2 --out " +
                               dir.string() + " -q -j 1 > " + (dir / "log.txt").string() + " 2>&1";
   const int exit_status = std::system(command.c_str());
   ASSERT_EQ(exit_status, 0) << std::ifstream(dir / "log.txt").rdbuf();
@@ -47,12 +50,14 @@ TEST(UpscaledCalibration, MediumDenseSpecimenContractsThenDilates)
   // The last step may pass 8 mm by less than one step of the lower box (0.01 m/s x dt).
   EXPECT_NEAR(shear.back()->shear_displacement, 0.008, 0.01 * result.info.time_step);
 
-  // The servo holds the normal stress during shear.
+  // The servo holds the normal stress during shear: every recorded point within 3 %, the mean
+  // within 1 %.
   for (const CurvePoint* c : shear)
     EXPECT_NEAR(c->normal_stress, 160e3, 0.03 * 160e3) << "at " << c->shear_displacement * 1e3 << " mm";
+  const CurveSummary s = summarize_curve(result.curve);
+  EXPECT_NEAR(s.mean_normal_stress, 160e3, 0.01 * 160e3);
 
   // A peak stress ratio of a sand, then softening.
-  const CurveSummary s = summarize_curve(result.curve);
   std::cout << "peak tau/sigma_n " << s.peak_stress_ratio << " at " << s.peak_displacement * 1e3
             << " mm, residual " << s.residual_stress_ratio << ", max contraction "
             << s.max_contraction * 1e3 << " mm at " << s.max_contraction_displacement * 1e3
