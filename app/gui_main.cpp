@@ -104,7 +104,7 @@ int main(int argc, char** argv)
   QCommandLineParser parser;
   parser.setApplicationDescription("shearbox desktop app: live direct shear test and replay");
   parser.addHelpOption();
-  parser.addPositionalArgument("file", "CONFIG.toml to load into the form, or RESULTS.h5 to replay");
+  parser.addPositionalArgument("file", "CONFIG.toml to load into the form, RESULTS.h5 to replay, or a checkpoint.h5 to continue");
   const QCommandLineOption run({"r", "run"}, "Start the loaded config at once");
   const QCommandLineOption threads({"j", "threads"}, "Worker threads (solver.threads; 0 = all cores)", "N");
   const QCommandLineOption screenshot("screenshot", "Save a PNG of the whole window to FILE before quitting", "FILE");

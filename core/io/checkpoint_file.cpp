@@ -139,6 +139,27 @@ RunCheckpoint read_file(const H5::H5File& file)
 
 const char* engine_digest() { return SHEARBOX_ENGINE_DIGEST; }
 
+bool is_checkpoint_file(const fs::path& path)
+{
+  const QuietHdf5 quiet;
+  try
+  {
+    std::error_code ignored;
+    if (!fs::is_regular_file(path, ignored) || !H5::H5File::isHdf5(path.string()))
+      return false;
+    const H5::H5File file(path.string(), H5F_ACC_RDONLY);
+    return file.attrExists("format") && read_text_attr(file, "format") == format_name;
+  }
+  catch (const H5::Exception&) // unreadable: not one of ours
+  {
+    return false;
+  }
+  catch (const std::exception&) // FileProblem: a format attribute that is not text
+  {
+    return false;
+  }
+}
+
 void write_checkpoint(const fs::path& path, const RunCheckpoint& checkpoint)
 {
   write_atomically(path, true, [&](const fs::path& temp) { write_file(temp, checkpoint); });

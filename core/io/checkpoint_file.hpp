@@ -19,6 +19,9 @@ const char* engine_digest();
 /// Throws ResultsFileError if writing fails (the old checkpoint is then kept).
 void write_checkpoint(const std::filesystem::path& path, const RunCheckpoint& checkpoint);
 
+/// Whether `path` is an HDF5 file that says it is a shearbox checkpoint (false for anything else).
+bool is_checkpoint_file(const std::filesystem::path& path);
+
 /// Reads a checkpoint. Throws ResultsFileError naming the file and the problem: missing, not a
 /// checkpoint, damaged, another format version, or written by another engine build.
 RunCheckpoint read_checkpoint(const std::filesystem::path& path);

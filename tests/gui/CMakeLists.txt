@@ -14,7 +14,8 @@ vtk_module_autoinit(TARGETS shearbox_gui_tests MODULES ${VTK_LIBRARIES})
 find_program(XVFB_RUN xvfb-run)
 foreach(test_function
     controllerPauseStepResumeStop controllerResetAndRestartAtAnyMoment
-    controllerRunsToCompletionAndReplays formRefusesInvalidParameter windowShowsLiveRun
+    controllerRunsToCompletionAndReplays windowContinuesARunFromItsCheckpoint
+    formRefusesInvalidParameter windowShowsLiveRun
     executableRunsDemoAndTakesScreenshot)
   if(XVFB_RUN)
     add_test(NAME gui.${test_function}

@@ -9,8 +9,10 @@
 #include "gui/simulation_controller.hpp"
 #include "gui/specimen_view.hpp"
 
+#include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
 #include "io/results_file.hpp"
+#include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
 
 #include <QComboBox>
@@ -196,6 +198,35 @@ private slots:
 
     // A file that is not a results file is refused with its reason.
     QVERIFY(!window.open_file(demo.parent_path() / "no_such_file.h5", true).isEmpty());
+    window.close();
+  }
+
+  void windowContinuesARunFromItsCheckpoint()
+  {
+    // The run stopped half way (as `shearbox run` leaves it at Ctrl-C or kill -9), then opened in
+    // the window: it continues and ends with the same curve as a run that never stopped.
+    DirectShearProtocol whole(short_demo());
+    const RunResult reference = whole.run();
+    DirectShearProtocol half(short_demo());
+    half.run(RunLimit{std::nullopt, reference.info.steps / 2});
+    QTemporaryDir dir;
+    const std::filesystem::path file = dir.filePath("checkpoint.h5").toStdString();
+    write_checkpoint(file, half.checkpoint());
+    QVERIFY(is_checkpoint_file(file));
+    QVERIFY(!is_checkpoint_file(demo));
+
+    gui::MainWindow window;
+    window.show();
+    QVERIFY(window.open_file(file, true).isEmpty());
+    QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, 60000);
+    const auto result = window.controller().result();
+    QCOMPARE(QString::fromStdString(result->info.status), QString("complete"));
+    QCOMPARE(result->curve.size(), reference.curve.size());
+    QCOMPARE(result->curve.back().shear_stress, reference.curve.back().shear_stress);
+    QCOMPARE(result->snapshots.back().position, reference.snapshots.back().position);
+    std::vector<CurvePoint> shown;
+    window.controller().append_new_curve_points(shown);
+    QCOMPARE(shown.size(), reference.curve.size()); // the curve before the checkpoint too
     window.close();
   }
 

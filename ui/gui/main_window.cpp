@@ -1,5 +1,7 @@
 #include "gui/main_window.hpp"
 
+#include "io/checkpoint_file.hpp"
+
 #include "gui/curve_view.hpp"
 #include "gui/parameter_form.hpp"
 #include "gui/presets.hpp"
@@ -8,6 +10,7 @@
 
 #include "scene/force_chain_layer.hpp"
 
+#include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
 #include "io/lab_reference.hpp"
 #include "util/error.hpp"
@@ -102,7 +105,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::build_actions()
 {
   QMenu* file = menuBar()->addMenu("&File");
-  file->addAction("&Open config or results...", this, &MainWindow::choose_and_open, QKeySequence(QKeySequence::Open));
+  file->addAction("&Open config, results or checkpoint...", this, &MainWindow::choose_and_open, QKeySequence(QKeySequence::Open));
   save_ = file->addAction("&Save results...", this, &MainWindow::choose_and_save, QKeySequence(QKeySequence::Save));
   file->addAction("Load &lab curve (CSV)...", this, &MainWindow::choose_lab_curve);
   file->addAction("&Export view and plots (PNG)...", this, &MainWindow::choose_and_export);
@@ -175,6 +178,21 @@ QString MainWindow::open_file(const std::filesystem::path& path, bool quiet)
           return "kept the running test";
         controller_->reset();
       }
+      if (is_checkpoint_file(path))
+      {
+        // A checkpoint of an unfinished run (shearbox run writes them): continue it.
+        RunCheckpoint checkpoint = read_checkpoint(path);
+        form_->set_parameters(checkpoint.parameters);
+        const std::int64_t step = checkpoint.state.step;
+        const std::string stage = stage_name(checkpoint.progress.stage);
+        begin_live_run([&] { controller_->start_from_checkpoint(std::move(checkpoint)); });
+        log(QString("continuing %1 from step %2 (%3 stage)")
+              .arg(QString::fromStdString(path.string()))
+              .arg(step)
+              .arg(QString::fromStdString(stage)));
+        update_actions();
+        return error;
+      }
       auto result = std::make_shared<const RunResult>(read_results(path));
       if (!run_kept_)
         curves_->keep_current();
@@ -227,13 +245,21 @@ bool MainWindow::start_run()
   }
   try
   {
-    controller_->start(*parameters);
+    begin_live_run([&] { controller_->start(*parameters); });
   }
   catch (const ConfigError& e)
   {
     statusBar()->showMessage(QString("Not started: %1").arg(e.what()), 8000);
     return false;
   }
+  log(QString("run started: %1").arg(run_label()));
+  update_actions();
+  return true;
+}
+
+void MainWindow::begin_live_run(const std::function<void()>& start)
+{
+  start();
   if (!run_kept_)
     curves_->keep_current();
   run_kept_ = false;
@@ -244,9 +270,6 @@ bool MainWindow::start_run()
   specimen_->reset_force_scale();
   specimen_->set_snapshot(nullptr);
   specimen_->reframe();
-  log(QString("run started: %1").arg(run_label()));
-  update_actions();
-  return true;
 }
 
 QString MainWindow::run_label() const
@@ -345,7 +368,7 @@ void MainWindow::save_results(const std::filesystem::path& path, bool overwrite)
 void MainWindow::choose_and_open()
 {
   const QString file = QFileDialog::getOpenFileName(this, "Open", QString::fromStdString(presets_directory().string()),
-                                                    "Configs and results (*.toml *.h5);;All files (*)");
+                                                    "Configs, results and checkpoints (*.toml *.h5);;All files (*)");
   if (!file.isEmpty())
     open_file(file.toStdString());
 }

@@ -7,6 +7,7 @@
 #include <QMainWindow>
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 
 class QAction;
@@ -54,6 +55,8 @@ protected:
   void closeEvent(QCloseEvent* event) override;
 
 private:
+  /// Starts a live run with `start` and sets the views up for it.
+  void begin_live_run(const std::function<void()>& start);
   void build_actions();
   void poll();          ///< newest snapshot, progress, messages (fast timer)
   void poll_curves();   ///< new curve points (slow timer)

@@ -110,6 +110,18 @@ void SimulationController::join()
 void SimulationController::start(const Parameters& parameters)
 {
   parameters.validate(); // throws ConfigError before anything changes
+  launch(parameters, nullptr);
+}
+
+void SimulationController::start_from_checkpoint(RunCheckpoint checkpoint)
+{
+  checkpoint.parameters.validate();
+  const Parameters parameters = checkpoint.parameters;
+  launch(parameters, std::make_shared<RunCheckpoint>(std::move(checkpoint)));
+}
+
+void SimulationController::launch(const Parameters& parameters, std::shared_ptr<RunCheckpoint> from)
+{
   reset();
   parameters_ = parameters;
   // "All cores" leaves one to the window: llvmpipe draws on the CPU, and on 2 cores a solver
@@ -122,17 +134,24 @@ void SimulationController::start(const Parameters& parameters)
   observer_ = std::make_unique<Observer>(*this);
   {
     const std::lock_guard lock(mutex_);
+    if (from)
+    {
+      // The thread count changes no result; the curve so far is the run's own.
+      from->parameters.set("solver.threads", parameters_.value("solver.threads"));
+      curve_ = from->result.curve;
+    }
     set_state_locked(RunState::Running);
   }
-  worker_ = std::thread([this, copy = parameters_] { work(copy); });
+  worker_ = std::thread([this, copy = parameters_, from] { work(copy, from); });
 }
 
-void SimulationController::work(Parameters parameters)
+void SimulationController::work(Parameters parameters, std::shared_ptr<RunCheckpoint> from)
 {
   try
   {
-    DirectShearProtocol test(parameters, observer_.get());
-    auto result = std::make_shared<const RunResult>(test.run());
+    const auto test = from ? std::make_unique<DirectShearProtocol>(std::move(*from), observer_.get())
+                           : std::make_unique<DirectShearProtocol>(parameters, observer_.get());
+    auto result = std::make_shared<const RunResult>(test->run());
     const std::lock_guard lock(mutex_);
     result_ = std::move(result);
     set_state_locked(RunState::Finished);

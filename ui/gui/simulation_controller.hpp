@@ -8,6 +8,7 @@
 #include "io/results_file.hpp"
 #include "measure/curve_point.hpp"
 #include "measure/snapshot.hpp"
+#include "protocol/run_checkpoint.hpp"
 #include "protocol/run_observer.hpp"
 
 #include <QObject>
@@ -47,6 +48,8 @@ public:
   /// parameters are invalid (the test's constructor runs on the worker, so errors there arrive
   /// as Failed with error()).
   void start(const Parameters& parameters);
+  /// Continues the run a checkpoint holds (written by `shearbox run`), the same way.
+  void start_from_checkpoint(RunCheckpoint checkpoint);
   void pause();
   void resume();
   /// From Paused: advance to the next observer poll (a few hundred steps), then pause again.
@@ -82,7 +85,8 @@ signals:
 private:
   class Observer;
   friend class Observer;
-  void work(Parameters parameters);
+  void launch(const Parameters& parameters, std::shared_ptr<RunCheckpoint> from);
+  void work(Parameters parameters, std::shared_ptr<RunCheckpoint> from);
   void set_state_locked(RunState state); ///< mutex_ held, any thread; the signal is queued
   void join();
 
