@@ -21,10 +21,10 @@ namespace fs = std::filesystem;
 
 namespace
 {
-/// The demo box, 1.5 mm of shear: about 100 000 steps over all four stages.
+/// The quick test box, 1.5 mm of shear: about 100 000 steps over all four stages.
 Parameters short_demo()
 {
-  Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/resources/configs/demo.toml");
+  Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/tests/data/quick_box.toml");
   p.set("test.shear_displacement", 0.0015);
   p.set("test.snapshot_displacements", std::vector<double>{0.0, 0.0005, 0.0015});
   p.set("solver.threads", std::int64_t(1));

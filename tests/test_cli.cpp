@@ -28,16 +28,14 @@ namespace
 namespace fs = std::filesystem;
 using namespace shearbox::test_support;
 
-fs::path config(const std::string& name)
-{
-  return fs::path(SHEARBOX_SOURCE_DIR) / "resources" / "configs" / name;
-}
+/// A quick box of x3 grains (seconds to run), not the teaching demo.
+fs::path quick_box() { return fs::path(SHEARBOX_SOURCE_DIR) / "tests" / "data" / "quick_box.toml"; }
 
-/// The short real run of the brief: the demo box, 0.5 mm of shear, quick growth, one thread.
+/// The short real run of the brief: the quick box, 0.5 mm of shear, quick growth, one thread.
 std::vector<std::string> short_run(const std::string& out_dir)
 {
   return {
-    "run",   config("demo.toml").string(),     "--out",     out_dir,
+    "run",   quick_box().string(),     "--out",     out_dir,
     "--set", "test.shear_displacement=0.0005", "--set",     "test.snapshot_displacements=0,0.0005",
     "--set", "specimen.growth_steps=1000",     "--threads", "1",
     "-q"
@@ -130,7 +128,7 @@ TEST(CliConfigErrors, UnknownSetKeyIsNamed)
   const TempDir dir;
   const Outcome o =
     run_shearbox(dir.path(),
-             { "run", config("demo.toml").string(), "--out", "out", "--set", "material.bogus=1" });
+             { "run", quick_box().string(), "--out", "out", "--set", "material.bogus=1" });
   EXPECT_EQ(o.exit_code, 1) << shown(o);
   EXPECT_TRUE(mentions(o.err, { "material.bogus", "unknown parameter" }));
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -141,12 +139,12 @@ TEST(CliConfigErrors, MalformedAndOutOfRangeSetAreRefused)
   const TempDir dir;
   const Outcome no_value =
     run_shearbox(dir.path(),
-             { "run", config("demo.toml").string(), "--out", "out", "--set", "material.friction" });
+             { "run", quick_box().string(), "--out", "out", "--set", "material.friction" });
   EXPECT_EQ(no_value.exit_code, 1) << shown(no_value);
   EXPECT_TRUE(mentions(no_value.err, { "material.friction", "key=value" }));
   const Outcome range = run_shearbox(
     dir.path(),
-    { "run", config("demo.toml").string(), "--out", "out", "--set", "material.local_damping=1.5" });
+    { "run", quick_box().string(), "--out", "out", "--set", "material.local_damping=1.5" });
   EXPECT_EQ(range.exit_code, 1) << shown(range);
   EXPECT_TRUE(mentions(range.err, { "material.local_damping", "1.5", "out of range" }));
   EXPECT_FALSE(fs::exists(dir / "out"));
@@ -159,7 +157,7 @@ TEST(CliConfigErrors, StressInKilopascalsWarnsBeforeTheRunIsRefused)
   // warnings are printed, so nothing is simulated.
   const Outcome o = run_shearbox(dir.path(),
                              { "run",
-                               config("demo.toml").string(),
+                               quick_box().string(),
                                "--out",
                                "out",
                                "--set",
@@ -231,7 +229,7 @@ TEST_F(CliRun, ResultsFileReadsBackComplete)
             (std::vector<double>{ 0.0, 0.0005 }));
   EXPECT_EQ(r.parameters.integer("specimen.growth_steps"), 1000);
   EXPECT_EQ(r.parameters.integer("solver.threads"), 1);
-  EXPECT_DOUBLE_EQ(r.parameters.real("box.length"), 0.03); // from demo.toml
+  EXPECT_DOUBLE_EQ(r.parameters.real("box.length"), 0.03); // from quick_box.toml
 }
 
 TEST_F(CliRun, CurvesCsvHasTheDocumentedHeaderAndOneRowPerShearPoint)

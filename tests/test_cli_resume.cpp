@@ -17,7 +17,7 @@ using namespace shearbox::test_support;
 std::vector<std::string> demo_run(const std::string& out, std::vector<std::string> extra = {})
 {
   std::vector<std::string> args{
-    "run", (fs::path(SHEARBOX_SOURCE_DIR) / "resources/configs/demo.toml").string(), "--out", out,
+    "run", (fs::path(SHEARBOX_SOURCE_DIR) / "tests/data/quick_box.toml").string(), "--out", out,
     "--set", "test.shear_displacement=0.003", "--set", "test.snapshot_displacements=0,0.001,0.003",
     "--set", "output.checkpoint_interval=0.2", "-q"};
   args.insert(args.end(), extra.begin(), extra.end());

@@ -2,6 +2,7 @@
 // the messages for unknown keys, wrong types, out-of-range values and syntax errors, unit
 // warnings, cross-parameter checks, --set overrides and the to_toml() round trip.
 #include "io/config.hpp"
+#include "measure/inertial_number.hpp"
 #include "io/parameters.hpp"
 #include "util/error.hpp"
 
@@ -202,16 +203,26 @@ TEST(ShippedConfigs, CalibrationFilesHaveTheirNormalStressScaleAndTable2Values)
     }
 }
 
-TEST(ShippedConfigs, DemoIsASmallFastBox)
+TEST(ShippedConfigs, TheTeachingDemoRespectsTheBoxToGrainRuleAndIsQuasiStatic)
 {
   Parameters p;
   ASSERT_NO_THROW(p = shearbox::load_config(config_dir() / "demo.toml"));
   EXPECT_NO_THROW(p.validate());
-  EXPECT_DOUBLE_EQ(p.real("box.length"), 0.03);
-  EXPECT_DOUBLE_EQ(p.real("box.width"), 0.03);
-  EXPECT_DOUBLE_EQ(p.real("specimen.scale"), 3.0);
-  EXPECT_DOUBLE_EQ(p.real("test.shear_displacement"), 0.004);
-  EXPECT_EQ(p.integer("specimen.growth_steps"), 4000);
+  // ASTM D3080: the box at least 10 largest grains wide, the specimen at least 6 high.
+  const double dmax = p.real("specimen.diameter_max") * p.real("specimen.scale");
+  EXPECT_GE(std::min(p.real("box.length"), p.real("box.width")), 10.0 * dmax);
+  EXPECT_GE(p.real("box.height"), 6.0 * dmax);
+  EXPECT_LT(shearbox::inertial_number(p), shearbox::quasi_static_inertial_number);
+}
+
+TEST(ShippedConfigs, EveryShippedConfigShearsQuasiStatically)
+{
+  for (const auto& entry : fs::directory_iterator(config_dir()))
+  {
+    SCOPED_TRACE(entry.path().filename().string());
+    const Parameters p = shearbox::load_config(entry.path());
+    EXPECT_LT(shearbox::inertial_number(p), shearbox::quasi_static_inertial_number);
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

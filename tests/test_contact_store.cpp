@@ -44,7 +44,7 @@ const ContactHistory* pair_history(const Simulation& sim, SphereId a, SphereId b
 
 Parameters demo_parameters(std::int64_t rebuild_interval)
 {
-  Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/resources/configs/demo.toml");
+  Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/tests/data/quick_box.toml");
   p.set("test.shear_displacement", 0.002);
   p.set("test.snapshot_displacements", std::vector<double>{0.0, 0.001, 0.002});
   p.set("solver.threads", std::int64_t(1));
@@ -78,7 +78,7 @@ TEST(ContactStore, HistoryIsClearedWhenAPairIsFoundApartOnARebuildStep)
 
 TEST(ContactStore, RebuildingTheListsEveryStepChangesNoResult)
 {
-  // The demo box sheared 2 mm, once with the lists rebuilt when a contact could be missed and
+  // The quick test box sheared 2 mm, once with the lists rebuilt when a contact could be missed and
   // once at every step: curves and snapshots equal to the bit.
   DirectShearProtocol scheduled(demo_parameters(0));
   DirectShearProtocol every_step(demo_parameters(1));
@@ -105,7 +105,7 @@ TEST(ContactStore, RebuildingTheListsEveryStepChangesNoResult)
 
 namespace
 {
-/// The demo's packing of x3 grains (about 180), sheared a little so the contacts carry
+/// The quick test box's packing of x3 grains (about 180), sheared a little so the contacts carry
 /// shear force and rolling moment.
 DirectShearProtocol sheared_packing()
 {

@@ -219,9 +219,7 @@ RunCheckpoint DirectShearProtocol::checkpoint() const
 {
   RunCheckpoint c{parameters_, simulation_->state(), simulation_->settings().time_step, progress_,
                   result_};
-  c.result.info.wall_seconds =
-    wall_seconds_before_ +
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  c.result.info.wall_seconds = wall_seconds();
   c.result.info.steps = simulation_->step_count();
   return c;
 }
@@ -253,6 +251,9 @@ RunResult DirectShearProtocol::run(const RunLimit& limit)
   if (!progress_.finished && !stopped_ && paused.empty())
     paused = fmt::format("paused: at step {}", simulation_->step_count());
   finish_info(progress_.finished ? "complete" : stopped_ ? "interrupted" : paused);
+  // A later run() continues the clock from here.
+  wall_seconds_before_ = result_.info.wall_seconds;
+  started_ = {};
   report(true);
   if (progress_.finished)
   {
@@ -267,12 +268,17 @@ RunResult DirectShearProtocol::run(const RunLimit& limit)
   return so_far;
 }
 
+double DirectShearProtocol::wall_seconds() const
+{
+  const bool running = started_ != std::chrono::steady_clock::time_point{};
+  return wall_seconds_before_ +
+         (running ? std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count() : 0.0);
+}
+
 void DirectShearProtocol::finish_info(const std::string& status)
 {
   result_.info.status = status;
-  result_.info.wall_seconds =
-    wall_seconds_before_ +
-    std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+  result_.info.wall_seconds = wall_seconds();
   result_.info.steps = simulation_->step_count();
   result_.info.created = iso_time_now();
 }

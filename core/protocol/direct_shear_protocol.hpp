@@ -105,6 +105,8 @@ private:
   void check_health() const;
   bool poll_observer(); ///< true to stop
   void finish_info(const std::string& status);
+  /// Wall time of the run so far, over every run() call and the run before a checkpoint.
+  [[nodiscard]] double wall_seconds() const;
 
   Parameters parameters_;
   RunObserver* observer_;

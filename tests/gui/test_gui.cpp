@@ -31,9 +31,10 @@ using gui::RunState;
 
 namespace
 {
-const std::filesystem::path demo = std::filesystem::path(SHEARBOX_SOURCE_DIR) / "resources/configs/demo.toml";
+/// A quick box of x3 grains (seconds to run), not the teaching demo.
+const std::filesystem::path demo = std::filesystem::path(SHEARBOX_SOURCE_DIR) / "tests/data/quick_box.toml";
 
-/// The demo, shortened: 1 mm of shear with snapshots at 0, 0.5 and 1 mm (a few seconds).
+/// The quick box, shortened: 1 mm of shear with snapshots at 0, 0.5 and 1 mm (a few seconds).
 Parameters short_demo()
 {
   Parameters p = load_config(demo);
