@@ -140,6 +140,9 @@ int run_test(const RunOptions& o)
     return file_error;
   }
   std::error_code ec;
+  // A new run replaces an unfinished one's checkpoint only when asked (refuse_existing above).
+  if (o.overwrite && !o.resume)
+    fs::remove(files.checkpoint, ec);
   fs::create_directories(dir, ec);
   if (ec)
   {
@@ -161,7 +164,14 @@ int run_test(const RunOptions& o)
         parameters = c.parameters;
         progress.on_message(fmt::format("continuing from {}: step {}, {} stage", files.checkpoint.string(),
                                         c.state.step, stage_name(c.progress.stage)));
-        test = std::make_unique<DirectShearProtocol>(std::move(c), &progress);
+        try
+        {
+          test = std::make_unique<DirectShearProtocol>(std::move(c), &progress);
+        }
+        catch (const ResultsFileError& e) // the content does not fit: name the file
+        {
+          throw ResultsFileError(fmt::format("{}: {}", files.checkpoint.string(), e.what()));
+        }
       }
       else
         test = std::make_unique<DirectShearProtocol>(parameters, &progress);
@@ -206,6 +216,11 @@ int run_test(const RunOptions& o)
     catch (const SimulationError& e)
     {
       fmt::print(stderr, "\nerror: {}\nNo results were written.\n", e.what());
+      return simulation_error;
+    }
+    catch (const std::exception& e) // out of memory, or a fault of shearbox's own
+    {
+      fmt::print(stderr, "\nerror: the run stopped: {}\nNo results were written.\n", e.what());
       return simulation_error;
     }
     // An interrupted run can be continued from where it stopped.

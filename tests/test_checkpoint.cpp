@@ -12,8 +12,10 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 using namespace shearbox;
@@ -74,8 +76,7 @@ TEST_F(CheckpointTest, ARunContinuedFromAFileAtAnyStageEqualsOneThatNeverStopped
   DirectShearProtocol whole(short_demo());
   const RunResult reference = whole.run();
   ASSERT_EQ(reference.info.status, "complete");
-  // Stop points inside generation, equilibration, consolidation and shear; each run is continued
-  // with another thread count, which changes no result either.
+  // Stop points inside generation, equilibration, consolidation and shear.
   std::vector<std::int64_t> stops;
   for (Stage s : {Stage::Generation, Stage::Equilibration, Stage::Consolidation, Stage::Shear})
   {
@@ -96,9 +97,7 @@ TEST_F(CheckpointTest, ARunContinuedFromAFileAtAnyStageEqualsOneThatNeverStopped
     ASSERT_EQ(part.info.status.rfind("paused", 0), 0u) << part.info.status;
     const fs::path file = dir_ / "checkpoint.h5";
     write_checkpoint(file, first.checkpoint());
-    RunCheckpoint loaded = read_checkpoint(file);
-    loaded.parameters.set("solver.threads", std::int64_t(2));
-    DirectShearProtocol continued(std::move(loaded));
+    DirectShearProtocol continued(read_checkpoint(file));
     expect_same_run(reference, continued.run());
   }
 }
@@ -123,7 +122,7 @@ TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
   // Values no run would give, so a field read back from its default cannot pass.
   c.state.bodies.orientation[3] = Quat(0.5, 0.5, -0.5, 0.5);
   c.state.bodies.inertia[4] = Vec3(1, 2, 3);
-  c.state.spheres.offset[5] = Vec3::Zero();
+
   c.state.walls[2].stiffness_sum = 12345.0;
   c.state.walls[2].contact_count = 77;
   c.progress.pressed_checks = 3;
@@ -157,6 +156,7 @@ TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
   EXPECT_EQ(r.state.spheres.id, c.state.spheres.id);
   EXPECT_EQ(r.state.spheres.radius, c.state.spheres.radius);
   EXPECT_EQ(r.state.spheres.body, c.state.spheres.body);
+  EXPECT_EQ(r.state.spheres.offset, c.state.spheres.offset);
   EXPECT_EQ(r.state.time, c.state.time);
   EXPECT_EQ(r.state.step, c.state.step);
   EXPECT_EQ(r.state.next_sphere_id, c.state.next_sphere_id);
@@ -166,6 +166,8 @@ TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
     EXPECT_EQ(r.state.walls[w].name, c.state.walls[w].name);
     EXPECT_EQ(r.state.walls[w].assembly, c.state.walls[w].assembly);
     EXPECT_EQ(r.state.walls[w].origin, c.state.walls[w].origin);
+    EXPECT_EQ(r.state.walls[w].edge_u, c.state.walls[w].edge_u);
+    EXPECT_EQ(r.state.walls[w].edge_v, c.state.walls[w].edge_v);
     EXPECT_EQ(r.state.walls[w].velocity, c.state.walls[w].velocity);
     EXPECT_EQ(r.state.walls[w].force, c.state.walls[w].force);
     EXPECT_EQ(r.state.walls[w].stiffness_sum, c.state.walls[w].stiffness_sum);
@@ -203,9 +205,8 @@ TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
           }
         });
     });
-  EXPECT_EQ(r.time_step, c.time_step);
-  EXPECT_EQ(r.result.curve.size(), c.result.curve.size());
-  EXPECT_EQ(r.result.snapshots.size(), c.result.snapshots.size());
+  EXPECT_EQ(r.result.info.time_step, c.result.info.time_step);
+  expect_same_run(r.result, c.result);
   EXPECT_TRUE(differing_parameters(r.parameters, c.parameters).empty());
 }
 
@@ -254,6 +255,123 @@ TEST_F(CheckpointTest, DamagedOrForeignFilesAreRefusedWithTheReason)
   write_checkpoint(file, test.checkpoint());
   fs::resize_file(file, fs::file_size(file) / 2);
   EXPECT_THROW(read_checkpoint(file), ResultsFileError);
+}
+
+TEST_F(CheckpointTest, ARunOfTwoThousandGrainsContinuesOnAnotherThreadCountBitForBit)
+{
+  // Above ThreadPool::min_parallel, so the continued run really splits the sweep between threads.
+  Parameters p;
+  p.set("box.length", 0.02);
+  p.set("box.width", 0.02);
+  p.set("specimen.growth_steps", std::int64_t(2000));
+  p.set("test.normal_stress", 100e3);
+  p.set("solver.threads", std::int64_t(1));
+  const std::int64_t stop = 3000, end = 6000;
+  DirectShearProtocol whole(p);
+  whole.run(RunLimit{std::nullopt, end});
+  ASSERT_GT(whole.simulation().spheres().size(), 2048u);
+  DirectShearProtocol first(p);
+  first.run(RunLimit{std::nullopt, stop});
+  write_checkpoint(dir_ / "c.h5", first.checkpoint());
+  RunCheckpoint loaded = read_checkpoint(dir_ / "c.h5");
+  loaded.parameters.set("solver.threads", std::int64_t(2));
+  DirectShearProtocol continued(std::move(loaded));
+  EXPECT_EQ(continued.simulation().thread_count(), 2u);
+  continued.run(RunLimit{std::nullopt, end});
+  EXPECT_EQ(continued.simulation().bodies().position, whole.simulation().bodies().position);
+  EXPECT_EQ(continued.simulation().bodies().spin, whole.simulation().bodies().spin);
+}
+
+namespace
+{
+/// Writes a checkpoint, then damages one dataset of it (replaced by `values`) and returns the
+/// reader's message.
+template <class T>
+std::string refusal(const fs::path& file, const RunCheckpoint& c, const std::string& dataset,
+                    const std::vector<T>& values, const H5::PredType& type)
+{
+  write_checkpoint(file, c);
+  {
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    const H5::DataSet d = f.openDataSet(dataset);
+    d.write(values.data(), type);
+  }
+  try
+  {
+    read_checkpoint(file);
+  }
+  catch (const ResultsFileError& e)
+  {
+    return e.what();
+  }
+  try
+  {
+    DirectShearProtocol test(read_checkpoint(file));
+  }
+  catch (const ResultsFileError& e)
+  {
+    return e.what();
+  }
+  return "accepted";
+}
+} // namespace
+
+TEST_F(CheckpointTest, DamagedFieldsAreRefusedNamingWhatIsWrong)
+{
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 60000}); // shearing
+  const RunCheckpoint c = test.checkpoint();
+  const std::size_t n = c.state.spheres.size();
+  const fs::path file = dir_ / "c.h5";
+  auto with = [](auto v, std::size_t at, auto value)
+  {
+    v[at] = value;
+    return v;
+  };
+  std::vector<double> radius = c.state.spheres.radius;
+  EXPECT_NE(refusal(file, c, "/state/spheres/radius", with(radius, 3, std::nan("")), H5::PredType::NATIVE_DOUBLE)
+              .find("spheres/radius row 3 is not a finite positive value"),
+            std::string::npos);
+  EXPECT_NE(refusal(file, c, "/state/spheres/radius", with(radius, 3, -1e-3), H5::PredType::NATIVE_DOUBLE)
+              .find("finite positive"),
+            std::string::npos);
+  std::vector<std::uint32_t> body = c.state.spheres.body;
+  EXPECT_NE(refusal(file, c, "/state/spheres/body", with(body, 5, std::uint32_t(n + 7)), H5::PredType::NATIVE_UINT32)
+              .find("belongs to body"),
+            std::string::npos);
+  std::vector<std::uint32_t> id = c.state.spheres.id;
+  EXPECT_NE(refusal(file, c, "/state/spheres/id", with(id, 5, id[4]), H5::PredType::NATIVE_UINT32)
+              .find("repeated"),
+            std::string::npos);
+  std::vector<double> positions;
+  for (const Vec3& x : c.state.bodies.position)
+    positions.insert(positions.end(), x.data(), x.data() + 3);
+  EXPECT_NE(refusal(file, c, "/state/bodies/position", with(positions, 7, std::numeric_limits<double>::infinity()),
+                    H5::PredType::NATIVE_DOUBLE)
+              .find("bodies/position row 2"),
+            std::string::npos);
+  // Another box: a checkpoint whose wall is not the box of its parameters.
+  RunCheckpoint other = c;
+  other.state.walls[2].name = "somewhere";
+  write_checkpoint(file, other);
+  try
+  {
+    DirectShearProtocol t(read_checkpoint(file));
+    FAIL() << "accepted a wall of another box";
+  }
+  catch (const ResultsFileError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("wall 2 is 'somewhere'"), std::string::npos) << e.what();
+  }
+  // A time step beyond the critical one.
+  other = c;
+  other.result.info.time_step = 2.0 * other.result.info.critical_time_step;
+  write_checkpoint(file, other);
+  EXPECT_THROW(DirectShearProtocol(read_checkpoint(file)), ResultsFileError);
+  // The untouched checkpoint is still accepted.
+  write_checkpoint(file, c);
+  EXPECT_NO_THROW(DirectShearProtocol(read_checkpoint(file)));
 }
 
 TEST(CheckpointParameters, OnlyKeysThatChangeNoResultMayDiffer)

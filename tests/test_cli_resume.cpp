@@ -72,7 +72,8 @@ TEST(CliResume, ARunKilledAtARandomMomentContinuesBitIdentically)
   EXPECT_EQ(other.exit_code, 1) << shown(other);
   EXPECT_TRUE(mentions(other.err, {"another configuration", "material.friction: 0.3 -> 0.5"}));
 
-  // Continued on two threads (that changes no result either).
+  // Another thread count is allowed (this box is below the size the sweep is split at; a larger
+  // run continued on two threads is CheckpointTest.ARunOfTwoThousandGrains...).
   const Outcome resumed = run_shearbox(dir.path(), demo_run("killed", {"--resume", "-j", "2"}));
   ASSERT_EQ(resumed.exit_code, 0) << shown(resumed);
   EXPECT_TRUE(mentions(resumed.err, {"continuing from"}));

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <numbers>
 
 using namespace shearbox;
@@ -143,6 +144,36 @@ TEST(EngineContacts, ASpringTurnsWithAPairThatSpinsRigidlyAboutItsNormal)
   const Vec3 expected = loaded.norm() * (std::cos(angle) * Vec3::UnitY() + std::sin(angle) * Vec3::UnitZ());
   EXPECT_NEAR(turned.norm(), loaded.norm(), 1e-6 * loaded.norm());
   EXPECT_NEAR((turned - expected).norm(), 0.0, 1e-6 * loaded.norm());
+}
+
+TEST(EngineContacts, AtAWallTheSpringTurnsAtHalfTheSpheresSpinAboutTheNormal)
+{
+  // The wall does not spin: the contact frame turns at the mean of the two spins (PFC), half the
+  // sphere's own.
+  const double overlap = 1e-6, dt = 1e-9, spin = 400.0;
+  SimulationState s;
+  s.add_sphere(Vec3(0, 0, r1 - overlap), r1, density, immovable);
+  s.bodies.velocity[0] = Vec3(1e-3, 0, 0); // load the wall's shear spring along x
+  s.walls = {floor_wall()};
+  Simulation sim(std::move(s), law(0.3, 0.0), law(0.8, 0.0), settings(dt));
+  sim.run(100);
+  sim.bodies().velocity[0].setZero();
+  sim.bodies().spin[0] = Vec3(0, 0, spin); // about the floor's normal
+  const ContactTable& walls = sim.state().contacts.walls;
+  auto spring = [&]
+  {
+    for (std::size_t e = 0; e < walls.size(); ++e)
+      if (walls.touching[e])
+        return walls.history[e].shear_force;
+    return Vec3(Vec3::Zero());
+  };
+  sim.step();
+  const Vec3 loaded = spring();
+  const int steps = 2000;
+  sim.run(steps);
+  const double angle = std::atan2(spring().y(), spring().x()) - std::atan2(loaded.y(), loaded.x());
+  EXPECT_NEAR(angle, 0.5 * spin * steps * dt, 1e-6);
+  EXPECT_NEAR(spring().norm(), loaded.norm(), 1e-9 * loaded.norm());
 }
 
 TEST(EngineContacts, TheRollingMomentTurnsWithThePairRollingOver)

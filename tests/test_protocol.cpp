@@ -86,10 +86,11 @@ TEST(DirectShearProtocol, ServoReachesAndHoldsTheTargetWithinOnePercent)
   EXPECT_LT(worst, 0.01);
   const CurvePoint c = test.measure();
   EXPECT_LT(c.unbalanced_ratio, 1e-2);
-  EXPECT_GT(c.coordination_number, 3.0);
-  std::printf("POROSITY %.5f COORD %.4f\n", c.porosity, c.coordination_number);
-  EXPECT_GT(c.porosity, 0.33);
-  EXPECT_LT(c.porosity, 0.50);
+  EXPECT_GT(c.coordination_number, 3.5);
+  // The default (dense) preparation gives 0.447 here (0.41 at real size: with five grains across,
+  // the walls loosen a x3 packing); the band is what a seed and the engine's round-off may move.
+  EXPECT_GT(c.porosity, 0.435);
+  EXPECT_LT(c.porosity, 0.46);
 }
 
 TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <memory>
 #include <numeric>
+#include <stdexcept>
 #include <thread>
 #include <vector>
 
@@ -59,7 +61,38 @@ TEST(ThreadPool, AllCoresMeansThisTestsShareWhenSeveralRunAtOnce)
       EXPECT_EQ(ThreadPool(0).size(), 1u); // never less than one
     }
     EXPECT_EQ(automatic_thread_count(), std::max(1u, hardware / 2));
+    // Two runners of one job each, ended out of order: the count stays right.
+    auto a = std::make_unique<ConcurrentRuns>(1);
+    auto b = std::make_unique<ConcurrentRuns>(1);
+    EXPECT_EQ(automatic_thread_count(), std::max(1u, hardware / 4));
+    a.reset();
+    EXPECT_EQ(automatic_thread_count(), std::max(1u, hardware / 3));
+    b.reset();
   }
   EXPECT_EQ(ThreadPool(3).size(), 3u); // an explicit count is kept
   EXPECT_EQ(automatic_thread_count(), hardware);
+}
+
+TEST(ThreadPool, AnExceptionInAnyThreadReachesTheCallerAfterEveryThreadIsDone)
+{
+  ThreadPool pool(2);
+  std::vector<int> done(4096, 0);
+  for (unsigned failing : {0u, 1u})
+  {
+    EXPECT_THROW(pool.parallel_for(done.size(),
+                                   [&](std::size_t b, std::size_t e, unsigned t)
+                                   {
+                                     for (std::size_t i = b; i < e; ++i)
+                                       done[i] = 1;
+                                     if (t == failing)
+                                       throw std::runtime_error("thread failed");
+                                   }),
+                 std::runtime_error);
+    EXPECT_EQ(std::count(done.begin(), done.end(), 1), std::ptrdiff_t(done.size()));
+    std::fill(done.begin(), done.end(), 0);
+  }
+  // The pool goes on working.
+  pool.parallel_for(done.size(), [&](std::size_t b, std::size_t e, unsigned)
+                    { std::fill(done.begin() + std::ptrdiff_t(b), done.begin() + std::ptrdiff_t(e), 2); });
+  EXPECT_EQ(std::count(done.begin(), done.end(), 2), std::ptrdiff_t(done.size()));
 }

@@ -8,18 +8,18 @@ namespace shearbox
 {
 struct ContactGeometry
 {
-  Vec3 normal;              ///< unit, from j (or the wall) towards i
-  double overlap;           ///< m, > 0 in contact
-  Vec3 relative_velocity;   ///< m/s, velocity of i relative to j at the contact point
-  Vec3 relative_spin;       ///< rad/s, spin of i minus spin of j (0 for a wall)
+  Vec3 normal = Vec3::Zero();            ///< unit, from j (or the wall) towards i
+  double overlap = 0.0;                  ///< m, > 0 in contact
+  Vec3 relative_velocity = Vec3::Zero(); ///< m/s, velocity of i relative to j at the contact point
+  Vec3 relative_spin = Vec3::Zero();     ///< rad/s, spin of i minus spin of j (0 for a wall)
   /// rad/s, the mean spin of the two bodies about the normal, (w_i + w_j) . n / 2 (a wall does not
   /// spin): the contact frame turns at this rate, and the stored tangential vectors with it.
-  double twist_spin;
-  double effective_radius;  ///< m, 1/R = 1/R1 + 1/R2 (R2 = infinity at a wall), eq. (6)
-  double effective_mass;    ///< kg, m1 m2 / (m1 + m2) (m1 at a wall), for dashpots
-  double normal_stiffness;  ///< N/m, k_n
-  double shear_stiffness;   ///< N/m, k_s
-  double dt;                ///< s
+  double twist_spin = 0.0;
+  double effective_radius = 0.0; ///< m, 1/R = 1/R1 + 1/R2 (R2 = infinity at a wall), eq. (6)
+  double effective_mass = 0.0;   ///< kg, m1 m2 / (m1 + m2) (m1 at a wall), for dashpots
+  double normal_stiffness = 0.0; ///< N/m, k_n
+  double shear_stiffness = 0.0;  ///< N/m, k_s
+  double dt = 0.0;               ///< s
 };
 
 /// Result of a contact law on particle i (particle j, or the wall, gets the opposite).

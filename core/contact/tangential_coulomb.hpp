@@ -6,8 +6,9 @@
 namespace shearbox
 {
 /// Incremental linear shear spring with a Coulomb limit (PFC linear model):
-/// F_s is first rotated into the current tangent plane (keeping its magnitude), then
-/// F_s <- F_s - k_s v_s dt, and if |F_s| > mu F_n it is scaled back to mu F_n (sliding).
+/// F_s is first turned with the contact frame (into the current tangent plane keeping its
+/// magnitude, and about the normal by the mean spin), then F_s <- F_s - k_s v_s dt, and if
+/// |F_s| > mu F_n it is scaled back to mu F_n (sliding).
 struct TangentialCoulomb
 {
   double friction = 0.0; ///< mu

@@ -110,8 +110,8 @@ void Simulation::update_neighbours()
     return;
   neighbours_.build(state_.bodies.position, state_.spheres.radius, state_.walls, settings_.skin,
                     particle_law_.interaction_range(), *pool_, state_.contacts);
-  // Results are recomputed before use each step; reset them so measurements taken between a
-  // rebuild and the next force pass see no stale contacts.
+  // The partner's side of each pair and the wall results are recomputed at every step before they
+  // are read; laid out anew for the new tables here.
   pair_results_.assign(state_.contacts.pairs.size(), PairResult{});
   wall_results_.assign(state_.contacts.walls.size(), WallResult{});
   split_work();
@@ -188,7 +188,8 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   // time the sweep reaches i, every pair of i has been computed, and no later pair reads i, so i
   // can move at once, while its data is still in cache. With several threads, a particle that is
   // also the partner of a pair owned in an earlier thread's range waits (deferred_): its thread
-  // moves it once the earlier sweeps have ended.
+  // moves it once the earlier sweeps have ended. Nothing in the sweep may throw: a later thread
+  // would wait for this one's flag forever.
   const unsigned threads = pool_->size();
   for (unsigned t = 0; t < threads; ++t)
     sweep_done_[t].flag.store(false, std::memory_order_relaxed);

@@ -80,7 +80,13 @@ public:
   void set_time_step(double dt) { settings_.time_step = dt; }
   void set_local_damping(double alpha) { settings_.local_damping = alpha; }
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
-  void set_particle_law(ContactLaw law) { particle_law_ = std::move(law); }
+  /// A law that acts further beyond touching than the old one makes the lists rebuild.
+  void set_particle_law(ContactLaw law)
+  {
+    if (law.interaction_range() > particle_law_.interaction_range())
+      neighbours_.invalidate();
+    particle_law_ = std::move(law);
+  }
   /// Changes the radius of a lone sphere (and its mass and inertia); radius growth counts like
   /// motion towards the neighbours when the lists decide whether to rebuild.
   void set_sphere_radius(std::size_t sphere, double radius, double density, double density_scale);
@@ -97,6 +103,8 @@ public:
   [[nodiscard]] unsigned thread_count() const { return pool_->size(); }
   [[nodiscard]] const NeighbourList& neighbours() const { return neighbours_; }
 
+  /// The measurements below describe the last step's forces: valid once a step has run since
+  /// construction or reorder().
   [[nodiscard]] ContactStatistics contact_statistics() const;
   [[nodiscard]] EnergyBudget energy() const;
   /// Bytes held by the engine's arrays (state, neighbour lists, contact results).

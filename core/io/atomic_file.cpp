@@ -62,6 +62,9 @@ void write_atomically(const fs::path& path,
     write_temp(temp);
     sync_to_disk(temp);
     fs::rename(temp, path);
+    // The rename itself reaches the disk with the directory: after a power cut the name points
+    // at the old file or the new one, never at nothing.
+    sync_to_disk(path.has_parent_path() ? path.parent_path() : fs::path("."));
   }
   catch (const fs::filesystem_error& error)
   {

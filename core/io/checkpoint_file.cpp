@@ -25,7 +25,7 @@ using namespace hdf5;
 constexpr const char* format_name = "shearbox-checkpoint";
 constexpr std::int64_t format_version = 1;
 
-void write_progress(H5::Group& g, ProtocolProgress progress)
+void write_progress(H5::Group& g, const ProtocolProgress& progress)
 {
   progress.for_each_field(
     [&](const char* name, const auto& value)
@@ -88,7 +88,6 @@ void write_file(const fs::path& path, const RunCheckpoint& c)
     write_int_attr(file, "format_version", format_version);
     write_text_attr(file, "shearbox_version", SHEARBOX_VERSION);
     write_text_attr(file, "engine_digest", SHEARBOX_ENGINE_DIGEST);
-    write_real_attr(file, "time_step", c.time_step);
     H5::Group state = file.createGroup("state");
     write_state(state, c.state);
     H5::Group progress = file.createGroup("progress");
@@ -124,7 +123,6 @@ RunCheckpoint read_file(const H5::H5File& file)
       read_text_attr(file, "shearbox_version"), digest.substr(0, 12), SHEARBOX_VERSION,
       std::string(SHEARBOX_ENGINE_DIGEST).substr(0, 12)));
   RunCheckpoint c;
-  c.time_step = read_real_attr(file, "time_step");
   c.state = read_state(open_group(file, "state"));
   c.progress = read_progress(open_group(file, "progress"));
   const H5::Group result = open_group(file, "result");

@@ -8,16 +8,16 @@ namespace shearbox
 {
 namespace
 {
-std::atomic<unsigned> concurrent_runs{1};
+std::atomic<unsigned> declared_runs{0};
 } // namespace
 
 unsigned automatic_thread_count()
 {
   const unsigned hardware = std::max(1u, std::thread::hardware_concurrency());
-  return std::max(1u, hardware / std::max(1u, concurrent_runs.load()));
+  return std::max(1u, hardware / std::max(1u, declared_runs.load()));
 }
 
-ConcurrentRuns::ConcurrentRuns(unsigned runs) : previous_(concurrent_runs.exchange(std::max(1u, runs))) {}
+ConcurrentRuns::ConcurrentRuns(unsigned runs) : runs_(std::max(1u, runs)) { declared_runs += runs_; }
 
-ConcurrentRuns::~ConcurrentRuns() { concurrent_runs.store(previous_); }
+ConcurrentRuns::~ConcurrentRuns() { declared_runs -= runs_; }
 } // namespace shearbox

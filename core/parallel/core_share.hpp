@@ -3,12 +3,13 @@
 // process (a study runner, a gap diagnosis): each gets its share of the cores, not all of them.
 namespace shearbox
 {
-/// Threads for a pool asked for "all cores": the hardware threads divided by the tests running at
-/// once (at least 1).
+/// Threads for a pool asked for "all cores": the hardware threads divided by the tests declared
+/// to run at once (at least 1).
 unsigned automatic_thread_count();
 
-/// While alive, `runs` tests share the cores: automatic_thread_count() is the hardware threads /
-/// runs. Nestable; the previous share returns at the end.
+/// While alive, declares `runs` tests running at once (a study runner with N jobs holds one
+/// guard of N). Declarations add up, whatever order guards are made and destroyed in; with none,
+/// a test has all the cores.
 class ConcurrentRuns
 {
 public:
@@ -18,6 +19,6 @@ public:
   ConcurrentRuns& operator=(const ConcurrentRuns&) = delete;
 
 private:
-  unsigned previous_;
+  unsigned runs_;
 };
 } // namespace shearbox

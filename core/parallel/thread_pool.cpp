@@ -2,6 +2,8 @@
 
 #include "parallel/core_share.hpp"
 
+#include <utility>
+
 namespace shearbox
 {
 ThreadPool::ThreadPool(unsigned threads)
@@ -30,7 +32,30 @@ void ThreadPool::run(const void* ctx, Trampoline call)
   generation_.fetch_add(1, std::memory_order_seq_cst);
   if (sleeping_.load(std::memory_order_seq_cst) > 0)
     generation_.notify_all();
-  call(ctx, 0);
+  // An exception from any thread is rethrown here once every worker is done with the task (the
+  // task lives on this thread's stack).
+  try
+  {
+    call(ctx, 0);
+  }
+  catch (...)
+  {
+    keep_first_failure(std::current_exception());
+  }
+  wait_for_workers();
+  if (failure_)
+    std::rethrow_exception(std::exchange(failure_, nullptr));
+}
+
+void ThreadPool::keep_first_failure(std::exception_ptr failure)
+{
+  const std::lock_guard lock(failure_mutex_);
+  if (!failure_)
+    failure_ = std::move(failure);
+}
+
+void ThreadPool::wait_for_workers()
+{
   // Spin briefly (steps are short), then sleep until the last worker is done.
   for (int spin = 0; spin < 4096; ++spin)
     if (pending_.load(std::memory_order_acquire) == 0)
@@ -59,7 +84,14 @@ void ThreadPool::worker_loop(unsigned index)
     seen = now;
     if (stopping_.load())
       return;
-    task_call_(task_ctx_, index);
+    try
+    {
+      task_call_(task_ctx_, index);
+    }
+    catch (...)
+    {
+      keep_first_failure(std::current_exception());
+    }
     if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1)
       pending_.notify_one();
   }

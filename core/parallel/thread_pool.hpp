@@ -6,6 +6,8 @@
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <exception>
+#include <mutex>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -78,7 +80,10 @@ public:
 
 private:
   using Trampoline = void (*)(const void*, unsigned);
+  /// Runs the task on every thread; rethrows the first exception any of them threw.
   void run(const void* ctx, Trampoline call);
+  void wait_for_workers();
+  void keep_first_failure(std::exception_ptr failure);
   void worker_loop(unsigned index);
 
   std::vector<std::thread> workers_;
@@ -88,5 +93,7 @@ private:
   std::atomic<unsigned> pending_{0};
   std::atomic<unsigned> sleeping_{0}; ///< workers blocked in wait(): only then is a wake-up needed
   std::atomic<bool> stopping_{false};
+  std::mutex failure_mutex_;
+  std::exception_ptr failure_; ///< the first exception of the current task
 };
 } // namespace shearbox

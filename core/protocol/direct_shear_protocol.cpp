@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <ctime>
 #include <numbers>
@@ -100,6 +101,46 @@ ContactLaw generation_law(const Parameters& p)
   return make_contact_law(generation, ContactKind::ParticleParticle);
 }
 
+/// Why a checkpoint cannot be continued as a run of its own parameters, or "". The file reader
+/// checks that the state is a consistent one; this checks that it is this protocol's.
+std::string checkpoint_problem(const RunCheckpoint& c, const ShearBox& box)
+{
+  const SimulationState& s = c.state;
+  const ProtocolProgress& progress = c.progress;
+  if (s.spheres.size() == 0)
+    return "it holds no spheres";
+  if (!s.lone_spheres_only())
+    return "it holds bodies of several spheres, which this protocol does not make";
+  if (s.walls.size() != box.walls.size())
+    return fmt::format("it holds {} walls, the box of its parameters {}", s.walls.size(), box.walls.size());
+  for (std::size_t w = 0; w < s.walls.size(); ++w)
+    if (s.walls[w].name != box.walls[w].name || s.walls[w].assembly != box.walls[w].assembly)
+      return fmt::format("wall {} is '{}', the box's is '{}'", w, s.walls[w].name, box.walls[w].name);
+  const RunInfo& info = c.result.info;
+  if (!(info.time_step > 0.0 && info.critical_time_step > 0.0 &&
+        info.time_step <= info.critical_time_step && std::isfinite(info.critical_time_step)))
+    return fmt::format("its time step {} s is not between 0 and its critical step {} s", info.time_step,
+                       info.critical_time_step);
+  if (progress.full_radius_by_id.size() != s.next_sphere_id)
+    return fmt::format("it holds {} full radii for {} sphere ids", progress.full_radius_by_id.size(),
+                       s.next_sphere_id);
+  for (SphereId id : s.spheres.id)
+    if (!(std::isfinite(progress.full_radius_by_id[id]) && progress.full_radius_by_id[id] > 0.0))
+      return fmt::format("sphere {} has the full radius {}", id, progress.full_radius_by_id[id]);
+  const bool shearing = progress.stage == Stage::Shear && progress.stage_entered;
+  if (shearing && progress.shear_reference_by_id.size() != s.next_sphere_id)
+    return fmt::format("it is shearing but holds {} reference positions for {} sphere ids",
+                       progress.shear_reference_by_id.size(), s.next_sphere_id);
+  if (progress.stage_steps < 0 || progress.last_stage_record < 0 || progress.pressed_checks < 0 ||
+      progress.in_tolerance < 0 || !std::isfinite(progress.servo_integral_velocity) ||
+      !std::isfinite(progress.next_record) || !std::isfinite(progress.lower_box_origin_x) ||
+      !std::isfinite(progress.cap_height_at_shear))
+    return "its protocol counters are not counts or not finite";
+  if (!std::is_sorted(progress.pending_snapshots.begin(), progress.pending_snapshots.end()))
+    return "its pending snapshots are not in order";
+  return {};
+}
+
 StressServo test_servo(const Parameters& p)
 {
   return {p.real("test.normal_stress"), p.real("test.servo_relaxation"),
@@ -170,11 +211,18 @@ DirectShearProtocol::DirectShearProtocol(RunCheckpoint checkpoint, RunObserver* 
 {
   const Parameters& p = parameters_;
   p.validate();
+  if (const std::string problem = checkpoint_problem(checkpoint, box_); !problem.empty())
+    throw ResultsFileError("the checkpoint does not fit a run of its own parameters: " + problem);
   SimulationSettings settings = engine_settings(p);
-  settings.time_step = checkpoint.time_step;
+  settings.time_step = checkpoint.result.info.time_step;
   simulation_ = std::make_unique<Simulation>(std::move(checkpoint.state),
                                              make_contact_law(p, ContactKind::ParticleParticle),
                                              make_contact_law(p, ContactKind::ParticleWall), settings);
+  // A contact with history that the lists cannot reach would be lost without a word.
+  if (simulation_->neighbours().dropped_with_state() != 0)
+    throw ResultsFileError(fmt::format(
+      "the checkpoint does not fit a run of its own parameters: {} of its contacts are out of reach",
+      simulation_->neighbours().dropped_with_state()));
   progress_ = std::move(checkpoint.progress);
   result_ = std::move(checkpoint.result);
   result_.info.threads = simulation_->thread_count();
@@ -217,8 +265,7 @@ double DirectShearProtocol::solid_volume() const
 
 RunCheckpoint DirectShearProtocol::checkpoint() const
 {
-  RunCheckpoint c{parameters_, simulation_->state(), simulation_->settings().time_step, progress_,
-                  result_};
+  RunCheckpoint c{parameters_, simulation_->state(), progress_, result_};
   c.result.info.wall_seconds = wall_seconds();
   c.result.info.steps = simulation_->step_count();
   return c;
@@ -229,11 +276,12 @@ RunResult DirectShearProtocol::run(const RunLimit& limit)
   started_ = last_report_ = std::chrono::steady_clock::now();
   last_report_step_ = simulation_->step_count();
   std::string paused;
+  Stage last_stage = progress_.stage; // the stage the last steps ran in
   try
   {
     while (!progress_.finished)
     {
-      const Stage stage = progress_.stage;
+      const Stage stage = last_stage = progress_.stage;
       if (!run_stage(limit))
         break;
       if (limit.after_stage == stage && !progress_.finished)
@@ -264,7 +312,10 @@ RunResult DirectShearProtocol::run(const RunLimit& limit)
   // hands back ends with the state it stopped in, unless the last point already shows it.
   RunResult so_far = result_;
   if (so_far.curve.empty() || so_far.curve.back().step != simulation_->step_count())
+  {
     so_far.curve.push_back(measure());
+    so_far.curve.back().stage = int(last_stage); // paused after a stage: not the next one yet
+  }
   return so_far;
 }
 

@@ -4,7 +4,8 @@
 //   presses the cloud to the target stress, then gravity and material friction on, cycle to a
 //   small unbalanced-force ratio) -> consolidation (servo holds the target normal stress) ->
 //   shear (lower box at constant velocity, servo on, record).
-// Each stage runs in chunks of a few hundred steps and keeps its counters in ProtocolProgress,
+// Each stage runs in chunks (10 steps while the spheres grow, up to 200 after) and keeps its
+// counters in ProtocolProgress,
 // so a run can stop after any chunk (a stop request, a named stage, a step count) and continue,
 // in the same process or from a checkpoint, exactly as if it had never stopped.
 #include "engine/simulation.hpp"

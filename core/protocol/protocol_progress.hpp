@@ -49,5 +49,11 @@ struct ProtocolProgress
     f("full_radius_by_id", full_radius_by_id);
     f("shear_reference_by_id", shear_reference_by_id);
   }
+  template <class F>
+  void for_each_field(F&& f) const
+  {
+    const_cast<ProtocolProgress*>(this)->for_each_field(
+      [&](const char* name, const auto& member) { f(name, member); });
+  }
 };
 } // namespace shearbox

@@ -1,6 +1,7 @@
 #pragma once
-// Everything a direct shear run needs to continue: the parameters it runs, the engine state and
-// time step, the protocol's progress and what it recorded so far (io/checkpoint_file stores it).
+// Everything a direct shear run needs to continue: the parameters it runs, the engine state, the
+// protocol's progress and what it recorded so far, with the time step (io/checkpoint_file stores
+// it).
 #include "io/parameters.hpp"
 #include "protocol/protocol_progress.hpp"
 #include "protocol/run_result.hpp"
@@ -12,8 +13,7 @@ struct RunCheckpoint
 {
   Parameters parameters;
   SimulationState state;
-  double time_step = 0.0; ///< s
   ProtocolProgress progress;
-  RunResult result;
+  RunResult result; ///< what was recorded so far; info.time_step is the run's time step
 };
 } // namespace shearbox

@@ -1,11 +1,11 @@
 #pragma once
 // Specimen generation at a target porosity: enough spheres for the target solid volume, placed
 // at random in the closed box, reproducible from a seed. Sizes are uniform by number or by mass.
-// Centres are drawn so that the spheres shrunk to `initial_fraction` of their size do not overlap
-// (random sequential addition); the protocol then grows them to full size, where they overlap
-// as much as the porosity demands, and lets the packing relax (radius expansion). Placing them
-// at full size regardless of overlap, as PFC's "ball distribute" does, gives near-coincident
-// pairs whose forces launch particles through the walls.
+// For radius expansion, centres are drawn so that the spheres shrunk to `initial_fraction` of their
+// size do not overlap (random sequential addition); the protocol then grows them to full size and
+// lets the packing relax. For PFC's "ball distribute" they are placed at full size regardless of
+// overlap (avoid_overlap = false); near-coincident pairs then push hard, and the protocol calms the
+// packing every step while the overlaps relax, so that nothing is launched through the walls.
 #include "state/simulation_state.hpp"
 
 #include <cstdint>

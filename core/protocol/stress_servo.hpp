@@ -8,8 +8,9 @@
 // stays, 6 % of 40 kPa at 0.05 m/s. The integral part removes it: v_i grows by v_p / N each step
 // (N = integral_steps), so in steady dilation v_i carries the rise and the error goes to zero.
 //   v = clamp(v_p + v_i, +-max_velocity); positive v lifts the cap (too much stress).
-// Without any contact the cap approaches at approach_velocity, which stays small even when
-// max_velocity is raised: a cap that loses contact must not come back at full speed.
+// Without any contact the cap approaches at approach_velocity (no faster than max_velocity): the
+// protocol sets both to specimen.deposition_velocity while it presses the grown cloud, and to
+// test.servo_max_velocity after.
 #include <algorithm>
 
 namespace shearbox

@@ -223,8 +223,16 @@ private slots:
     const auto result = window.controller().result();
     QCOMPARE(QString::fromStdString(result->info.status), QString("complete"));
     QCOMPARE(result->curve.size(), reference.curve.size());
-    QCOMPARE(result->curve.back().shear_stress, reference.curve.back().shear_stress);
-    QCOMPARE(result->snapshots.back().position, reference.snapshots.back().position);
+    for (std::size_t k = 0; k < reference.curve.size(); ++k)
+      for (std::size_t c = 0; c < curve_columns().size(); ++c)
+        QVERIFY2(curve_column(result->curve[k], c) == curve_column(reference.curve[k], c),
+                 qPrintable(QString("%1 at point %2").arg(curve_columns()[c].name).arg(k)));
+    QCOMPARE(result->snapshots.size(), reference.snapshots.size());
+    for (std::size_t k = 0; k < reference.snapshots.size(); ++k)
+    {
+      QVERIFY(result->snapshots[k].position == reference.snapshots[k].position);
+      QVERIFY(result->snapshots[k].shear_force == reference.snapshots[k].shear_force);
+    }
     std::vector<CurvePoint> shown;
     window.controller().append_new_curve_points(shown);
     QCOMPARE(shown.size(), reference.curve.size()); // the curve before the checkpoint too

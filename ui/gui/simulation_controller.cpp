@@ -1,5 +1,6 @@
 #include "gui/simulation_controller.hpp"
 
+#include "parallel/core_share.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
 
@@ -127,10 +128,7 @@ void SimulationController::launch(const Parameters& parameters, std::shared_ptr<
   // "All cores" leaves one to the window: llvmpipe draws on the CPU, and on 2 cores a solver
   // thread competing with it slowed the run by ~15 % where one thread fewer cost ~6 %.
   if (parameters_.integer("solver.threads") == 0)
-    parameters_.set("solver.threads",
-                    std::int64_t(std::max(1u, std::thread::hardware_concurrency()) > 1
-                                   ? std::thread::hardware_concurrency() - 1
-                                   : 1));
+    parameters_.set("solver.threads", std::int64_t(std::max(1u, automatic_thread_count() - 1)));
   observer_ = std::make_unique<Observer>(*this);
   {
     const std::lock_guard lock(mutex_);
