@@ -53,6 +53,7 @@ if(SHEARBOX_BUILD_UI)
   add_subdirectory(ui)
 endif()
 add_subdirectory(app)
+add_subdirectory(bench)
 
 if(SHEARBOX_BUILD_TESTS)
   enable_testing()

@@ -10,6 +10,10 @@ add_dependencies(shearbox_tests shearbox)
 include(GoogleTest)
 gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 
+# The layout benchmark's kernels do the same arithmetic in both layouts (bench/layout).
+add_test(NAME LayoutBench.BothLayoutsGiveTheSameSums COMMAND shearbox_layout_bench --check --particles 2000)
+add_test(NAME LayoutBench.NativeBuildGivesTheSameSums COMMAND shearbox_layout_bench_native --check --particles 2000)
+
 # Figure export, ParaView export and scene tests (VTK, real `shearbox figure` processes).
 if(SHEARBOX_BUILD_UI AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/figure/CMakeLists.txt)
   add_subdirectory(figure)
