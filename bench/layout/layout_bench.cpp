@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <numeric>
 #include <random>
 #include <vector>
@@ -114,6 +115,11 @@ Packing make_packing(std::size_t n, bool shuffled, unsigned seed)
 
 constexpr double stiffness = 1.9e6; // N/m, the bench's linear spring
 constexpr double dt = 2e-7;
+
+double inverse_mass(double radius)
+{
+  return 1.0 / (2650.0 * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius);
+}
 
 struct Interleaved
 {
@@ -251,7 +257,7 @@ Interleaved interleaved_from(const Packing& p)
   s.pair_force.assign(p.other.size(), Vec3::Zero());
   s.radius = p.radius;
   for (double r : p.radius)
-    s.inv_mass.push_back(1.0 / (2650.0 * 4.0 / 3.0 * M_PI * r * r * r));
+    s.inv_mass.push_back(inverse_mass(r));
   s.touching.assign(p.other.size(), 0);
   return s;
 }
@@ -272,7 +278,7 @@ Split split_from(const Packing& p)
     a->assign(m, 0.0);
   s.radius = p.radius;
   for (double r : p.radius)
-    s.inv_mass.push_back(1.0 / (2650.0 * 4.0 / 3.0 * M_PI * r * r * r));
+    s.inv_mass.push_back(inverse_mass(r));
   s.touching.assign(m, 0);
   return s;
 }
