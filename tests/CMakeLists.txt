@@ -1,4 +1,14 @@
 find_package(GTest REQUIRED)
+
+# Under the sanitizers (SHEARBOX_ASAN) the engine runs several times slower, so the time limits
+# grow; and the tests that load OpenGL, Qt and D-Bus do not count those libraries' own leaks
+# (libOSMesa, libdbus and Mesa's driver keep a few hundred bytes until exit), while address and
+# undefined-behaviour checks stay on there too.
+set(SHEARBOX_TIMEOUT_FACTOR 1)
+if(SHEARBOX_ASAN)
+  set(SHEARBOX_TIMEOUT_FACTOR 8)
+endif()
+
 file(GLOB SHEARBOX_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 add_executable(shearbox_tests ${SHEARBOX_TEST_SOURCES})
 target_link_libraries(shearbox_tests PRIVATE shearbox_core GTest::gtest_main)
@@ -8,7 +18,8 @@ target_compile_definitions(shearbox_tests PRIVATE
   SHEARBOX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(shearbox_tests shearbox)
 include(GoogleTest)
-gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+math(EXPR SHEARBOX_CORE_TEST_TIMEOUT "900 * ${SHEARBOX_TIMEOUT_FACTOR}")
+gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SHEARBOX_CORE_TEST_TIMEOUT})
 
 # The layout benchmark's kernels do the same arithmetic in both layouts (bench/layout).
 add_test(NAME LayoutBench.BothLayoutsGiveTheSameSums COMMAND shearbox_layout_bench --check --particles 2000)

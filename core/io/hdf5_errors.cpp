@@ -47,6 +47,10 @@ QuietHdf5::QuietHdf5()
 
 QuietHdf5::~QuietHdf5()
 {
+  // The reason is kept; the stack's entries go. A thread that ends with errors on its stack leaks
+  // their text otherwise (HDF5 1.10 frees a thread's stack without its entries; LeakSanitizer
+  // found it in the test that writes and reads from several threads).
+  H5Eclear2(H5E_DEFAULT);
   H5Eset_auto2(H5E_DEFAULT, old_function_, old_data_);
 }
 

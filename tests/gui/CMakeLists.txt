@@ -23,7 +23,12 @@ foreach(test_function
   else()
     add_test(NAME gui.${test_function} COMMAND $<TARGET_FILE:shearbox_gui_tests> ${test_function})
   endif()
-  set_tests_properties(gui.${test_function} PROPERTIES TIMEOUT 120 LABELS gui)
+  math(EXPR gui_timeout "120 * ${SHEARBOX_TIMEOUT_FACTOR}")
+  set_tests_properties(gui.${test_function} PROPERTIES TIMEOUT ${gui_timeout} LABELS gui)
+  if(SHEARBOX_ASAN) # Qt's, D-Bus's and Mesa's own leaks are not ours; the waits stretch too
+    set_tests_properties(gui.${test_function} PROPERTIES ENVIRONMENT
+                         "ASAN_OPTIONS=detect_leaks=0;SHEARBOX_TEST_TIME_FACTOR=${SHEARBOX_TIMEOUT_FACTOR}")
+  endif()
 endforeach()
 
 # `shearbox gui ...` execs shearbox-gui from beside itself: without a display the app itself

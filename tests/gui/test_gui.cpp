@@ -24,6 +24,8 @@
 #include <QVTKOpenGLNativeWidget.h>
 #include <QtTest>
 
+#include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 using namespace shearbox;
@@ -40,6 +42,14 @@ Parameters short_demo()
   Parameters p = load_config(demo);
   apply_overrides(p, {"test.shear_displacement=0.001", "test.snapshot_displacements=[0, 0.0005, 0.001]"});
   return p;
+}
+
+/// A wait in ms, stretched by SHEARBOX_TEST_TIME_FACTOR (set for sanitizer builds, where the
+/// engine runs several times slower).
+int patience(int ms)
+{
+  const char* factor = std::getenv("SHEARBOX_TEST_TIME_FACTOR");
+  return factor != nullptr ? ms * std::max(1, std::atoi(factor)) : ms;
 }
 
 std::int64_t latest_step(const gui::SimulationController& c)
@@ -95,10 +105,10 @@ private slots:
     QCOMPARE(c.state(), RunState::Idle);
     c.start(short_demo());
     QCOMPARE(c.state(), RunState::Running);
-    QTRY_VERIFY_WITH_TIMEOUT(c.progress().has_value(), 20000);
+    QTRY_VERIFY_WITH_TIMEOUT(c.progress().has_value(), patience(20000));
 
     c.pause();
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, patience(10000));
     const std::int64_t paused_at = latest_step(c); // a pause publishes the state it stopped at
     QVERIFY(paused_at > 0);
     QTest::qWait(300);
@@ -106,21 +116,21 @@ private slots:
     QCOMPARE(latest_step(c), paused_at); // nothing moves while paused
 
     c.step();
-    QTRY_VERIFY_WITH_TIMEOUT(latest_step(c) > paused_at, 10000);
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(latest_step(c) > paused_at, patience(10000));
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, patience(10000));
     const std::int64_t stepped_to = latest_step(c);
     QVERIFY2(stepped_to - paused_at <= 2000, qPrintable(QString("one step advanced %1 steps").arg(stepped_to - paused_at)));
     QTest::qWait(200);
     QCOMPARE(latest_step(c), stepped_to);
 
     c.resume();
-    QTRY_VERIFY_WITH_TIMEOUT(c.progress() && c.progress()->step > stepped_to + 1000, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(c.progress() && c.progress()->step > stepped_to + 1000, patience(10000));
     std::vector<CurvePoint> curve;
     c.append_new_curve_points(curve);
     QVERIFY(!curve.empty());
 
     c.stop();
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, patience(10000));
     QVERIFY(c.result());
     QCOMPARE(QString::fromStdString(c.result()->info.status), QString("interrupted"));
   }
@@ -139,14 +149,14 @@ private slots:
     // Reset while paused, and stop while paused.
     c.start(short_demo());
     c.pause();
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 20000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, patience(20000));
     c.reset();
     QCOMPARE(c.state(), RunState::Idle);
     c.start(short_demo());
     c.pause();
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, 20000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, patience(20000));
     c.stop();
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, patience(10000));
     // A controller destroyed mid-run stops and joins its worker.
     auto doomed = std::make_unique<gui::SimulationController>();
     doomed->start(short_demo());
@@ -158,7 +168,7 @@ private slots:
   {
     gui::SimulationController c;
     c.start(short_demo());
-    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, 60000);
+    QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, patience(60000));
     const auto result = c.result();
     QCOMPARE(QString::fromStdString(result->info.status), QString("complete"));
     QCOMPARE(result->snapshots.size(), std::size_t(3));
@@ -219,7 +229,7 @@ private slots:
     gui::MainWindow window;
     window.show();
     QVERIFY(window.open_file(file, true).isEmpty());
-    QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, 60000);
+    QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, patience(60000));
     const auto result = window.controller().result();
     QCOMPARE(QString::fromStdString(result->info.status), QString("complete"));
     QCOMPARE(result->curve.size(), reference.curve.size());
@@ -275,8 +285,7 @@ private slots:
     QVERIFY(window.start_run());
     // Into the shear stage, so that curves have been drawn.
     QTRY_VERIFY_WITH_TIMEOUT(window.controller().progress() && window.controller().progress()->stage == "shear" &&
-                               window.controller().progress()->shear_displacement > 0.001,
-                             60000);
+                               window.controller().progress()->shear_displacement > 0.001, patience(60000));
     QTest::qWait(800); // a few frames and one curve redraw more
     QVERIFY(window.specimen_view().frames_rendered() > 3);
     QVERIFY(window.live_curve_points() > 10);
@@ -310,8 +319,8 @@ private slots:
     QVERIFY(window.specimen_view().vtk_widget()->grabFramebuffer().save(screenshot_path("live_view_chains.png")));
 
     window.controller().stop();
-    QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, 10000);
-    QTRY_VERIFY_WITH_TIMEOUT(window.replay_panel().result(), 5000); // the finished run can be replayed at once
+    QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, patience(10000));
+    QTRY_VERIFY_WITH_TIMEOUT(window.replay_panel().result(), patience(5000)); // the finished run can be replayed at once
   }
 
   void executableRunsDemoAndTakesScreenshot()
@@ -321,7 +330,7 @@ private slots:
     QProcess app;
     app.setProcessChannelMode(QProcess::MergedChannels);
     app.start(SHEARBOX_GUI_BINARY, {QString::fromStdString(demo.string()), "--run", "--quit-after", "8", "--screenshot", png});
-    QVERIFY(app.waitForFinished(60000));
+    QVERIFY(app.waitForFinished(patience(60000)));
     QVERIFY2(app.exitCode() == 0, app.readAll().constData());
     QImage image(png);
     QVERIFY(!image.isNull());
