@@ -235,10 +235,7 @@ ContactTable read_contacts(const H5::Group& g, const std::vector<std::uint32_t>&
                                         values.size(), n));
         for (std::size_t k = 0; k < n; ++k)
         {
-          if constexpr (std::is_same_v<T, double>)
-            check_finite(std::isfinite(values[k]), g, f.name, k);
-          else
-            check_finite(values[k].allFinite(), g, f.name, k);
+          check_finite(valid_value(values[k], false), g, f.name, k);
           entries[k].history.*member = values[k];
         }
       },
