@@ -329,7 +329,7 @@ int main(int argc, char** argv)
   int reps = 20;
   bool check = false;
   app.add_option("--particles", particles, "Number of spheres (default: real size)")->check(CLI::Range(8, 5000000));
-  app.add_option("--reps", reps, "Kernel calls per timed block")->check(CLI::PositiveNumber);
+  app.add_option("--reps", reps, "Kernel calls per timed block")->check(CLI::Range(1, 1000000));
   app.add_flag("--check", check, "Run each kernel a few times and compare the layouts' sums only");
   CLI11_PARSE(app, argc, argv);
 
