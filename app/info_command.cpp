@@ -2,17 +2,21 @@
 #include "commands.hpp"
 
 #include "io/results_file.hpp"
+#include "io/summary_json.hpp"
 #include "measure/curve_summary.hpp"
 #include "measure/inertial_number.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <numbers>
+
 namespace shearbox::app
 {
 namespace
 {
-int print_info(const std::string& path, bool all_parameters)
+int print_info(const std::string& path, bool all_parameters, bool json)
 {
   RunResult r;
   try
@@ -23,6 +27,11 @@ int print_info(const std::string& path, bool all_parameters)
   {
     fmt::print(stderr, "error: {}\n", e.what());
     return file_error;
+  }
+  if (json)
+  {
+    fmt::print("{}", summary_json(r));
+    return ok;
   }
   const RunInfo& i = r.info;
   const Parameters& p = r.parameters;
@@ -68,6 +77,9 @@ int print_info(const std::string& path, bool all_parameters)
                s.max_contraction_displacement * 1e3);
     fmt::print("  max dilation      {:.4f} mm; final vertical displacement {:+.4f} mm at {:.2f} mm\n",
                s.max_dilation * 1e3, s.final_vertical_displacement * 1e3, s.final_shear_displacement * 1e3);
+    fmt::print("  dilation rate     dv/du {:+.3f} at most (dilatancy angle {:+.1f} deg, around {:.2f} mm)\n",
+               s.max_dilation_rate, std::atan(s.max_dilation_rate) * 180.0 / std::numbers::pi,
+               s.max_dilation_rate_displacement * 1e3);
   }
   else
     fmt::print("  (no shear stage recorded)\n");
@@ -90,9 +102,12 @@ void add_info_command(CLI::App& app, int& exit_code)
 {
   auto path = std::make_shared<std::string>();
   auto all = std::make_shared<bool>(false);
+  auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("info", "Summarize a results file: peak and residual stress, dilation, run parameters");
   cmd->add_option("RESULTS", *path, "results.h5 written by shearbox run")->required();
   cmd->add_flag("-a,--all", *all, "Also list every parameter");
-  cmd->callback([path, all, &exit_code] { exit_code = print_info(*path, *all); });
+  cmd->add_flag("--json", *json,
+                "Print the status, every parameter and the curve features as one JSON object (SI units)");
+  cmd->callback([path, all, json, &exit_code] { exit_code = print_info(*path, *all, *json); });
 }
 } // namespace shearbox::app

@@ -5,6 +5,7 @@
 #include "io/parameters.hpp"
 #include "io/results_file.hpp"
 #include "measure/curve_point.hpp"
+#include "measure/curve_summary.hpp"
 #include "cli_process.hpp"
 
 #include <gtest/gtest.h>
@@ -77,6 +78,16 @@ TEST(CliParams, ListsEveryKeyOfTheTable)
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
     EXPECT_TRUE(mentions(o.out, { "| `" + spec.key + "` | " + spec.unit + " | " })) << spec.key;
+}
+
+TEST(CliParams, TheDocsPageIsTheCurrentTable)
+{
+  const TempDir dir;
+  const Outcome o = run_shearbox(dir.path(), { "params" });
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  const std::string page = read_file(fs::path(SHEARBOX_SOURCE_DIR) / "docs" / "parameters.md");
+  EXPECT_NE(page.find(o.out), std::string::npos)
+    << "docs/parameters.md is not the output of `shearbox params`: regenerate its table";
 }
 
 TEST(CliParams, TomlFormatParsesBackToTheDefaults)
@@ -285,6 +296,27 @@ TEST_F(CliRun, RerunWithOverwriteReplacesTheFiles)
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   EXPECT_EQ(shearbox::read_results(dir_->path() / "copy" / "results.h5").info.status, "complete");
   EXPECT_EQ(read_file(dir_->path() / "copy" / "curves.csv").rfind("shear_displacement_mm,", 0), 0U);
+}
+
+TEST_F(CliRun, InfoJsonCarriesTheCurveFeaturesAndEveryParameter)
+{
+  const shearbox::RunResult r = shearbox::read_results(out() / "results.h5");
+  const Outcome o = run_shearbox(dir_->path(), { "info", "--json", "out/results.h5" });
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  ASSERT_EQ(o.out.front(), '{');
+  auto number_after = [&](const std::string& key)
+  {
+    const std::size_t at = o.out.find("\"" + key + "\" : ");
+    EXPECT_NE(at, std::string::npos) << key;
+    return at == std::string::npos ? -1.0 : std::strtod(o.out.c_str() + at + key.size() + 5, nullptr);
+  };
+  const shearbox::CurveSummary s = shearbox::summarize_curve(r.curve);
+  EXPECT_DOUBLE_EQ(number_after("peak_shear_stress_Pa"), s.peak_shear_stress);
+  EXPECT_DOUBLE_EQ(number_after("max_dilation_rate"), s.max_dilation_rate);
+  EXPECT_DOUBLE_EQ(number_after("particles"), double(r.info.particle_count));
+  for (const shearbox::ParameterSpec& spec : shearbox::parameter_table())
+    EXPECT_TRUE(mentions(o.out, { "\"" + spec.key + "\" : " })) << spec.key;
+  EXPECT_TRUE(mentions(o.out, { "\"status\" : \"complete\"" }));
 }
 
 TEST_F(CliRun, InfoPrintsThePeakAndTheParticleCount)

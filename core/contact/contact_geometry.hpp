@@ -17,6 +17,9 @@ struct ContactGeometry
   double twist_spin = 0.0;
   double effective_radius = 0.0; ///< m, 1/R = 1/R1 + 1/R2 (R2 = infinity at a wall), eq. (6)
   double effective_mass = 0.0;   ///< kg, m1 m2 / (m1 + m2) (m1 at a wall), for dashpots
+  /// kg m^2, 1 / (1 / (I1 + m1 r1^2) + 1 / (I2 + m2 r2^2)) (I1 + m1 r1^2 at a wall), for the
+  /// rolling dashpot; 0 where the law has none
+  double rolling_inertia = 0.0;
   double normal_stiffness = 0.0; ///< N/m, k_n
   double shear_stiffness = 0.0;  ///< N/m, k_s
   double dt = 0.0;               ///< s

@@ -15,10 +15,11 @@ struct ContactHistory
 {
   Vec3 shear_force = Vec3::Zero();    ///< N, tangential slot: incremental linear shear spring
   Vec3 rolling_moment = Vec3::Zero(); ///< N m, rolling slot: incremental rolling spring
+  double capillary_bridge = 0.0;      ///< cohesion slot: 1 while a liquid bridge holds the pair
 
   [[nodiscard]] bool is_zero() const
   {
-    return shear_force.isZero(0.0) && rolling_moment.isZero(0.0);
+    return shear_force.isZero(0.0) && rolling_moment.isZero(0.0) && capillary_bridge == 0.0;
   }
 };
 
@@ -31,13 +32,16 @@ struct ContactHistoryField
   /// A vector acting on the first body changes sign when the roles of the two bodies swap (the
   /// second body feels the opposite force and moment).
   bool flips_with_roles;
+  /// A field added after files were first written: a file without it reads as zero.
+  bool absent_reads_as_zero = false;
 };
 
-inline const std::array<ContactHistoryField, 2>& contact_history_fields()
+inline const std::array<ContactHistoryField, 3>& contact_history_fields()
 {
-  static const std::array<ContactHistoryField, 2> fields{{
+  static const std::array<ContactHistoryField, 3> fields{{
     {"shear_force", "N", &ContactHistory::shear_force, true},
     {"rolling_moment", "N m", &ContactHistory::rolling_moment, true},
+    {"capillary_bridge", "-", &ContactHistory::capillary_bridge, false, true},
   }};
   return fields;
 }

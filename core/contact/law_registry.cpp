@@ -44,7 +44,23 @@ const Table<ContactLaw::Rolling>& rolling_laws()
 {
   static const Table<ContactLaw::Rolling> table{
     {"linear", [](const LawCoefficients& k) { return RollingLinear{k.rolling_friction}; }},
+    {"linear_damped",
+     [](const LawCoefficients& k)
+     { return RollingLinearDamped{RollingLinear{k.rolling_friction}, k.rolling_damping}; }},
     {"none", [](const LawCoefficients&) { return NoRolling{}; }}};
+  return table;
+}
+
+const Table<ContactLaw::Cohesion>& cohesion_laws()
+{
+  static const Table<ContactLaw::Cohesion> table{
+    {"none", [](const LawCoefficients&) { return NoCohesion{}; }},
+    {"capillary",
+     [](const LawCoefficients& k)
+     {
+       return CapillaryBridge{k.surface_tension, k.contact_angle, k.bridge_volume_ratio,
+                              k.largest_radius};
+     }}};
   return table;
 }
 
@@ -73,12 +89,14 @@ const std::vector<std::string>& law_names(LawSlot slot)
   static const std::vector<std::string> damping = names_of(damping_laws());
   static const std::vector<std::string> tangential = names_of(tangential_laws());
   static const std::vector<std::string> rolling = names_of(rolling_laws());
+  static const std::vector<std::string> cohesion = names_of(cohesion_laws());
   switch (slot)
   {
     case LawSlot::Normal: return normal;
     case LawSlot::Damping: return damping;
     case LawSlot::Tangential: return tangential;
     case LawSlot::Rolling: return rolling;
+    case LawSlot::Cohesion: return cohesion;
   }
   return normal;
 }
@@ -88,6 +106,7 @@ ContactLaw make_contact_law(const LawNames& names, const LawCoefficients& k)
   return ContactLaw{make(normal_laws(), "normal", names.normal, k),
                     make(damping_laws(), "damping", names.damping, k),
                     make(tangential_laws(), "tangential", names.tangential, k),
-                    make(rolling_laws(), "rolling", names.rolling, k)};
+                    make(rolling_laws(), "rolling", names.rolling, k),
+                    make(cohesion_laws(), "cohesion", names.cohesion, k)};
 }
 } // namespace shearbox

@@ -14,7 +14,8 @@ enum class LawSlot
   Normal,
   Damping,
   Tangential,
-  Rolling
+  Rolling,
+  Cohesion
 };
 
 /// The law chosen for each slot, by name.
@@ -24,6 +25,7 @@ struct LawNames
   std::string damping = "none";
   std::string tangential = "coulomb";
   std::string rolling = "none";
+  std::string cohesion = "none";
 };
 
 /// The coefficients the laws take.
@@ -33,6 +35,11 @@ struct LawCoefficients
   double rolling_friction = 0.0; ///< mu_r
   double normal_damping = 0.0;   ///< beta_n
   double shear_damping = 0.0;    ///< beta_s
+  double rolling_damping = 0.0;  ///< eta_r, of the damped rolling law
+  double surface_tension = 0.0;  ///< gamma, N/m, of the capillary bridge
+  double contact_angle = 0.0;    ///< theta, rad
+  double bridge_volume_ratio = 0.0; ///< V / R^3 of a bridge
+  double largest_radius = 0.0;   ///< m, bounds the reach of a cohesive law
 };
 
 /// The names a slot accepts, in table order.

@@ -93,9 +93,21 @@ void Simulation::run(std::int64_t n)
 void Simulation::step()
 {
   update_neighbours();
+  // The wall law normally differs from the particles' only in its coefficients and its lack of
+  // cohesion (walls are dry): one loop per particle law then serves both; any other pair of laws
+  // runs with the wall law chosen at run time.
   particle_law_.resolve(
     [&](const auto& pair_law)
-    { wall_law_.resolve([&](const auto& wall_law) { compute_and_move(pair_law, wall_law); }); });
+    {
+      using P = std::decay_t<decltype(pair_law)>;
+      const auto wall_law =
+        wall_law_.resolved_as<typename P::NormalLaw, typename P::DampingLaw,
+                              typename P::TangentialLaw, typename P::RollingLaw, NoCohesion>();
+      if (wall_law)
+        compute_and_move(pair_law, *wall_law);
+      else
+        compute_and_move(pair_law, RuntimeLaw{wall_law_});
+    });
   sum_wall_forces();
   move_walls();
   state_.time += settings_.time_step;
@@ -238,11 +250,12 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
   // memory (pair_results_), to be added when the partner moves.
   Vec3 force_i = Vec3::Zero();
   Vec3 torque_i = Vec3::Zero();
+  const double range = law.interaction_range();
   for (std::uint32_t p = pairs.begin[i]; p < pairs.begin[i + 1]; ++p)
   {
     const std::uint32_t j = pairs.other[p];
     const Vec3 d = xi - x[j];
-    const double reach = ri + radius[j] + law.interaction_range();
+    const double reach = ri + radius[j] + range;
     const double dist2 = d.squaredNorm();
     // Most listed pairs are not touching: only a contact that just opened is written to.
     if (dist2 >= reach * reach)
@@ -255,7 +268,6 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
       }
       continue;
     }
-    pairs.touching[p] = 1;
     const double rsum = ri + radius[j];
     const double dist = std::sqrt(dist2);
     ContactGeometry g;
@@ -272,10 +284,21 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
       g.effective_mass = 1.0 / (bodies.inv_inertial_mass[i] + bodies.inv_inertial_mass[j]);
     else
       g.effective_mass = 0.0;
+    if constexpr (PairLaw::needs_rolling_inertia)
+      g.rolling_inertia = 1.0 / (1.0 / rolling_inertia(i) + 1.0 / rolling_inertia(j));
     g.normal_stiffness = stiffness.normal_particle_particle(ri, radius[j], inv_rsum);
     g.shear_stiffness = stiffness.shear(g.normal_stiffness);
     g.dt = settings_.time_step;
     const ContactResult c = law(g, pairs.history[p]);
+    // In reach is touching for a law that acts only in overlap; a cohesive law also acts across
+    // a gap while its bridge holds, and a pair in reach without one is apart.
+    if (range == 0.0 || g.overlap > 0.0 || !pairs.history[p].is_zero())
+      pairs.touching[p] = 1;
+    else if (pairs.touching[p])
+    {
+      pairs.touching[p] = 0;
+      pairs.history[p] = ContactHistory{};
+    }
     force_i += c.force;
     torque_i += arm_i.cross(c.force) + c.moment;
     PairResult& out = pair_results_[p];
@@ -356,6 +379,8 @@ void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_mo
       g.effective_mass = 1.0 / bodies.inv_inertial_mass[i];
     else
       g.effective_mass = 0.0;
+    if constexpr (WallLaw::needs_rolling_inertia)
+      g.rolling_inertia = rolling_inertia(i);
     g.normal_stiffness = settings_.stiffness.normal_particle_wall(ri);
     g.shear_stiffness = settings_.stiffness.shear(g.normal_stiffness);
     g.dt = dt;
@@ -381,6 +406,14 @@ void Simulation::clear_wall_contact(std::uint32_t entry)
   wall_table.history[entry] = ContactHistory{};
   wall_table.touching[entry] = 0;
   wall_results_[entry] = WallResult{};
+}
+
+double Simulation::rolling_inertia(std::size_t i) const
+{
+  // I + m r^2 of a lone sphere, with the inertial (density-scaled) mass and moment.
+  const Bodies& b = state_.bodies;
+  const double r = state_.spheres.radius[i];
+  return 1.0 / b.inv_inertial_moment[i].x() + r * r / b.inv_inertial_mass[i];
 }
 
 void Simulation::sum_wall_forces()
@@ -415,12 +448,15 @@ ContactStatistics Simulation::contact_statistics() const
   ContactStatistics s;
   double force_sum = 0.0;
   const ContactTable& pairs = state_.contacts.pairs;
+  // Grains in contact press on each other (F_n > 0); a liquid bridge across a gap is not a contact.
   for (std::size_t p = 0; p < pairs.size(); ++p)
-    if (pairs.touching[p])
+    if (pairs.touching[p] && pair_results_[p].normal_force > 0.0)
     {
       ++s.particle_contacts;
       force_sum += pair_results_[p].force.norm();
     }
+    else if (pairs.touching[p])
+      ++s.bridges_across_gap;
   for (const WallResult& r : wall_results_)
     if (r.normal_stiffness > 0.0)
     {

@@ -39,6 +39,7 @@ struct ContactStatistics
 {
   std::int64_t particle_contacts = 0; ///< sphere pairs in touch
   std::int64_t wall_contacts = 0;
+  std::int64_t bridges_across_gap = 0; ///< liquid bridges between grains that no longer touch
   double mean_contact_force = 0.0;    ///< N, over all contacts
   double mean_unbalanced_force = 0.0; ///< N, mean |contact + gravity force| over bodies
   [[nodiscard]] double unbalanced_ratio() const
@@ -153,6 +154,8 @@ private:
   void move_particle(std::size_t i, const WallLaw& law, double& max_move2);
   /// A wall candidate apart (or a seam): no history, no force.
   void clear_wall_contact(std::uint32_t entry);
+  /// I + m r^2 of sphere i about a contact point on its surface, for the rolling dashpot.
+  [[nodiscard]] double rolling_inertia(std::size_t i) const;
   void sum_wall_forces();
   void move_walls();
 

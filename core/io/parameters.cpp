@@ -71,6 +71,23 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("material.shear_damping", 0.0, "-",
                    "Shear viscous dashpot, fraction beta_s of critical damping (off while sliding)",
                    0.0, 1.0));
+  t.push_back(real("material.rolling_damping", 0.3, "-",
+                   "Viscous rolling damping of contact.rolling = linear_damped, fraction eta_r of "
+                   "critical rolling damping 2 sqrt(I_r k_r) (Ai et al. 2011, type C)",
+                   0.0, 1.0));
+  t.push_back(real("material.surface_tension", 0.0728, "N/m",
+                   "Surface tension gamma of the liquid of contact.cohesion = capillary (water at "
+                   "20 C: 0.0728); a bridge pulls its grains together with up to 2 pi R gamma "
+                   "cos(theta)",
+                   0.0, 100.0, 0.0, 1.0));
+  t.push_back(real("material.contact_angle", 0.0, "rad",
+                   "Liquid-solid contact angle theta of the capillary bridges (0 = fully wetting)",
+                   0.0, 1.5));
+  t.push_back(real("material.bridge_volume_ratio", 0.01, "-",
+                   "Liquid volume of one capillary bridge over R^3, R = 2 R1 R2 / (R1 + R2) (about "
+                   "w (rho_s / rho_w) (8 pi / 3) / Z for water content w and Z contacts per grain; "
+                   "docs/effects.md)",
+                   1e-6, 0.5, 1e-5, 0.1));
   // --- contact law slots: the names come from core/contact/law_registry.cpp ---
   t.push_back(text("contact.normal", "linear", "Normal force law", law_names(LawSlot::Normal)));
   t.push_back(text("contact.damping", "viscous",
@@ -78,7 +95,15 @@ std::vector<ParameterSpec> make_table()
                    law_names(LawSlot::Damping)));
   t.push_back(text("contact.tangential", "coulomb", "Tangential force law",
                    law_names(LawSlot::Tangential)));
-  t.push_back(text("contact.rolling", "linear", "Rolling resistance law", law_names(LawSlot::Rolling)));
+  t.push_back(text("contact.rolling", "linear",
+                   "Rolling resistance law (linear_damped adds viscous rolling damping, "
+                   "material.rolling_damping)",
+                   law_names(LawSlot::Rolling)));
+  t.push_back(text("contact.cohesion", "none",
+                   "Cohesion between grains: 'capillary' = liquid bridges of a moist sand (Willett "
+                   "et al. 2000; material.surface_tension, contact_angle, bridge_volume_ratio); the "
+                   "walls stay dry",
+                   law_names(LawSlot::Cohesion)));
   // --- specimen ---
   t.push_back(real("specimen.porosity", 0.41, "-",
                    "Target porosity of the generated specimen in the closed box", 0.33, 0.6));

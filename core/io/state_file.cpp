@@ -229,6 +229,8 @@ ContactTable read_contacts(const H5::Group& g, const std::vector<std::uint32_t>&
       [&](auto member)
       {
         using T = std::decay_t<decltype(ContactHistory{}.*member)>;
+        if (f.absent_reads_as_zero && !g.nameExists(f.name))
+          return; // written before the field existed: the entries keep their zero
         const std::vector<T> values = read_field<T>(g, f.name);
         if (values.size() != n)
           throw FileProblem(fmt::format("{}/{} has {} rows, expected {}", g.getObjName(), f.name,

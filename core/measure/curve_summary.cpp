@@ -10,7 +10,8 @@ namespace
 constexpr int shear_stage = 3;
 }
 
-CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residual_fraction)
+CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residual_fraction,
+                             double rate_window)
 {
   CurveSummary s;
   std::vector<const CurvePoint*> shear;
@@ -57,6 +58,37 @@ CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residu
     }
   s.residual_shear_stress = tau / n;
   s.residual_stress_ratio = sigma > 0 ? tau / sigma : 0.0;
+
+  // Least-squares slope of v(u) over each window [u_k, u_k + w] that the shear covers.
+  const double width = rate_window * s.final_shear_displacement;
+  bool have_rate = false;
+  for (std::size_t k = 0; k < shear.size(); ++k)
+  {
+    const double u0 = shear[k]->shear_displacement;
+    if (u0 + width > s.final_shear_displacement * (1.0 + 1e-9))
+      break;
+    double su = 0, sv = 0, suu = 0, suv = 0;
+    int m = 0;
+    for (std::size_t j = k; j < shear.size() && shear[j]->shear_displacement <= u0 + width; ++j)
+    {
+      const double u = shear[j]->shear_displacement - u0, v = shear[j]->vertical_displacement;
+      su += u;
+      sv += v;
+      suu += u * u;
+      suv += u * v;
+      ++m;
+    }
+    const double spread = m * suu - su * su;
+    if (m < 3 || spread <= 0.0)
+      continue;
+    const double slope = (m * suv - su * sv) / spread;
+    if (!have_rate || slope > s.max_dilation_rate)
+    {
+      s.max_dilation_rate = slope;
+      s.max_dilation_rate_displacement = u0 + 0.5 * width;
+      have_rate = true;
+    }
+  }
   return s;
 }
 } // namespace shearbox

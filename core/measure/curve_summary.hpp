@@ -20,11 +20,18 @@ struct CurveSummary
   double max_contraction = 0.0;     ///< m, largest cap descent (>= 0)
   double max_contraction_displacement = 0.0; ///< m
   double max_dilation = 0.0;        ///< m, largest cap rise above the start of shear (>= 0)
+  /// The steepest rise of the cap against the shear displacement, dv/du (tan of the dilatancy
+  /// angle psi), as the least-squares slope over a window of `rate_window` of the sheared distance;
+  /// negative if the specimen only contracts.
+  double max_dilation_rate = 0.0;
+  double max_dilation_rate_displacement = 0.0; ///< m, the middle of that window
   double final_vertical_displacement = 0.0; ///< m
   double final_shear_displacement = 0.0;    ///< m
 };
 
 /// Summarizes the shear-stage points of `curve`. The residual is the mean over the last
-/// `residual_fraction` of the sheared distance.
-CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residual_fraction = 0.2);
+/// `residual_fraction` of the sheared distance; the dilation rate is fitted over windows of
+/// `rate_window` of it (wide enough to average out the grain-scale jitter of the cap).
+CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residual_fraction = 0.2,
+                             double rate_window = 0.1);
 } // namespace shearbox

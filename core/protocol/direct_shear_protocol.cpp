@@ -92,10 +92,12 @@ SimulationSettings engine_settings(const Parameters& p)
   return settings;
 }
 
-/// The material law with the generation friction in place of the material friction.
+/// The material law with the generation friction in place of the material friction. The grains
+/// are packed dry (no bridges) and wetted once packed, so every cohesion keeps one specimen.
 ContactLaw generation_law(const Parameters& p)
 {
   Parameters generation = p;
+  generation.set("contact.cohesion", std::string("none"));
   generation.set("material.friction", p.real("specimen.generation_friction"));
   generation.set("material.rolling_friction", p.real("specimen.generation_rolling_friction"));
   return make_contact_law(generation, ContactKind::ParticleParticle);

@@ -1,0 +1,67 @@
+#include "io/summary_json.hpp"
+
+#include "measure/curve_summary.hpp"
+
+#include <toml++/toml.h>
+
+#include <sstream>
+#include <type_traits>
+
+namespace shearbox
+{
+std::string summary_json(const RunResult& result)
+{
+  const RunInfo& i = result.info;
+  toml::table parameters;
+  for (const ParameterSpec& spec : parameter_table())
+    std::visit(
+      [&](const auto& v)
+      {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::vector<double>>)
+        {
+          toml::array a;
+          for (double x : v)
+            a.push_back(x);
+          parameters.insert(spec.key, std::move(a));
+        }
+        else
+          parameters.insert(spec.key, v);
+      },
+      result.parameters.value(spec.key));
+
+  const CurveSummary s = summarize_curve(result.curve);
+  toml::table summary{
+    {"has_shear", s.has_shear},
+    {"peak_shear_stress_Pa", s.peak_shear_stress},
+    {"peak_displacement_m", s.peak_displacement},
+    {"peak_stress_ratio", s.peak_stress_ratio},
+    {"residual_shear_stress_Pa", s.residual_shear_stress},
+    {"residual_stress_ratio", s.residual_stress_ratio},
+    {"mean_normal_stress_Pa", s.mean_normal_stress},
+    {"max_normal_stress_excursion", s.max_normal_stress_excursion},
+    {"max_contraction_m", s.max_contraction},
+    {"max_contraction_displacement_m", s.max_contraction_displacement},
+    {"max_dilation_m", s.max_dilation},
+    {"max_dilation_rate", s.max_dilation_rate},
+    {"max_dilation_rate_displacement_m", s.max_dilation_rate_displacement},
+    {"final_vertical_displacement_m", s.final_vertical_displacement},
+    {"final_shear_displacement_m", s.final_shear_displacement},
+  };
+  toml::table root{
+    {"status", i.status},
+    {"shearbox_version", i.shearbox_version},
+    {"particles", i.particle_count},
+    {"steps", i.steps},
+    {"wall_seconds", i.wall_seconds},
+    {"threads", i.threads},
+    {"time_step_s", i.time_step},
+    {"specimen_height_m", i.specimen_height},
+    {"parameters", std::move(parameters)},
+    {"summary", std::move(summary)},
+  };
+  std::ostringstream out;
+  out << toml::json_formatter{root} << "\n";
+  return out.str();
+}
+} // namespace shearbox
