@@ -77,6 +77,9 @@ int print_info(const std::string& path, bool all_parameters, bool json)
                s.max_contraction_displacement * 1e3);
     fmt::print("  max dilation      {:.4f} mm; final vertical displacement {:+.4f} mm at {:.2f} mm\n",
                s.max_dilation * 1e3, s.final_vertical_displacement * 1e3, s.final_shear_displacement * 1e3);
+    if (!r.curve.empty() && r.curve.back().escaped_grains > 0)
+      fmt::print("  escaped grains    {} left the box through the {:.3g} mm gap (removed)\n",
+                 r.curve.back().escaped_grains, p.real("box.gap") * 1e3);
     fmt::print("  dilation rate     dv/du {:+.3f} at most (dilatancy angle {:+.1f} deg, around {:.2f} mm)\n",
                s.max_dilation_rate, std::atan(s.max_dilation_rate) * 180.0 / std::numbers::pi,
                s.max_dilation_rate_displacement * 1e3);

@@ -49,6 +49,8 @@ void TerminalProgress::on_progress(const Progress& p)
   std::string where = p.stage == "shear"
                         ? fmt::format("{:5.2f}/{:.2f} mm", p.shear_displacement * 1e3, p.target_displacement * 1e3)
                         : fmt::format("t {:.4f} s", p.time);
+  if (p.escaped_grains > 0)
+    where += fmt::format("  {} lost", p.escaped_grains);
   const std::string line = fmt::format(
     "[{:<13}] {}  sigma_n {:7.2f} kPa  tau {:7.2f} kPa  step {}  {:.0f} steps/s  ETA {}", p.stage,
     where, p.normal_stress / 1e3, p.shear_stress / 1e3, p.step, p.steps_per_second, clock_text(p.eta_seconds));

@@ -374,6 +374,43 @@ TEST_F(CheckpointTest, DamagedFieldsAreRefusedNamingWhatIsWrong)
   EXPECT_NO_THROW(DirectShearProtocol(read_checkpoint(file)));
 }
 
+TEST_F(CheckpointTest, AHistoryFieldAddedLaterReadsAsZeroWhereAnOriginalOneIsRequired)
+{
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 60000}); // shearing
+  const RunCheckpoint c = test.checkpoint();
+  const fs::path file = dir_ / "c.h5";
+  auto without = [&](const char* dataset)
+  {
+    write_checkpoint(file, c);
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    f.unlink(dataset);
+  };
+  // A file from before the capillary bridge existed: every pair reads without a bridge.
+  without("/state/contacts/pairs/capillary_bridge");
+  const std::vector<ContactEntry> kept = read_checkpoint(file).state.contacts.pairs.entries_with_state();
+  const std::vector<ContactEntry> saved = c.state.contacts.pairs.entries_with_state();
+  ASSERT_EQ(kept.size(), saved.size());
+  ASSERT_GT(kept.size(), 0u);
+  for (std::size_t k = 0; k < kept.size(); ++k)
+  {
+    EXPECT_EQ(kept[k].history.capillary_bridge, 0.0);
+    EXPECT_EQ(kept[k].history.shear_force, saved[k].history.shear_force);
+  }
+  // A file without the shear springs is damaged.
+  without("/state/contacts/pairs/shear_force");
+  try
+  {
+    read_checkpoint(file);
+    FAIL() << "a checkpoint without shear forces was accepted";
+  }
+  catch (const ResultsFileError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("shear_force"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CheckpointParameters, OnlyKeysThatChangeNoResultMayDiffer)
 {
   Parameters a, b;

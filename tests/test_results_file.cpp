@@ -654,7 +654,7 @@ TEST_F(ResultsFileTest, CsvHasTheShearRowsInMillimetresAndKilopascals)
   EXPECT_EQ(header,
             "shear_displacement_mm,shear_stress_kPa,normal_stress_kPa,"
             "vertical_displacement_mm,shear_strain,volumetric_strain,porosity,"
-            "coordination_number,unbalanced_ratio,kinetic_energy_J,time_s,step,stage");
+            "coordination_number,unbalanced_ratio,kinetic_energy_J,time_s,step,escaped_grains,stage");
   std::vector<std::string> rows;
   for (std::string line; std::getline(in, line);)
     rows.push_back(line);
@@ -666,7 +666,7 @@ TEST_F(ResultsFileTest, CsvHasTheShearRowsInMillimetresAndKilopascals)
   const CurvePoint& first = *std::find_if(
     result.curve.begin(), result.curve.end(), [](const CurvePoint& p) { return p.stage == 3; });
   const std::vector<std::string> fields = split(rows.front(), ',');
-  ASSERT_EQ(fields.size(), 13U);
+  ASSERT_EQ(fields.size(), 14U);
   EXPECT_DOUBLE_EQ(std::stod(fields[0]), first.shear_displacement * 1e3);
   EXPECT_DOUBLE_EQ(std::stod(fields[1]), first.shear_stress / 1e3);
   EXPECT_DOUBLE_EQ(std::stod(fields[2]), 160.0);
@@ -675,7 +675,8 @@ TEST_F(ResultsFileTest, CsvHasTheShearRowsInMillimetresAndKilopascals)
   EXPECT_DOUBLE_EQ(std::stod(fields[9]), first.kinetic_energy);
   EXPECT_DOUBLE_EQ(std::stod(fields[10]), first.time);
   EXPECT_EQ(fields[11], std::to_string(first.step));
-  EXPECT_EQ(fields[12], "shear");
+  EXPECT_EQ(fields[12], std::to_string(first.escaped_grains));
+  EXPECT_EQ(fields[13], "shear");
 }
 
 TEST_F(ResultsFileTest, CsvFollowsTheOverwriteRule)

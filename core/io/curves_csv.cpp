@@ -19,7 +19,7 @@ void write_curves_csv(const std::filesystem::path& path,
     static_cast<std::size_t>(std::find(stages.begin(), stages.end(), "shear") - stages.begin());
   std::string text = "shear_displacement_mm,shear_stress_kPa,normal_stress_kPa,"
                      "vertical_displacement_mm,shear_strain,volumetric_strain,porosity,"
-                     "coordination_number,unbalanced_ratio,kinetic_energy_J,time_s,step,stage\n";
+                     "coordination_number,unbalanced_ratio,kinetic_energy_J,time_s,step,escaped_grains,stage\n";
   auto out = std::back_inserter(text);
   // 15 significant digits: all a double reliably carries, without the last-bit noise of the unit
   // conversion (0.3 mm, not 0.30000000000000004). Exact values are in the HDF5 file.
@@ -34,7 +34,7 @@ void write_curves_csv(const std::filesystem::path& path,
                    p.normal_stress / 1e3,
                    p.vertical_displacement * 1e3);
     fmt::format_to(out,
-                   "{:.15g},{:.15g},{:.15g},{:.15g},{:.15g},{:.15g},{:.15g},{},{}\n",
+                   "{:.15g},{:.15g},{:.15g},{:.15g},{:.15g},{:.15g},{:.15g},{},{},{}\n",
                    p.shear_strain,
                    p.volumetric_strain,
                    p.porosity,
@@ -43,6 +43,7 @@ void write_curves_csv(const std::filesystem::path& path,
                    p.kinetic_energy,
                    p.time,
                    p.step,
+                   p.escaped_grains,
                    stages[shear]);
   }
   write_atomically(

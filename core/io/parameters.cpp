@@ -159,6 +159,12 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("box.gap_wall_length", 0.02, "m",
                    "Length of the two horizontal walls closing the gap beside the shear plane", 0.0,
                    inf, 0.0, 1.0, looks_mm));
+  t.push_back(real("box.gap", 0.0, "m",
+                   "Opening between the box halves set before shearing: the upper box is lifted "
+                   "this far (at the shear velocity, the cap servo holding sigma_n) once the "
+                   "specimen is consolidated; grains that leave the box through the opening are "
+                   "removed and counted. 0 = the halves touch, as in the reference",
+                   0.0, inf, 0.0, 0.01, looks_mm));
   // --- test protocol ---
   t.push_back(real("test.normal_stress", 160e3, "Pa", "Target normal stress of the servo-controlled cap",
                    1.0, inf, 1e3, 1e8, "looks like kPa: stresses are in pascals (160 kPa = 160e3)"));

@@ -111,6 +111,8 @@ std::vector<CurvePoint> read_series(const H5::Group& root)
   std::vector<CurvePoint> curve;
   for (std::size_t c = 0; c < columns.size(); ++c)
   {
+    if (columns[c].absent_reads_as_zero && !series.nameExists(columns[c].name))
+      continue; // written before the column existed
     const std::vector<double> values = read_real_array(series, columns[c].name);
     if (c == 0)
       curve.resize(values.size());

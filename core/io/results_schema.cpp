@@ -11,7 +11,7 @@ std::string snapshot_name(std::size_t index)
 
 bool is_integer_column(std::string_view name)
 {
-  return name == "step" || name == "stage";
+  return name == "step" || name == "stage" || name == "escaped_grains";
 }
 
 std::string snapshot_problem(const Snapshot& snapshot)

@@ -47,6 +47,7 @@ std::string summary_json(const RunResult& result)
     {"max_dilation_rate_displacement_m", s.max_dilation_rate_displacement},
     {"final_vertical_displacement_m", s.final_vertical_displacement},
     {"final_shear_displacement_m", s.final_shear_displacement},
+    {"escaped_grains", result.curve.empty() ? std::int64_t(0) : result.curve.back().escaped_grains},
   };
   toml::table root{
     {"status", i.status},

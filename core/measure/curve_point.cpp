@@ -48,6 +48,8 @@ const std::vector<ColumnAccess>& column_table()
     { { "cap_height", "m", "cap position above the box floor" }, &CurvePoint::cap_height },
     { { "lower_box_shear_stress", "Pa", "shear stress from the lower box reaction (a check)" },
       &CurvePoint::lower_box_shear_stress },
+    { { "escaped_grains", "-", "grains that left the box through the gap (box.gap), removed", true },
+      &CurvePoint::escaped_grains },
   };
   return table;
 }

@@ -25,6 +25,7 @@ struct CurvePoint
   double kinetic_energy = 0.0;        ///< J, translational + rotational
   double cap_height = 0.0;            ///< m, cap position above the box floor
   double lower_box_shear_stress = 0.0; ///< Pa, the same from the lower box reaction (a check)
+  std::int64_t escaped_grains = 0;    ///< grains removed after leaving through the box gap
 };
 
 /// Column names and units of the series, in the order of curve_column().
@@ -33,6 +34,8 @@ struct CurveColumn
   const char* name;
   const char* unit;
   const char* doc;
+  /// A column added after files were first written: a file without it reads as zeros.
+  bool absent_reads_as_zero = false;
 };
 const std::vector<CurveColumn>& curve_columns();
 /// Value of column `index` of `point` (same order as curve_columns()).

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <ctime>
 #include <numbers>
@@ -390,21 +391,106 @@ void DirectShearProtocol::enter_stage()
       progress_.servo_integral_velocity = 0.0;
       break;
     case Stage::Shear:
-    {
       progress_.lower_box_origin_x = sim.walls()[0].origin.x();
-      progress_.cap_height_at_shear = sim.walls()[box_.cap].origin.z();
-      progress_.shear_reference_by_id.assign(sim.state().next_sphere_id, Vec3::Zero());
-      for (std::size_t s = 0; s < sim.spheres().size(); ++s)
-        progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.bodies().position[sim.spheres().body[s]];
-      result_.info.specimen_height = progress_.cap_height_at_shear;
-      ShearBox::set_lower_box_velocity(sim.walls(), Vec3(parameters_.real("test.shear_velocity"), 0, 0));
-      record();
-      progress_.next_record =
-        parameters_.real("test.shear_displacement") / double(parameters_.integer("output.curve_points"));
-      save_snapshot();
+      if (parameters_.real("box.gap") > 0.0)
+      {
+        // The real apparatus's gap screws lift the upper frame once the specimen is consolidated:
+        // slowly (at the shear velocity), the cap servo holding sigma_n meanwhile.
+        for (Wall& w : sim.walls())
+          if (w.assembly == WallAssembly::UpperBox)
+            w.velocity = Vec3(0, 0, parameters_.real("test.shear_velocity"));
+      }
+      else
+        start_shearing();
       break;
-    }
   }
+}
+
+bool DirectShearProtocol::shearing() const
+{
+  return progress_.stage == Stage::Shear && progress_.stage_entered &&
+         progress_.gap_opened >= parameters_.real("box.gap");
+}
+
+void DirectShearProtocol::open_gap_chunk()
+{
+  Simulation& sim = *simulation_;
+  const double gap = parameters_.real("box.gap");
+  const double velocity = parameters_.real("test.shear_velocity");
+  const double dt = sim.settings().time_step;
+  const double left = gap - progress_.gap_opened;
+  const std::int64_t steps =
+    std::min<std::int64_t>(poll_interval, std::max<std::int64_t>(1, std::int64_t(std::ceil(left / (velocity * dt)))));
+  // The last chunk lands exactly on the gap.
+  const double speed = std::min(velocity, left / (double(steps) * dt));
+  for (Wall& w : sim.walls())
+    if (w.assembly == WallAssembly::UpperBox)
+      w.velocity = Vec3(0, 0, speed);
+  advance(steps, true);
+  progress_.gap_opened = speed * double(steps) * dt >= left ? gap : progress_.gap_opened + speed * double(steps) * dt;
+  if (progress_.gap_opened >= gap)
+  {
+    for (Wall& w : sim.walls())
+      if (w.assembly == WallAssembly::UpperBox)
+        w.velocity = Vec3::Zero();
+    start_shearing();
+  }
+}
+
+void DirectShearProtocol::start_shearing()
+{
+  Simulation& sim = *simulation_;
+  progress_.cap_height_at_shear = sim.walls()[box_.cap].origin.z();
+  progress_.shear_reference_by_id.assign(sim.state().next_sphere_id, Vec3::Zero());
+  for (std::size_t s = 0; s < sim.spheres().size(); ++s)
+    progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.bodies().position[sim.spheres().body[s]];
+  result_.info.specimen_height = progress_.cap_height_at_shear;
+  ShearBox::set_lower_box_velocity(sim.walls(), Vec3(parameters_.real("test.shear_velocity"), 0, 0));
+  record();
+  progress_.next_record =
+    parameters_.real("test.shear_displacement") / double(parameters_.integer("output.curve_points"));
+  save_snapshot();
+}
+
+void DirectShearProtocol::remove_escaped_grains()
+{
+  // A grain is out once its centre is more than its radius beyond the footprint of both halves
+  // (x from the leftmost to the rightmost box wall, y across the box): the walls no longer hold
+  // it, and it would fall away from the apparatus.
+  Simulation& sim = *simulation_;
+  const ShearBoxGeometry& g = box_.geometry;
+  const double shift = sim.walls()[0].origin.x();
+  const double x_min = std::min(0.0, shift), x_max = std::max(g.length, g.length + shift);
+  const Bodies& bodies = sim.bodies();
+  const Spheres& spheres = sim.spheres();
+  std::vector<std::uint32_t> kept;
+  kept.reserve(bodies.size());
+  double volume = 0.0;
+  for (std::size_t s = 0; s < spheres.size(); ++s)
+  {
+    const Vec3& x = bodies.position[spheres.body[s]];
+    const double r = spheres.radius[s];
+    if (x.x() < x_min - r || x.x() > x_max + r || x.y() < -r || x.y() > g.width + r)
+      volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    else
+      kept.push_back(std::uint32_t(spheres.body[s]));
+  }
+  const std::size_t escaped = bodies.size() - kept.size();
+  if (escaped == 0)
+    return;
+  sim.reorder(kept);
+  const std::int64_t before = progress_.escaped_grains;
+  progress_.escaped_grains += std::int64_t(escaped);
+  progress_.escaped_volume += volume;
+  result_.info.solid_volume -= volume;
+  // Said at the first loss and whenever the count has doubled since: a flow of grains through a
+  // wide gap is news once, not at every grain.
+  const bool doubled =
+    before == 0 || std::uint64_t(progress_.escaped_grains) >= 2 * std::bit_floor(std::uint64_t(before));
+  if (observer_ && doubled)
+    observer_->on_message(fmt::format("{} grain{} left the box through the {:.3g} mm gap so far",
+                                      progress_.escaped_grains, progress_.escaped_grains == 1 ? "" : "s",
+                                      parameters_.real("box.gap") * 1e3));
 }
 
 bool DirectShearProtocol::stage_done() const
@@ -478,6 +564,11 @@ void DirectShearProtocol::run_chunk()
     }
     case Stage::Shear:
     {
+      if (!shearing())
+      {
+        open_gap_chunk();
+        break;
+      }
       // Step until the box has moved the target; the chunks end on the recorded points and on
       // the target.
       const double target = p.real("test.shear_displacement");
@@ -606,6 +697,8 @@ bool DirectShearProtocol::advance_steps(std::int64_t steps, bool servo, bool cal
     simulation_->step();
   }
   progress_.stage_steps += steps;
+  if (progress_.stage == Stage::Shear && parameters_.real("box.gap") > 0.0)
+    remove_escaped_grains();
   check_health();
   if (progress_.stage != Stage::Shear &&
       simulation_->step_count() - progress_.last_stage_record >= parameters_.integer("output.stage_record_interval"))
@@ -629,9 +722,7 @@ double DirectShearProtocol::shear_area() const
 
 double DirectShearProtocol::shear_displacement() const
 {
-  return progress_.stage == Stage::Shear && progress_.stage_entered
-           ? simulation_->walls()[0].origin.x() - progress_.lower_box_origin_x
-           : 0.0;
+  return shearing() ? simulation_->walls()[0].origin.x() - progress_.lower_box_origin_x : 0.0;
 }
 
 double DirectShearProtocol::shear_stress() const
@@ -655,7 +746,6 @@ CurvePoint DirectShearProtocol::measure() const
   const ContactStatistics contacts = sim.contact_statistics();
   const double area = shear_area();
   const double cap_z = walls[box_.cap].origin.z();
-  const bool shearing = progress_.stage == Stage::Shear && progress_.stage_entered;
   CurvePoint c;
   c.step = sim.step_count();
   c.time = sim.time();
@@ -665,7 +755,8 @@ CurvePoint DirectShearProtocol::measure() const
   c.shear_stress = shear_stress();
   c.lower_box_shear_stress = -ShearBox::assembly_force(walls, WallAssembly::LowerBox).x() / area;
   c.cap_height = cap_z;
-  if (shearing)
+  c.escaped_grains = progress_.escaped_grains;
+  if (shearing())
   {
     const double h0 = progress_.cap_height_at_shear;
     c.vertical_displacement = cap_z - h0;
@@ -715,7 +806,7 @@ void DirectShearProtocol::check_health() const
   const double margin = 2.0 * parameters_.real("specimen.diameter_max") * parameters_.real("specimen.scale");
   const Vec3 lower(-g.gap_wall_length - margin, -margin, -margin);
   const Vec3 upper(g.length + g.gap_wall_length + margin, g.width + margin,
-                   g.height + g.upper_extension + margin);
+                   g.height + g.upper_extension + parameters_.real("box.gap") + margin);
   simulation_->check_health(lower, upper);
   const double v = simulation_->max_speed();
   const double dt = simulation_->settings().time_step;
@@ -758,7 +849,9 @@ void DirectShearProtocol::report(bool force)
   last_report_ = now;
   last_report_step_ = sim.step_count();
   Progress p;
-  p.stage = stage_name(progress_.stage);
+  const bool opening_gap = progress_.stage == Stage::Shear && progress_.stage_entered && !shearing();
+  p.stage = opening_gap ? "opening gap" : stage_name(progress_.stage);
+  p.escaped_grains = progress_.escaped_grains;
   p.step = sim.step_count();
   p.time = sim.time();
   p.shear_displacement = shear_displacement();

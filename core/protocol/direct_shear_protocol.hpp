@@ -59,8 +59,11 @@ public:
   void consolidate();
   void shear();
   /// Enters the shear stage without stepping: takes the reference positions and sets the lower
-  /// box moving.
+  /// box moving (with a box.gap, sets the upper box rising first; the lower box starts once the
+  /// gap is open).
   void begin_shear();
+  /// The lower box is moving: the shear stage is entered and its gap, if any, is open.
+  [[nodiscard]] bool shearing() const;
   /// Runs `steps` steps, with the cap servo if `servo`; polls the observer and checks the state.
   /// Returns false if a stop was requested.
   bool advance(std::int64_t steps, bool servo);
@@ -95,6 +98,12 @@ private:
   void run_chunk();
   void leave_stage();
   [[nodiscard]] bool stage_done() const;
+  /// Shear: lifts the upper box by one chunk towards box.gap; starts shearing once it is there.
+  void open_gap_chunk();
+  /// Shear: takes the reference positions and h0 and sets the lower box moving.
+  void start_shearing();
+  /// Removes the grains that have left the box through the gap, counting them.
+  void remove_escaped_grains();
   /// Runs the current stage on until it ends (true), a stop is requested or the limit's step is
   /// reached (false).
   bool run_stage(const RunLimit& limit);

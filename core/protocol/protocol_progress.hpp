@@ -20,6 +20,9 @@ struct ProtocolProgress
   bool converged = false;      ///< equilibration and consolidation: the stage's goal was reached
   int in_tolerance = 0;        ///< consolidation: checks in a row with sigma_n within tolerance
   double servo_integral_velocity = 0.0; ///< m/s, the cap servo's integral part
+  double gap_opened = 0.0;          ///< m, shear: how far the upper box has been lifted (box.gap)
+  std::int64_t escaped_grains = 0;  ///< grains that left the box through the gap, removed
+  double escaped_volume = 0.0;      ///< m^3, their solid volume
   double lower_box_origin_x = 0.0;  ///< m, shear: lower floor x at the start of shear
   double cap_height_at_shear = 0.0; ///< m, shear: h0
   double next_record = 0.0;         ///< m, shear: displacement of the next recorded point
@@ -42,6 +45,9 @@ struct ProtocolProgress
     f("converged", converged);
     f("in_tolerance", in_tolerance);
     f("servo_integral_velocity", servo_integral_velocity);
+    f("gap_opened", gap_opened);
+    f("escaped_grains", escaped_grains);
+    f("escaped_volume", escaped_volume);
     f("lower_box_origin_x", lower_box_origin_x);
     f("cap_height_at_shear", cap_height_at_shear);
     f("next_record", next_record);

@@ -13,7 +13,7 @@ namespace shearbox
 {
 struct Progress
 {
-  std::string stage;
+  std::string stage; ///< the stage's name, or "opening gap" while the upper box is lifted
   std::int64_t step = 0;
   double time = 0.0;                 ///< s, simulated
   double shear_displacement = 0.0;   ///< m
@@ -23,6 +23,7 @@ struct Progress
   double unbalanced_ratio = 0.0;
   double steps_per_second = 0.0;
   double eta_seconds = -1.0;         ///< wall-clock time left, < 0 when unknown
+  std::int64_t escaped_grains = 0;   ///< grains lost through the box gap so far
 };
 
 class RunObserver

@@ -289,7 +289,10 @@ void MainWindow::poll()
   if (const auto p = controller_->progress())
   {
     stage_label_->setText(QString("stage: %1").arg(QString::fromStdString(p->stage)));
-    sheared_label_->setText(QString("sheared %1 / %2 mm").arg(p->shear_displacement * 1e3, 0, 'f', 2).arg(p->target_displacement * 1e3, 0, 'f', 2));
+    QString sheared = QString("sheared %1 / %2 mm").arg(p->shear_displacement * 1e3, 0, 'f', 2).arg(p->target_displacement * 1e3, 0, 'f', 2);
+    if (p->escaped_grains > 0)
+      sheared += QString(", %1 grains lost through the gap").arg(p->escaped_grains);
+    sheared_label_->setText(sheared);
     speed_label_->setText(QString("%1 steps/s").arg(p->steps_per_second, 0, 'f', 0));
     eta_label_->setText(p->eta_seconds >= 0 ? QString("%1 s left").arg(p->eta_seconds, 0, 'f', 0) : QString("time left: ?"));
   }
