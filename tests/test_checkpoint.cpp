@@ -102,6 +102,33 @@ TEST_F(CheckpointTest, ARunContinuedFromAFileAtAnyStageEqualsOneThatNeverStopped
   }
 }
 
+TEST_F(CheckpointTest, ARunStoppedWhileTheGapOpensContinuesBitForBit)
+{
+  Parameters p = short_demo();
+  p.set("box.gap", 0.0005);
+  DirectShearProtocol whole(p);
+  const RunResult reference = whole.run();
+  ASSERT_EQ(reference.info.status, "complete");
+  // The gap opens between the last point of consolidation and the first of shear.
+  std::int64_t consolidated = -1, shear_starts = -1;
+  for (const CurvePoint& c : reference.curve)
+  {
+    if (c.stage == int(Stage::Consolidation))
+      consolidated = c.step;
+    if (c.stage == int(Stage::Shear) && shear_starts < 0)
+      shear_starts = c.step;
+  }
+  ASSERT_GT(shear_starts - consolidated, 1000); // 0.5 mm at the shear velocity takes steps
+  DirectShearProtocol first(p);
+  first.run(RunLimit{std::nullopt, (consolidated + shear_starts) / 2});
+  ASSERT_GT(first.progress().gap_opened, 0.0);
+  ASSERT_LT(first.progress().gap_opened, 0.0005);
+  const fs::path file = dir_ / "checkpoint.h5";
+  write_checkpoint(file, first.checkpoint());
+  DirectShearProtocol continued(read_checkpoint(file));
+  expect_same_run(reference, continued.run());
+}
+
 TEST_F(CheckpointTest, ARunPausesAfterANamedStage)
 {
   DirectShearProtocol test(short_demo());

@@ -130,7 +130,11 @@ std::string checkpoint_problem(const RunCheckpoint& c, const ShearBox& box)
   for (SphereId id : s.spheres.id)
     if (!(std::isfinite(progress.full_radius_by_id[id]) && progress.full_radius_by_id[id] > 0.0))
       return fmt::format("sphere {} has the full radius {}", id, progress.full_radius_by_id[id]);
-  const bool shearing = progress.stage == Stage::Shear && progress.stage_entered;
+  const bool shearing = progress.stage == Stage::Shear && progress.stage_entered &&
+                        progress.gap_opened >= c.parameters.real("box.gap");
+  if (!(progress.gap_opened >= 0.0 && progress.gap_opened <= c.parameters.real("box.gap")) ||
+      progress.escaped_grains < 0 || !(progress.escaped_volume >= 0.0))
+    return "its gap opening or escaped-grain counts are out of range";
   if (shearing && progress.shear_reference_by_id.size() != s.next_sphere_id)
     return fmt::format("it is shearing but holds {} reference positions for {} sphere ids",
                        progress.shear_reference_by_id.size(), s.next_sphere_id);
@@ -505,7 +509,7 @@ bool DirectShearProtocol::stage_done() const
     case Stage::Consolidation:
       return progress_.converged || progress_.stage_steps >= p.integer("test.max_consolidation_steps");
     case Stage::Shear:
-      return shear_displacement() >= p.real("test.shear_displacement") - 1e-15;
+      return shearing() && shear_displacement() >= p.real("test.shear_displacement") - 1e-15;
   }
   return true;
 }
