@@ -11,7 +11,8 @@
 #
 # Environment: SHEARBOX (the binary, default build/app/shearbox), JOBS (runs at once, default 2),
 # SHEAR (shear displacement in m, default 0.005), SEEDS (default "1 2 3"), STRESSES (kPa,
-# default "40 80 160"). A finished run (its summary.json exists) is not run again.
+# default "40 80 160"). A finished run (its summary.json exists) is not run again; one cut off
+# continues from its checkpoint, so the script can be stopped and started again.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 out=$1
@@ -41,11 +42,14 @@ run_case() {
   IFS=$'\t' read -r name stress seed sets <<< "$1"
   dir=$out/${name}_${stress}kPa_seed${seed}
   [ -f "$dir/summary.json" ] && return 0
+  # A run cut off (by a stop of the whole script) continues from its checkpoint.
+  again=--overwrite
+  [ -f "$dir/checkpoint.h5" ] && again=--resume
   # shellcheck disable=SC2086 # the sets are separate arguments
   if "$shearbox" run "$here/resources/configs/calibration_${stress}kPa_x3.toml" \
        --set specimen.seed="$seed" --set test.shear_displacement="$shear" \
-       --set "test.snapshot_displacements=[0.0]" $sets --out "$dir" -q -j 1 \
-       > "$dir.log" 2>&1; then
+       --set "test.snapshot_displacements=[0.0]" $sets --out "$dir" -q -j 1 "$again" \
+       >> "$dir.log" 2>&1; then
     "$shearbox" info --json "$dir/results.h5" > "$dir/summary.json.tmp" && mv "$dir/summary.json.tmp" "$dir/summary.json"
     echo "done $name $stress kPa seed $seed"
   else

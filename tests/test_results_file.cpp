@@ -275,7 +275,8 @@ TEST(CurvePoint, ColumnsCoverEveryFieldInOrder)
                                               "unbalanced_ratio",
                                               "kinetic_energy",
                                               "cap_height",
-                                              "lower_box_shear_stress" };
+                                              "lower_box_shear_stress",
+                                              "escaped_grains" };
   ASSERT_EQ(curve_columns().size(), expected.size());
   CurvePoint point;
   for (std::size_t c = 0; c < expected.size(); ++c)
@@ -289,6 +290,7 @@ TEST(CurvePoint, ColumnsCoverEveryFieldInOrder)
   EXPECT_EQ(point.stage, 3);
   EXPECT_EQ(point.shear_stress, 5.0);
   EXPECT_EQ(point.lower_box_shear_stress, 15.0);
+  EXPECT_EQ(point.escaped_grains, 16);
   EXPECT_EQ(curve_columns()[4].unit, std::string("Pa"));
   EXPECT_EQ(stage_names(),
             (std::vector<std::string>{ "generation", "equilibration", "consolidation", "shear" }));
@@ -427,6 +429,30 @@ TEST_F(ResultsFileTest, UnknownKeysAreIgnoredAndMissingKeysKeepTheirDefaults)
   const RunResult read = read_results(path);
   EXPECT_EQ(read.parameters.value(removed->key), removed->default_value);
   EXPECT_EQ(read.parameters.value(kept->key), written.parameters.value(kept->key));
+}
+
+TEST_F(ResultsFileTest, AColumnAddedLaterReadsAsZeroWhereAnOriginalOneIsRequired)
+{
+  const fs::path path = file("results.h5");
+  RunResult written = make_result();
+  for (CurvePoint& c : written.curve)
+    c.escaped_grains = 7;
+  write_results(path, written, false);
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    h5.openGroup("series").unlink("escaped_grains"); // a file from before the column existed
+  }
+  const RunResult read = read_results(path);
+  ASSERT_EQ(read.curve.size(), written.curve.size());
+  for (const CurvePoint& c : read.curve)
+    EXPECT_EQ(c.escaped_grains, 0);
+  EXPECT_EQ(read.curve.back().shear_stress, written.curve.back().shear_stress);
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    h5.openGroup("series").unlink("porosity");
+  }
+  const std::string message = error_message([&] { read_results(path); });
+  EXPECT_NE(message.find("porosity"), std::string::npos) << message;
 }
 
 TEST_F(ResultsFileTest, SeriesOfDifferentLengthsAreAnError)
