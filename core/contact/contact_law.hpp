@@ -121,6 +121,8 @@ struct ResolvedLaw
   static constexpr bool needs_effective_mass = !std::is_same_v<D, NoDamping>;
   /// Only a rolling dashpot uses the rolling inertia.
   static constexpr bool needs_rolling_inertia = R::has_dashpot;
+  /// Only a cohesive law acts between grains that do not touch.
+  static constexpr bool acts_apart = !std::is_same_v<C, NoCohesion>;
 
   ContactResult operator()(const ContactGeometry& g, ContactHistory& history) const
   {

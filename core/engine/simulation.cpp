@@ -268,6 +268,8 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
       }
       continue;
     }
+    if constexpr (!PairLaw::acts_apart)
+      pairs.touching[p] = 1; // in reach is in touch
     const double rsum = ri + radius[j];
     const double dist = std::sqrt(dist2);
     ContactGeometry g;
@@ -290,14 +292,17 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
     g.shear_stiffness = stiffness.shear(g.normal_stiffness);
     g.dt = settings_.time_step;
     const ContactResult c = law(g, pairs.history[p]);
-    // In reach is touching for a law that acts only in overlap; a cohesive law also acts across
-    // a gap while its bridge holds, and a pair in reach without one is apart.
-    if (range == 0.0 || g.overlap > 0.0 || !pairs.history[p].is_zero())
-      pairs.touching[p] = 1;
-    else if (pairs.touching[p])
+    // A cohesive law also acts across a gap while its bridge holds; a pair in reach without one
+    // is apart.
+    if constexpr (PairLaw::acts_apart)
     {
-      pairs.touching[p] = 0;
-      pairs.history[p] = ContactHistory{};
+      if (g.overlap > 0.0 || !pairs.history[p].is_zero())
+        pairs.touching[p] = 1;
+      else if (pairs.touching[p])
+      {
+        pairs.touching[p] = 0;
+        pairs.history[p] = ContactHistory{};
+      }
     }
     force_i += c.force;
     torque_i += arm_i.cross(c.force) + c.moment;
