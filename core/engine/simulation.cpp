@@ -293,17 +293,9 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
     g.dt = settings_.time_step;
     const ContactResult c = law(g, pairs.history[p]);
     // A cohesive law also acts across a gap while its bridge holds; a pair in reach without one
-    // is apart.
+    // is apart (the law has already left its history zero).
     if constexpr (PairLaw::acts_apart)
-    {
-      if (g.overlap > 0.0 || !pairs.history[p].is_zero())
-        pairs.touching[p] = 1;
-      else if (pairs.touching[p])
-      {
-        pairs.touching[p] = 0;
-        pairs.history[p] = ContactHistory{};
-      }
-    }
+      pairs.touching[p] = g.overlap > 0.0 || !pairs.history[p].is_zero();
     force_i += c.force;
     torque_i += arm_i.cross(c.force) + c.moment;
     PairResult& out = pair_results_[p];
