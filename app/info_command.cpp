@@ -63,7 +63,8 @@ int print_info(const std::string& path, bool all_parameters, bool json)
   const CurveSummary s = summarize_curve(r.curve);
   if (s.has_shear)
   {
-    fmt::print("  specimen height   {:.3f} mm at the start of shear\n", i.specimen_height * 1e3);
+    fmt::print("  specimen height   {:.3f} mm, porosity {:.4f} at the start of shear\n",
+               i.specimen_height * 1e3, s.initial_porosity);
     fmt::print("  peak              tau {:.2f} kPa at {:.2f} mm, tau/sigma_n {:.3f}\n",
                s.peak_shear_stress / 1e3, s.peak_displacement * 1e3, s.peak_stress_ratio);
     fmt::print("  residual          tau {:.2f} kPa, tau/sigma_n {:.3f} (last 20 % of the shear)\n",

@@ -156,6 +156,10 @@ TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
   c.progress.in_tolerance = 11;
   c.progress.converged = true;
   c.progress.next_record = 0.123;
+  c.progress.generation_friction = 0.0421;
+  c.progress.porosity_trials = 4;
+  c.progress.last_trial_friction = 0.0607;
+  c.progress.last_trial_porosity = 0.4712;
   const fs::path file = dir_ / "c.h5";
   write_checkpoint(file, c);
   const RunCheckpoint r = read_checkpoint(file);
@@ -436,6 +440,36 @@ TEST_F(CheckpointTest, AHistoryFieldAddedLaterReadsAsZeroWhereAnOriginalOneIsReq
   {
     EXPECT_NE(std::string(e.what()).find("shear_force"), std::string::npos) << e.what();
   }
+}
+
+TEST_F(CheckpointTest, ProgressOfThePorosityControlIsOptionalInOlderFiles)
+{
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 60000});
+  const fs::path file = dir_ / "c.h5";
+  write_checkpoint(file, test.checkpoint());
+  {
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    H5::Group progress = f.openGroup("progress");
+    for (const char* name : {"generation_friction", "porosity_trials", "last_trial_friction",
+                             "last_trial_porosity"})
+      progress.removeAttr(name);
+  }
+  RunCheckpoint c = read_checkpoint(file);
+  EXPECT_EQ(c.progress.generation_friction, -1.0);
+  EXPECT_EQ(c.progress.porosity_trials, 0);
+  // Such a run packs at the parameter's generation friction, as it did before.
+  DirectShearProtocol continued(std::move(c));
+  EXPECT_EQ(continued.progress().generation_friction,
+            short_demo().real("specimen.generation_friction"));
+  // An original field stays required.
+  {
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    f.openGroup("progress").removeAttr("pressed_checks");
+  }
+  EXPECT_THROW(read_checkpoint(file), ResultsFileError);
 }
 
 TEST(CheckpointParameters, OnlyKeysThatChangeNoResultMayDiffer)

@@ -19,6 +19,7 @@ std::vector<CurvePoint> made_up_test()
   CurvePoint consolidation;
   consolidation.stage = 2;
   consolidation.shear_stress = 1e6; // not a shear point: must not count
+  consolidation.porosity = 0.5;
   curve.push_back(consolidation);
   for (int k = 0; k <= 400; ++k)
   {
@@ -27,6 +28,7 @@ std::vector<CurvePoint> made_up_test()
     const double u = 8e-3 * k / 400.0;
     c.shear_displacement = u;
     c.normal_stress = 100e3;
+    c.porosity = 0.42 + 1e-5 * k; // the specimen loosens as it dilates
     c.shear_stress = u < 2e-3 ? 80e3 * u / 2e-3 : (u < 4e-3 ? 80e3 - 20e3 * (u - 2e-3) / 2e-3 : 60e3);
     if (u < 1e-3)
       c.vertical_displacement = -0.05e-3 * u / 1e-3;
@@ -46,6 +48,7 @@ TEST(CurveSummary, FindsPeakResidualContractionAndTheSteepestDilation)
 {
   const CurveSummary s = summarize_curve(made_up_test());
   ASSERT_TRUE(s.has_shear);
+  EXPECT_DOUBLE_EQ(s.initial_porosity, 0.42);
   EXPECT_DOUBLE_EQ(s.peak_shear_stress, 80e3);
   EXPECT_NEAR(s.peak_displacement, 2e-3, 1e-12);
   EXPECT_DOUBLE_EQ(s.peak_stress_ratio, 0.8);

@@ -53,6 +53,8 @@ ProtocolProgress read_progress(const H5::Group& g)
     [&](const char* name, auto& value)
     {
       using T = std::decay_t<decltype(value)>;
+      if (ProtocolProgress::added_later(name) && !g.attrExists(name))
+        return;
       if constexpr (std::is_same_v<T, Stage>)
       {
         const std::string text = read_text_attr(g, name);

@@ -129,6 +129,16 @@ std::vector<ParameterSpec> make_table()
                    "Particle friction while the spheres grow; lower values pack denser (the knob "
                    "for dense, medium and loose specimens)",
                    0.0, 100.0, 0.0, 2.0));
+  t.push_back(text("specimen.porosity_control", "none",
+                   "How the porosity is reached: 'none' packs at specimen.generation_friction as "
+                   "given; 'friction' starts there and lowers the generation friction step by step "
+                   "while the specimen is held at the test's normal stress, until its porosity is "
+                   "within specimen.porosity_tolerance of specimen.porosity (start loose: "
+                   "generation_friction about the material friction)",
+                   {"none", "friction"}));
+  t.push_back(real("specimen.porosity_tolerance", 0.005, "-",
+                   "How close to specimen.porosity the 'friction' porosity control must come", 1e-4,
+                   0.05));
   t.push_back(real("specimen.generation_rolling_friction", 0.0, "-",
                    "Rolling resistance coefficient while the spheres grow", 0.0, 100.0, 0.0, 2.0));
   t.push_back(real("specimen.generation_porosity", 0.5, "-",
@@ -146,7 +156,8 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("specimen.equilibrium_ratio", 1e-3, "-",
                    "Equilibrium when the mean unbalanced-force ratio falls below this", 1e-9, 1.0));
   t.push_back(integer("specimen.max_equilibrium_steps", 400000,
-                      "Give up cycling to equilibrium after this many steps", 0, 1e12));
+                      "Give up cycling to equilibrium after this many steps (with porosity control: at each "
+                      "generation friction)", 0, 1e12));
   // --- box: Section 2.2 ---
   t.push_back(real("box.length", 0.06, "m", "Box length L along the shear direction x", 1e-6, inf,
                    1e-3, 2.0, looks_mm));

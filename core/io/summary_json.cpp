@@ -38,6 +38,7 @@ std::string summary_json(const RunResult& result)
     {"peak_stress_ratio", s.peak_stress_ratio},
     {"residual_shear_stress_Pa", s.residual_shear_stress},
     {"residual_stress_ratio", s.residual_stress_ratio},
+    {"initial_porosity", s.initial_porosity},
     {"mean_normal_stress_Pa", s.mean_normal_stress},
     {"max_normal_stress_excursion", s.max_normal_stress_excursion},
     {"max_contraction_m", s.max_contraction},

@@ -21,6 +21,7 @@ CurveSummary summarize_curve(const std::vector<CurvePoint>& curve, double residu
   if (shear.empty())
     return s;
   s.has_shear = true;
+  s.initial_porosity = shear.front()->porosity;
   const CurvePoint* peak = shear.front();
   double normal_sum = 0.0;
   for (const CurvePoint* c : shear)

@@ -9,6 +9,7 @@ namespace shearbox
 struct CurveSummary
 {
   bool has_shear = false;
+  double initial_porosity = 0.0;    ///< at the first point of the shear stage
   double peak_shear_stress = 0.0;   ///< Pa
   double peak_displacement = 0.0;   ///< m, where the peak occurs
   double peak_stress_ratio = 0.0;   ///< tau / sigma_n at the peak

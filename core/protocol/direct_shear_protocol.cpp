@@ -24,6 +24,8 @@ constexpr std::int64_t growth_interval = 10;    ///< steps between radius increm
 /// densification knob), held for this many checks, then in equilibrium at the material friction.
 constexpr double near_target = 0.05;
 constexpr int pressed_hold = 5;
+/// Porosity control: the share of the secant's friction step taken (see porosity_search_done).
+constexpr double secant_share = 0.7;
 /// Consolidation converges once the stress stays within tolerance this many checks in a row.
 constexpr int tolerance_hold = 20;
 /// A particle that moves this fraction of the smallest radius in one step is a sign of
@@ -95,11 +97,11 @@ SimulationSettings engine_settings(const Parameters& p)
 
 /// The material law with the generation friction in place of the material friction. The grains
 /// are packed dry (no bridges) and wetted once packed, so every cohesion keeps one specimen.
-ContactLaw generation_law(const Parameters& p)
+ContactLaw generation_law(const Parameters& p, double friction)
 {
   Parameters generation = p;
   generation.set("contact.cohesion", std::string("none"));
-  generation.set("material.friction", p.real("specimen.generation_friction"));
+  generation.set("material.friction", friction);
   generation.set("material.rolling_friction", p.real("specimen.generation_rolling_friction"));
   return make_contact_law(generation, ContactKind::ParticleParticle);
 }
@@ -209,6 +211,7 @@ DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserv
   result_.info.threads = simulation_->thread_count();
   progress_.pending_snapshots = p.real_list("test.snapshot_displacements");
   std::sort(progress_.pending_snapshots.begin(), progress_.pending_snapshots.end());
+  progress_.generation_friction = p.real("specimen.generation_friction");
   announce();
 }
 
@@ -231,6 +234,8 @@ DirectShearProtocol::DirectShearProtocol(RunCheckpoint checkpoint, RunObserver* 
       "the checkpoint does not fit a run of its own parameters: {} of its contacts are out of reach",
       simulation_->neighbours().dropped_with_state()));
   progress_ = std::move(checkpoint.progress);
+  if (progress_.generation_friction < 0.0) // a checkpoint from before the porosity control
+    progress_.generation_friction = p.real("specimen.generation_friction");
   result_ = std::move(checkpoint.result);
   result_.info.threads = simulation_->thread_count();
   wall_seconds_before_ = result_.info.wall_seconds;
@@ -352,7 +357,7 @@ void DirectShearProtocol::apply_stage_settings()
     case Stage::Generation:
       // Radius expansion without gravity: growing under gravity, the spheres would first settle
       // into a bed that then has to expand as a whole, fast enough to launch its top layer.
-      sim.set_particle_law(generation_law(p));
+      sim.set_particle_law(generation_law(p, progress_.generation_friction));
       sim.set_gravity(Vec3::Zero());
       break;
     case Stage::Equilibration:
@@ -360,7 +365,7 @@ void DirectShearProtocol::apply_stage_settings()
       servo_.max_velocity = servo_.approach_velocity = p.real("specimen.deposition_velocity");
       servo_.integral_steps = 0.0; // the cap comes down as fast as allowed: nothing to remember
       sim.set_particle_law(progress_.pressed_checks < pressed_hold
-                             ? generation_law(p)
+                             ? generation_law(p, progress_.generation_friction)
                              : make_contact_law(p, ContactKind::ParticleParticle));
       sim.set_gravity(gravity);
       break;
@@ -497,6 +502,82 @@ void DirectShearProtocol::remove_escaped_grains()
                                       parameters_.real("box.gap") * 1e3));
 }
 
+double DirectShearProtocol::porosity() const
+{
+  const ShearBoxGeometry& g = box_.geometry;
+  return 1.0 - result_.info.solid_volume / (g.length * g.width * simulation_->walls()[box_.cap].origin.z());
+}
+
+bool DirectShearProtocol::porosity_search_done()
+{
+  const Parameters& p = parameters_;
+  if (p.text("specimen.porosity_control") == "none")
+    return true;
+  // Judge the porosity of a settled packing only: one still moving would be judged too loose.
+  if (simulation_->contact_statistics().unbalanced_ratio() >= p.real("specimen.equilibrium_ratio"))
+    return false;
+  const double n = porosity();
+  const double target = p.real("specimen.porosity");
+  const double tolerance = p.real("specimen.porosity_tolerance");
+  const double friction = progress_.generation_friction;
+  ++progress_.porosity_trials;
+  auto say = [&](const std::string& text)
+  {
+    if (observer_)
+      observer_->on_message(text);
+  };
+  if (n <= target + tolerance)
+  {
+    if (n < target - tolerance)
+      say(fmt::format(
+        "warning: porosity {:.4f} at generation friction {:.3g}, below the target {:.4g} - {:.3g}{}",
+        n, friction, target, tolerance,
+        progress_.porosity_trials == 1
+          ? ": the first packing is already too dense; raise specimen.generation_friction (or "
+            "specimen.generation_rolling_friction) so the control can start looser"
+          : ": the last friction step compacted more than expected"));
+    else
+      say(fmt::format("porosity {:.4f} reached at generation friction {:.3g} (target {:.4g} +- {:.3g}, "
+                      "{} packing{})",
+                      n, friction, target, tolerance, progress_.porosity_trials,
+                      progress_.porosity_trials == 1 ? "" : "s"));
+    return true;
+  }
+  if (friction == 0.0)
+  {
+    say(fmt::format("warning: porosity {:.4f} at zero generation friction is the densest this "
+                    "preparation reaches, above the target {:.4g} + {:.3g}; the specimen is sheared "
+                    "at this porosity (larger boxes, smaller grains, specimen.method = distribute "
+                    "or lower specimen.generation_rolling_friction pack denser)",
+                    n, target, tolerance));
+    return true;
+  }
+  // Lowering the friction of a packing held at sigma_n lets it compact further and never looser
+  // (the friction-reduction method of Yade's triaxial compaction, Chareyre et al. 2002); the next
+  // friction is aimed at the target by the secant of the last two packings in log(friction)
+  // (the porosity falls ever faster as the friction nears zero; against its logarithm it is
+  // close to a straight line), shortened and bounded so that one step does not compact past it.
+  double next = 0.7 * friction;
+  const double dn = progress_.last_trial_porosity - n;
+  if (progress_.last_trial_friction > friction && dn > 0.0)
+  {
+    const double dlog = std::log(progress_.last_trial_friction / friction);
+    next = friction * std::exp(-secant_share * (n - target) * dlog / dn);
+  }
+  next = std::clamp(next, 0.4 * friction, 0.9 * friction);
+  if (next < 1e-3)
+    next = 0.0;
+  say(fmt::format("porosity {:.4f} at generation friction {:.3g}, target {:.4g} +- {:.3g}: "
+                  "lowering the friction to {:.3g}",
+                  n, friction, target, tolerance, next));
+  progress_.last_trial_friction = friction;
+  progress_.last_trial_porosity = n;
+  progress_.generation_friction = next;
+  progress_.stage_steps = 0; // specimen.max_equilibrium_steps holds at each friction
+  simulation_->set_particle_law(generation_law(p, next));
+  return false;
+}
+
 bool DirectShearProtocol::stage_done() const
 {
   const Parameters& p = parameters_;
@@ -548,6 +629,8 @@ void DirectShearProtocol::run_chunk()
       {
         const bool near = std::abs(cap_stress() - servo_.target) < near_target * servo_.target;
         progress_.pressed_checks = near ? progress_.pressed_checks + 1 : 0;
+        if (progress_.pressed_checks == pressed_hold && !porosity_search_done())
+          progress_.pressed_checks = std::min(progress_.pressed_checks, pressed_hold - 1);
         if (progress_.pressed_checks == pressed_hold)
           apply_stage_settings(); // the material friction from now on
       }
@@ -767,7 +850,7 @@ CurvePoint DirectShearProtocol::measure() const
     c.shear_strain = c.shear_displacement / h0;
     c.volumetric_strain = c.vertical_displacement / h0;
   }
-  c.porosity = 1.0 - result_.info.solid_volume / (box_.geometry.length * box_.geometry.width * cap_z);
+  c.porosity = porosity();
   const std::size_t n = sim.bodies().size();
   c.coordination_number = n ? 2.0 * double(contacts.particle_contacts) / double(n) : 0.0;
   c.unbalanced_ratio = contacts.unbalanced_ratio();

@@ -86,6 +86,8 @@ public:
   [[nodiscard]] double shear_stress() const;
   /// m^3, the solid volume of the spheres at full size.
   [[nodiscard]] double solid_volume() const;
+  /// 1 - solid volume of the grains in the box / (L B h), h the cap height.
+  [[nodiscard]] double porosity() const;
 
 private:
   DirectShearProtocol(const Parameters& parameters, RunObserver* observer, ShearBox box);
@@ -98,6 +100,9 @@ private:
   void run_chunk();
   void leave_stage();
   [[nodiscard]] bool stage_done() const;
+  /// Equilibration with porosity control: judges the settled packing and, while it is too loose,
+  /// lowers the generation friction (false); true once the porosity is reached or cannot be.
+  bool porosity_search_done();
   /// Shear: lifts the upper box by one chunk towards box.gap; starts shearing once it is there.
   void open_gap_chunk();
   /// Shear: takes the reference positions and h0 and sets the lower box moving.

@@ -5,6 +5,7 @@
 #include "model/vec3.hpp"
 
 #include <cstdint>
+#include <string_view>
 #include <vector>
 
 namespace shearbox
@@ -17,6 +18,12 @@ struct ProtocolProgress
   std::int64_t stage_steps = 0; ///< steps taken in the current stage
   std::int64_t last_stage_record = 0; ///< step of the last periodic record before shear
   int pressed_checks = 0;      ///< equilibration: checks in a row with sigma_n near the target
+  /// Generation and equilibration: the friction the grains are packed with (specimen.
+  /// generation_friction, lowered by the porosity control); negative: not set yet.
+  double generation_friction = -1.0;
+  int porosity_trials = 0;           ///< generation frictions the porosity control has settled at
+  double last_trial_friction = -1.0; ///< the previous one and the porosity it gave (secant)
+  double last_trial_porosity = -1.0;
   bool converged = false;      ///< equilibration and consolidation: the stage's goal was reached
   int in_tolerance = 0;        ///< consolidation: checks in a row with sigma_n within tolerance
   double servo_integral_velocity = 0.0; ///< m/s, the cap servo's integral part
@@ -32,6 +39,14 @@ struct ProtocolProgress
   /// Per sphere id: its position at the start of shear (displacements are measured from it).
   std::vector<Vec3> shear_reference_by_id;
 
+  /// Members a checkpoint of an earlier version lacks: they read as their defaults.
+  static bool added_later(const char* name)
+  {
+    const std::string_view n = name;
+    return n == "generation_friction" || n == "porosity_trials" || n == "last_trial_friction" ||
+           n == "last_trial_porosity";
+  }
+
   /// Calls f(name, member) for every member, so that saving and loading cannot forget one.
   template <class F>
   void for_each_field(F&& f)
@@ -42,6 +57,10 @@ struct ProtocolProgress
     f("stage_steps", stage_steps);
     f("last_stage_record", last_stage_record);
     f("pressed_checks", pressed_checks);
+    f("generation_friction", generation_friction);
+    f("porosity_trials", porosity_trials);
+    f("last_trial_friction", last_trial_friction);
+    f("last_trial_porosity", last_trial_porosity);
     f("converged", converged);
     f("in_tolerance", in_tolerance);
     f("servo_integral_velocity", servo_integral_velocity);
