@@ -67,10 +67,13 @@ rows = {}
 for f in sorted(out.glob("*/summary.json")):
     name, stress, seed = f.parent.name.rsplit("_", 2)
     rows.setdefault((name, int(stress[:-3])), []).append(json.loads(f.read_text())["summary"])
-features = [("peak tau/sn", "peak_stress_ratio", 1), ("u_peak mm", "peak_displacement_m", 1e3),
+features = [("n0", "initial_porosity", 1), ("peak tau/sn", "peak_stress_ratio", 1), ("u_peak mm", "peak_displacement_m", 1e3),
             ("resid tau/sn", "residual_stress_ratio", 1), ("contraction mm", "max_contraction_m", 1e3),
             ("max dv/du", "max_dilation_rate", 1), ("final dv mm", "final_vertical_displacement_m", 1e3)]
 def cell(values):
+    values = [v for v in values if v is not None]  # older summaries lack n0
+    if not values:
+        return "–"
     if len(values) < 2:
         return f"{values[0]:.3f}"
     return f"{statistics.mean(values):.3f} ± {statistics.stdev(values):.3f}"
@@ -79,7 +82,7 @@ lines = ["| case | σn kPa | seeds | " + " | ".join(f[0] for f in features) + " 
 for (name, stress) in sorted(rows, key=lambda k: (k[0] != "none", k[0], k[1])):
     runs = rows[(name, stress)]
     lines.append(f"| {name} | {stress} | {len(runs)} | " +
-                 " | ".join(cell([r[key] * scale for r in runs]) for _, key, scale in features) + " |")
+                 " | ".join(cell([r[key] * scale if key in r else None for r in runs]) for _, key, scale in features) + " |")
 table = "\n".join(lines)
 (out / "signature.md").write_text(table + "\n")
 print(table)

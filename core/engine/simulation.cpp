@@ -233,8 +233,12 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   max_displacement_ = std::sqrt(m);
 }
 
+// The two hot loops are flattened: every law call is inlined into them. Left to its heuristics
+// GCC stops inlining once this file's many law instantiations have used up its growth budget, and
+// the tangential spring alone then cost 16 % of the instructions as a call (callgrind, bench
+// --scale 4: 14.3 G instructions without, 12.5 G with; curves bit-identical).
 template <class PairLaw>
-void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
+[[gnu::flatten]] void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
 {
   // Lone spheres: sphere i is body i.
   Bodies& bodies = state_.bodies;
@@ -308,7 +312,7 @@ void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
 }
 
 template <class WallLaw>
-void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_move2)
+[[gnu::flatten]] void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_move2)
 {
   Bodies& bodies = state_.bodies;
   ContactTable& wall_table = state_.contacts.walls;
