@@ -65,6 +65,7 @@ void expect_same_run(const RunResult& a, const RunResult& b)
     EXPECT_EQ(a.snapshots[k].displacement, b.snapshots[k].displacement);
     EXPECT_EQ(a.snapshots[k].normal_force, b.snapshots[k].normal_force);
     EXPECT_EQ(a.snapshots[k].rolling_moment, b.snapshots[k].rolling_moment);
+    EXPECT_EQ(a.snapshots[k].bridge_force, b.snapshots[k].bridge_force);
   }
   EXPECT_EQ(a.info.steps, b.info.steps);
   EXPECT_EQ(a.info.status, b.info.status);

@@ -156,6 +156,7 @@ Snapshot make_snapshot(const std::string& stage, std::int64_t step, std::size_t 
     s.normal_force.push_back(1.5 + x);
     s.shear_force.push_back(vec(0.1, -0.2, 0.3 * x));
     s.rolling_moment.push_back(vec(1e-6, 2e-6, -3e-6));
+    s.bridge_force.push_back(c % 2 ? 0.0 : 2e-4 * (x + 1));
   }
   s.wall_contact = { { 0, 0 }, { 4, 2 } };
   s.wall_normal_force = { 0.75, 12.5 };
@@ -230,6 +231,7 @@ void expect_same(const Snapshot& a, const Snapshot& b)
   EXPECT_EQ(a.normal_force, b.normal_force);
   EXPECT_TRUE(a.shear_force == b.shear_force);
   EXPECT_TRUE(a.rolling_moment == b.rolling_moment);
+  EXPECT_EQ(a.bridge_force, b.bridge_force);
   EXPECT_EQ(a.wall_contact, b.wall_contact);
   EXPECT_EQ(a.wall_normal_force, b.wall_normal_force);
   ASSERT_EQ(a.walls.size(), b.walls.size());
@@ -453,6 +455,22 @@ TEST_F(ResultsFileTest, AColumnAddedLaterReadsAsZeroWhereAnOriginalOneIsRequired
   }
   const std::string message = error_message([&] { read_results(path); });
   EXPECT_NE(message.find("porosity"), std::string::npos) << message;
+}
+
+TEST_F(ResultsFileTest, ASnapshotWithoutBridgeForcesReadsAsDryContacts)
+{
+  const fs::path path = file("results.h5");
+  const RunResult written = make_result();
+  write_results(path, written, false);
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    h5.openGroup("snapshots/0000/contacts").unlink("bridge_force"); // before the cohesion slot
+  }
+  const RunResult read = read_results(path);
+  ASSERT_GT(read.snapshots[0].contact_pair.size(), 1u);
+  EXPECT_EQ(read.snapshots[0].bridge_force,
+            std::vector<double>(read.snapshots[0].contact_pair.size(), 0.0));
+  EXPECT_EQ(read.snapshots[1].bridge_force, written.snapshots[1].bridge_force);
 }
 
 TEST_F(ResultsFileTest, SeriesOfDifferentLengthsAreAnError)

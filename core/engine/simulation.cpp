@@ -409,6 +409,19 @@ void Simulation::clear_wall_contact(std::uint32_t entry)
   wall_results_[entry] = WallResult{};
 }
 
+double Simulation::bridge_pull(std::size_t i, std::size_t j, double overlap,
+                               ContactHistory history) const
+{
+  // The cohesion slot evaluated as the force loop does, on a copy: reading must not form or
+  // break a bridge.
+  ContactGeometry g;
+  g.overlap = overlap;
+  const double ri = state_.spheres.radius[i], rj = state_.spheres.radius[j];
+  g.effective_radius = ri * rj / (ri + rj);
+  return std::visit([&](const auto& cohesion) { return cohesion.pull(g, history); },
+                    particle_law_.cohesion);
+}
+
 double Simulation::rolling_inertia(std::size_t i) const
 {
   // I + m r^2 of a lone sphere, with the inertial (density-scaled) mass and moment.
@@ -591,6 +604,7 @@ void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference_b
   s.normal_force.clear();
   s.shear_force.clear();
   s.rolling_moment.clear();
+  s.bridge_force.clear();
   for (std::size_t i = 0; i < n; ++i)
     for (std::uint32_t q = pairs.begin[i]; q < pairs.begin[i + 1]; ++q)
     {
@@ -608,6 +622,7 @@ void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference_b
       s.normal_force.push_back(r.normal_force);
       s.shear_force.push_back(pairs.history[q].shear_force);
       s.rolling_moment.push_back(pairs.history[q].rolling_moment);
+      s.bridge_force.push_back(bridge_pull(i, j, overlap, pairs.history[q]));
     }
   const ContactTable& wall_table = state_.contacts.walls;
   s.wall_contact.clear();

@@ -156,6 +156,9 @@ private:
   void clear_wall_contact(std::uint32_t entry);
   /// I + m r^2 of sphere i about a contact point on its surface, for the rolling dashpot.
   [[nodiscard]] double rolling_inertia(std::size_t i) const;
+  /// The cohesion slot's pull (N) on the listed pair (i, j) at `overlap` (< 0: a gap).
+  [[nodiscard]] double bridge_pull(std::size_t i, std::size_t j, double overlap,
+                                   ContactHistory history) const;
   void sum_wall_forces();
   void move_walls();
 

@@ -190,6 +190,11 @@ Snapshot read_snapshot(const H5::Group& group, std::int64_t version)
   snapshot.normal_force = read_real_array(contacts, "normal_force");
   snapshot.shear_force = read_vec3_array(contacts, "shear_force");
   snapshot.rolling_moment = read_vec3_array(contacts, "rolling_moment");
+  // Files from before the cohesion slot hold dry contacts only.
+  if (contacts.nameExists("bridge_force"))
+    snapshot.bridge_force = read_real_array(contacts, "bridge_force");
+  else
+    snapshot.bridge_force.assign(snapshot.contact_pair.size(), 0.0);
 
   const H5::Group wall_contacts = open_group(group, "wall_contacts");
   snapshot.wall_contact = read_pair_array(wall_contacts, "pair");

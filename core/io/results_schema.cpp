@@ -40,6 +40,10 @@ std::string snapshot_problem(const Snapshot& snapshot)
          rows("contacts/normal_force", snapshot.normal_force.size(), pair, contacts),
          rows("contacts/shear_force", snapshot.shear_force.size(), pair, contacts),
          rows("contacts/rolling_moment", snapshot.rolling_moment.size(), pair, contacts),
+         // empty: dry contacts (a snapshot made without the cohesion slot in mind)
+         snapshot.bridge_force.empty()
+           ? std::string()
+           : rows("contacts/bridge_force", snapshot.bridge_force.size(), pair, contacts),
          rows("wall_contacts/normal_force",
               snapshot.wall_normal_force.size(),
               "wall_contacts/pair",

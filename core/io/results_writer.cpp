@@ -126,6 +126,10 @@ void write_snapshot(H5::Group& parent, const std::string& name, const Snapshot& 
   write_real_array(contacts, "normal_force", snapshot.normal_force, "N");
   write_vec3_array(contacts, "shear_force", snapshot.shear_force, "N");
   write_vec3_array(contacts, "rolling_moment", snapshot.rolling_moment, "N m");
+  write_real_array(contacts, "bridge_force",
+                   snapshot.bridge_force.empty() ? std::vector<double>(snapshot.contact_pair.size(), 0.0)
+                                                 : snapshot.bridge_force,
+                   "N");
 
   H5::Group wall_contacts = group.createGroup("wall_contacts");
   write_pair_array(wall_contacts, "pair", snapshot.wall_contact);

@@ -33,6 +33,9 @@ struct Snapshot
   std::vector<double> normal_force; ///< N, >= 0 (compression)
   std::vector<Vec3> shear_force;    ///< N, on particle i
   std::vector<Vec3> rolling_moment; ///< N m, on particle i
+  /// N, >= 0: the pull of a liquid bridge on the pair (contact.cohesion; 0 for dry grains). A
+  /// bridge across a gap is a contact with normal_force 0 and bridge_force > 0.
+  std::vector<double> bridge_force;
 
   // Particle-wall contacts in touch.
   std::vector<std::array<std::int32_t, 2>> wall_contact; ///< (particle id, wall index)

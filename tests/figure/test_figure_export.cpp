@@ -234,6 +234,49 @@ TEST(FigureExport, ChainWidthIsProportionalToForce)
     << "widths " << runs[0] << " and " << runs[1] << " px";
 }
 
+TEST(FigureExport, LiquidBridgesAreDrawnInBlueWhereNoChainRuns)
+{
+  // The two chains of the test above, and a bridge across a gap between the two upper grains'
+  // neighbours: a pair with no normal force and a pull.
+  RunResult r = two_chain_result();
+  Snapshot& s = r.snapshots[0];
+  s.position.push_back(Vec3(0.010, 0.01, 0.010));
+  s.position.push_back(Vec3(0.020, 0.01, 0.010));
+  s.radius.resize(6, 0.001);
+  s.id = {0, 1, 2, 3, 4, 5};
+  s.velocity = s.spin = s.displacement = std::vector<Vec3>(6, Vec3::Zero());
+  s.contact_pair.push_back({4, 5});
+  s.contact_point.push_back(Vec3(0.015, 0.01, 0.010));
+  s.contact_normal.push_back(Vec3(-1, 0, 0));
+  s.normal_force.push_back(0.0);
+  s.shear_force.push_back(Vec3::Zero());
+  s.rolling_moment.push_back(Vec3::Zero());
+  s.bridge_force = {0.0, 0.0, 0.02};
+  TempDir dir;
+  write_results(dir / "wet.h5", r, false);
+  fs::create_directories(output_dir() / "rendered");
+  fs::copy_file(dir / "wet.h5", output_dir() / "rendered" / "liquid_bridge.h5",
+                fs::copy_options::overwrite_existing);
+  const Outcome o = run_shearbox(dir.path(),
+                                 {"figure", (dir / "wet.h5").string(), "--kind", "force-chains",
+                                  "--scale", "200", "--size", "800x800", "--out", (dir / "b.png").string()},
+                                 headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  const Picture p = load_png(dir / "b.png");
+  ASSERT_TRUE(p.image);
+  fs::copy_file(dir / "b.png", output_dir() / "rendered" / "liquid_bridge.png",
+                fs::copy_options::overwrite_existing);
+  const auto runs = ink_runs(p, p.width / 2);
+  ASSERT_EQ(runs.size(), 3u) << "expected two chains and a bridge across " << dir / "b.png";
+  // The bridge (the middle run) is thin and blue; the chains keep their widths.
+  EXPECT_LT(runs[1], runs[0]);
+  int blue = 0;
+  for (int y = p.height * 30 / 100; y < p.height * 94 / 100; ++y)
+    if (p.ink(p.width / 2, y) && p.at(p.width / 2, y, 2) > p.at(p.width / 2, y, 0) + 60)
+      ++blue;
+  EXPECT_GE(blue, runs[1] / 2) << "the bridge is not drawn in blue in " << dir / "b.png";
+}
+
 TEST(FigureExport, ChainsAsLinesAreWiderForLargerForces)
 {
   TempDir dir;

@@ -59,6 +59,7 @@ Snapshot synthetic_snapshot(const SyntheticSpec& spec)
           s.normal_force.push_back(force(random));
           s.shear_force.push_back(Vec3::Zero());
           s.rolling_moment.push_back(Vec3::Zero());
+          s.bridge_force.push_back(0.0);
         }
       }
   // Floor and cap, so that the box frames the specimen as in a real snapshot.

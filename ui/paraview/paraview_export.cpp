@@ -102,6 +102,8 @@ vtkSmartPointer<vtkPolyData> contacts_of(const Snapshot& s)
   fields->AddArray(scalar_array("normal_force", s.normal_force));
   fields->AddArray(vector_array("shear_force", s.shear_force, c));
   fields->AddArray(vector_array("rolling_moment", s.rolling_moment, c));
+  if (s.bridge_force.size() == c) // liquid bridges' pull (0 for dry contacts)
+    fields->AddArray(scalar_array("bridge_force", s.bridge_force));
   fields->AddArray(vector_array("contact_normal", s.contact_normal, c));
   fields->AddArray(vector_array("contact_point", s.contact_point, c));
   return data;

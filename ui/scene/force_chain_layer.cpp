@@ -86,6 +86,9 @@ struct StickBuilder
   }
 };
 
+/// The colour of liquid bridges: a water blue apart from the chains' sequential map.
+constexpr double bridge_colour[3] = {0.12, 0.47, 0.85};
+
 } // namespace
 
 ForceChainLayer::ForceChainLayer()
@@ -108,6 +111,21 @@ ForceChainLayer::ForceChainLayer()
     line_actors_[k]->GetProperty()->LightingOff();
     line_actors_[k]->SetVisibility(false);
   }
+  // The stick mapper needs point colours (it fails without scalars): a one-colour table.
+  bridge_colours_ = vtkSmartPointer<vtkLookupTable>::New();
+  bridge_colours_->SetNumberOfTableValues(1);
+  bridge_colours_->SetTableValue(0, bridge_colour[0], bridge_colour[1], bridge_colour[2], 1.0);
+  bridge_colours_->Build();
+  bridge_data_ = vtkSmartPointer<vtkPolyData>::New();
+  bridge_actor_ = stick_actor(bridge_data_, bridge_colours_);
+  bridge_line_data_ = vtkSmartPointer<vtkPolyData>::New();
+  auto bridge_lines = vtkSmartPointer<vtkPolyDataMapper>::New();
+  bridge_lines->SetInputData(bridge_line_data_);
+  bridge_lines->ScalarVisibilityOff();
+  bridge_line_actor_ = vtkSmartPointer<vtkActor>::New();
+  bridge_line_actor_->SetMapper(bridge_lines);
+  bridge_line_actor_->GetProperty()->SetColor(bridge_colour[0], bridge_colour[1], bridge_colour[2]);
+  bridge_line_actor_->GetProperty()->LightingOff();
   legend_text_->GetPositionCoordinate()->SetCoordinateSystemToWorld();
   legend_text_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
   legend_text_->GetTextProperty()->SetVerticalJustificationToCentered();
@@ -146,6 +164,9 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
     line->SetVisibility(visible && options.chains_as_lines);
   legend_actor_->SetVisibility(visible && options.legend);
   legend_text_->SetVisibility(visible && options.legend);
+  bridge_actor_->SetVisibility(false);
+  bridge_line_actor_->SetVisibility(false);
+  bridges_drawn_ = 0;
   if (!visible)
     return;
 
@@ -161,6 +182,7 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
   }
 
   colour_map_->SetTableRange(0.0, force_scale_);
+  update_bridges(s, options);
   if (options.chains_as_lines)
   {
     update_lines(s, options);
@@ -200,8 +222,42 @@ void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
   StickBuilder legend_stick;
   legend_stick.add(start, end, 0.5 * width_of(legend), legend);
   legend_stick.into(legend_data_);
-  legend_text_->SetInput(fmt::format("chain width: {:g} N", legend).c_str());
+  legend_text_->SetInput(
+    (bridges_drawn_ > 0 ? fmt::format("chain width: {:g} N; blue: liquid bridges across a gap", legend)
+                        : fmt::format("chain width: {:g} N", legend))
+      .c_str());
   legend_text_->GetPositionCoordinate()->SetValue(end.x() + 0.02 * size, end.y(), z);
+}
+
+void ForceChainLayer::update_bridges(const Snapshot& s, const SceneOptions& options)
+{
+  // Older files and dry runs have no bridges (an empty or all-zero column).
+  if (s.bridge_force.size() != s.contact_pair.size())
+    return;
+  StickBuilder sticks;
+  auto points = vtkSmartPointer<vtkPoints>::New();
+  points->SetDataTypeToDouble();
+  auto lines = vtkSmartPointer<vtkCellArray>::New();
+  for (std::size_t c : contacts_in_slab(s, options.slab))
+  {
+    // A wet pair that touches is already drawn as a chain; what only the bridges show is the
+    // pull across a gap.
+    const double f = s.bridge_force[c];
+    if (!(f > 0.0) || s.normal_force[c] > 0.0)
+      continue;
+    const Vec3& a = s.position[static_cast<std::size_t>(s.contact_pair[c][0])];
+    const Vec3& b = s.position[static_cast<std::size_t>(s.contact_pair[c][1])];
+    sticks.add(a, b, 0.06 * full_width_, f);
+    const vtkIdType ends[2] = {points->InsertNextPoint(a.data()), points->InsertNextPoint(b.data())};
+    lines->InsertNextCell(2, ends);
+    ++bridges_drawn_;
+  }
+  sticks.into(bridge_data_);
+  bridge_line_data_->Initialize();
+  bridge_line_data_->SetPoints(points);
+  bridge_line_data_->SetLines(lines);
+  bridge_actor_->SetVisibility(bridges_drawn_ > 0 && !options.chains_as_lines);
+  bridge_line_actor_->SetVisibility(bridges_drawn_ > 0 && options.chains_as_lines);
 }
 
 void ForceChainLayer::update_lines(const Snapshot& s, const SceneOptions& options)

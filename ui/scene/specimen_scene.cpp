@@ -19,6 +19,8 @@ SpecimenScene::SpecimenScene()
   renderer_->AddActor(chains_.actor());
   for (const auto& line : chains_.line_actors())
     renderer_->AddActor(line);
+  renderer_->AddActor(chains_.bridge_actor());
+  renderer_->AddActor(chains_.bridge_line_actor());
   renderer_->AddActor(chains_.legend_actor());
   renderer_->AddActor2D(chains_.legend_text());
   renderer_->AddActor(displacements_.actor());
