@@ -1,6 +1,8 @@
 // The direct shear protocol on small specimens: the cap servo reaches and holds the target
 // stress, runs are reproducible from the seed and independent of the thread count, and bad
 // time steps are refused with the stiffness that limits them.
+#include "io/config.hpp"
+#include "parallel/thread_pool.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
 #include "util/error.hpp"
@@ -115,6 +117,27 @@ TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)
   EXPECT_EQ(one, two);   // fixed summation order: threads do not change round-off
   EXPECT_EQ(one, three);
   EXPECT_NE(one, other_seed);
+}
+
+TEST(DirectShearProtocol, ASmallSpecimenSplitsItsSweepAndStaysBitIdentical)
+{
+  // The x3 calibration box (about 730 grains) is above the thread pool's serial threshold: its
+  // sweep is split between the threads, with a larger share of waiting particles than a big one.
+  auto run = [](unsigned threads)
+  {
+    Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) +
+                               "/resources/configs/calibration_160kPa_x3.toml");
+    p.set("solver.threads", std::int64_t(threads));
+    DirectShearProtocol test(p);
+    test.generate();
+    test.advance(2000, true);
+    return std::make_pair(test.simulation().bodies().position, test.simulation().bodies().spin);
+  };
+  const auto one = run(1);
+  const auto two = run(2);
+  ASSERT_GT(one.first.size(), ThreadPool::min_parallel);
+  EXPECT_EQ(one.first, two.first);
+  EXPECT_EQ(one.second, two.second);
 }
 
 TEST(DirectShearProtocol, TooLargeATimeStepIsRefusedNamingTheStiffness)

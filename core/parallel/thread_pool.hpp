@@ -75,8 +75,10 @@ public:
     return bounds;
   }
 
-  /// Below this many items the hand-off costs more than it saves.
-  static constexpr std::size_t min_parallel = 2048;
+  /// Below this many items the hand-off costs more than it saves. Measured (2026-12-17, 2 cores,
+  /// nothing else running): the teaching demo's 1 536 grains run in 34.9 s on 2 threads against
+  /// 63.4 s on 1, the x3 test's 729 in 116 s against 165 s; bit-identical curves.
+  static constexpr std::size_t min_parallel = 512;
 
 private:
   using Trampoline = void (*)(const void*, unsigned);
