@@ -114,3 +114,68 @@ TEST(BoxGap, AnOpeningOfAboutOneGrainLowersTheStrengthAndTheDilation)
   EXPECT_GT(open.max_dilation, 0.0); // a dense sand still dilates
   EXPECT_NEAR(open.mean_normal_stress, 40e3, 0.01 * 40e3);
 }
+
+namespace
+{
+/// Runs the test, following the floating upper frame: its lowest lift during shear and its lift
+/// and the cap's height when half the shear is done.
+struct FrameTrack
+{
+  double lowest_lift = 1e9;
+  double lift_at_half = -1.0;
+  double cap_at_half = -1.0;
+};
+FrameTrack run_following_the_frame(DirectShearProtocol& test)
+{
+  FrameTrack track;
+  test.set_chunk_callback(
+    [&](const DirectShearProtocol& t)
+    {
+      if (!t.shearing())
+        return;
+      track.lowest_lift = std::min(track.lowest_lift, t.progress().upper_box_lift);
+      if (track.lift_at_half < 0 &&
+          t.shear_displacement() >= 0.5 * t.result().parameters.real("test.shear_displacement"))
+      {
+        track.lift_at_half = t.progress().upper_box_lift;
+        track.cap_at_half = t.simulation().walls()[t.box().cap].origin.z();
+      }
+    });
+  EXPECT_EQ(test.run().info.status, "complete");
+  return track;
+}
+} // namespace
+
+TEST(BoxGap, AFloatingUpperBoxTooHeavyForTheSandComesDownOntoTheLowerOne)
+{
+  // 100 kg (981 N, against 144 N of normal load) on smooth walls: nothing can carry it, and it
+  // falls the 1 mm in about 14 ms (1 mm of shear takes 20 ms).
+  Parameters p = small_box_with_gap(0.001);
+  p.set("box.upper_box_mass", 100.0);
+  DirectShearProtocol test(p);
+  const double z_before = test.simulation().walls()[6].origin.z();
+  run_following_the_frame(test);
+  EXPECT_EQ(test.progress().upper_box_lift, 0.0);
+  EXPECT_NEAR(test.simulation().walls()[6].origin.z(), z_before, 1e-12); // back on the lower frame
+}
+
+TEST(BoxGap, AFloatingUpperBoxRidesOnTheSandThroughTheWallFriction)
+{
+  // 0.5 kg on walls of friction 0.5: the grains carry it, and it rises with the dilating sand.
+  Parameters p = small_box_with_gap(0.002);
+  p.set("box.upper_box_mass", 0.5);
+  p.set("material.wall_friction", 0.5);
+  DirectShearProtocol test(p);
+  const FrameTrack track = run_following_the_frame(test);
+  EXPECT_GT(track.lowest_lift, 0.001);
+  const double cap_rise = test.simulation().walls()[test.box().cap].origin.z() - track.cap_at_half;
+  const double frame_rise = test.progress().upper_box_lift - track.lift_at_half;
+  ASSERT_GT(cap_rise, 0.0) << "the specimen should dilate in the second half";
+  EXPECT_GT(frame_rise, 0.0);
+  EXPECT_LT(frame_rise, 2.0 * cap_rise);
+  // Held where the gap screws set it (mass 0), it stays at the gap.
+  p.set("box.upper_box_mass", 0.0);
+  DirectShearProtocol held(p);
+  run_following_the_frame(held);
+  EXPECT_EQ(held.progress().upper_box_lift, 0.002);
+}

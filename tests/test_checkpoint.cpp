@@ -130,6 +130,29 @@ TEST_F(CheckpointTest, ARunStoppedWhileTheGapOpensContinuesBitForBit)
   expect_same_run(reference, continued.run());
 }
 
+TEST_F(CheckpointTest, ARunWithAFloatingUpperBoxContinuesBitForBit)
+{
+  Parameters p = short_demo();
+  p.set("box.gap", 0.0005);
+  p.set("box.upper_box_mass", 0.5);
+  p.set("material.wall_friction", 0.5);
+  DirectShearProtocol whole(p);
+  const RunResult reference = whole.run();
+  ASSERT_EQ(reference.info.status, "complete");
+  std::int64_t mid_shear = -1;
+  for (const CurvePoint& c : reference.curve)
+    if (c.stage == int(Stage::Shear) && c.shear_displacement > 0.0007 && mid_shear < 0)
+      mid_shear = c.step;
+  DirectShearProtocol first(p);
+  first.run(RunLimit{std::nullopt, mid_shear + 77});
+  ASSERT_NE(first.progress().upper_box_lift, 0.0005); // the frame has moved
+  const fs::path file = dir_ / "checkpoint.h5";
+  write_checkpoint(file, first.checkpoint());
+  DirectShearProtocol continued(read_checkpoint(file));
+  expect_same_run(reference, continued.run());
+  EXPECT_EQ(continued.progress().upper_box_lift, whole.progress().upper_box_lift);
+}
+
 TEST_F(CheckpointTest, ARunPausesAfterANamedStage)
 {
   DirectShearProtocol test(short_demo());

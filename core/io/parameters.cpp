@@ -176,6 +176,12 @@ std::vector<ParameterSpec> make_table()
                    "specimen is consolidated; grains that leave the box through the opening are "
                    "removed and counted. 0 = the halves touch, as in the reference",
                    0.0, inf, 0.0, 0.01, looks_mm));
+  t.push_back(real("box.upper_box_mass", 0.0, "kg",
+                   "Mass of the upper box frame, free to move vertically once shearing starts (its "
+                   "weight rides on the sand through the wall friction, material.wall_friction; it "
+                   "comes to rest on the lower frame if that cannot carry it). 0 = the frame is "
+                   "held where the gap screws set it",
+                   0.0, 1e3, 0.0, 20.0));
   // --- test protocol ---
   t.push_back(real("test.normal_stress", 160e3, "Pa", "Target normal stress of the servo-controlled cap",
                    1.0, inf, 1e3, 1e8, "looks like kPa: stresses are in pascals (160 kPa = 160e3)"));

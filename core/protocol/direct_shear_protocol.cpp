@@ -135,8 +135,9 @@ std::string checkpoint_problem(const RunCheckpoint& c, const ShearBox& box)
   const bool shearing = progress.stage == Stage::Shear && progress.stage_entered &&
                         progress.gap_opened >= c.parameters.real("box.gap");
   if (!(progress.gap_opened >= 0.0 && progress.gap_opened <= c.parameters.real("box.gap")) ||
-      progress.escaped_grains < 0 || !(progress.escaped_volume >= 0.0))
-    return "its gap opening or escaped-grain counts are out of range";
+      progress.escaped_grains < 0 || !(progress.escaped_volume >= 0.0) ||
+      !(progress.upper_box_lift >= 0.0) || !std::isfinite(progress.upper_box_velocity))
+    return "its gap opening, escaped-grain counts or floating upper box are out of range";
   if (shearing && progress.shear_reference_by_id.size() != s.next_sphere_id)
     return fmt::format("it is shearing but holds {} reference positions for {} sphere ids",
                        progress.shear_reference_by_id.size(), s.next_sphere_id);
@@ -454,6 +455,8 @@ void DirectShearProtocol::start_shearing()
   for (std::size_t s = 0; s < sim.spheres().size(); ++s)
     progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.bodies().position[sim.spheres().body[s]];
   result_.info.specimen_height = progress_.cap_height_at_shear;
+  progress_.upper_box_lift = parameters_.real("box.gap");
+  progress_.upper_box_velocity = 0.0;
   ShearBox::set_lower_box_velocity(sim.walls(), Vec3(parameters_.real("test.shear_velocity"), 0, 0));
   record();
   progress_.next_record =
@@ -706,6 +709,9 @@ void DirectShearProtocol::leave_stage()
       break;
     case Stage::Shear:
       ShearBox::set_lower_box_velocity(sim.walls(), Vec3::Zero());
+      for (Wall& w : sim.walls())
+        if (w.assembly == WallAssembly::UpperBox)
+          w.velocity = Vec3::Zero();
       break;
   }
   progress_.stage_entered = false;
@@ -775,12 +781,15 @@ bool DirectShearProtocol::advance(std::int64_t steps, bool servo)
 
 bool DirectShearProtocol::advance_steps(std::int64_t steps, bool servo, bool calm)
 {
+  const bool floating_upper_box = parameters_.real("box.upper_box_mass") > 0.0 && shearing();
   for (std::int64_t k = 0; k < steps; ++k)
   {
     if (calm)
       simulation_->calm();
     if (servo)
       servo_cap();
+    if (floating_upper_box)
+      float_upper_box();
     simulation_->step();
   }
   progress_.stage_steps += steps;
@@ -792,6 +801,41 @@ bool DirectShearProtocol::advance_steps(std::int64_t steps, bool servo, bool cal
     record();
   report();
   return !poll_observer();
+}
+
+void DirectShearProtocol::float_upper_box()
+{
+  // The frame moves vertically only, under its weight and what the grains exert on its walls (a
+  // vertical wall feels only friction up or down, a grain under its lower edge or its gap wall
+  // holds it up); no numerical damping: a frame that nothing holds falls at g. The lower frame
+  // stops it (lift >= 0).
+  Simulation& sim = *simulation_;
+  const double m = parameters_.real("box.upper_box_mass");
+  const double dt = sim.settings().time_step;
+  double& v = progress_.upper_box_velocity;
+  double& lift = progress_.upper_box_lift;
+  const double f = ShearBox::assembly_force(sim.walls(), WallAssembly::UpperBox).z() -
+                   m * parameters_.real("solver.gravity");
+  v += f / m * dt;
+  if (lift + v * dt <= 0.0)
+  {
+    v = -lift / dt; // lands on the lower frame this step
+    if (lift > 0.0 && observer_ && !said_upper_box_landed_)
+      observer_->on_message(fmt::format(
+        "the upper box came down onto the lower one at {:.3g} mm of shear: the wall friction "
+        "does not carry its {:.3g} N",
+        shear_displacement() * 1e3, m * parameters_.real("solver.gravity")));
+    said_upper_box_landed_ = lift > 0.0;
+  }
+  lift += v * dt;
+  for (Wall& w : sim.walls())
+    if (w.assembly == WallAssembly::UpperBox)
+      w.velocity = Vec3(0, 0, v);
+  if (lift <= 0.0)
+  {
+    lift = 0.0;
+    v = 0.0;
+  }
 }
 
 void DirectShearProtocol::servo_cap()

@@ -114,6 +114,8 @@ private:
   bool run_stage(const RunLimit& limit);
   bool advance_steps(std::int64_t steps, bool servo, bool calm);
   void servo_cap();
+  /// One step of the floating upper frame (box.upper_box_mass): sets its walls' velocity.
+  void float_upper_box();
   void record();
   void save_snapshot();
   void report(bool force = false);
@@ -131,6 +133,7 @@ private:
   RunResult result_;
   ProtocolProgress progress_;
   bool stopped_ = false;
+  bool said_upper_box_landed_ = false; ///< the floating upper frame's landing is news once
   std::function<void(const DirectShearProtocol&)> chunk_callback_;
   double wall_seconds_before_ = 0.0; ///< wall time of the run before it was continued
   std::chrono::steady_clock::time_point started_;

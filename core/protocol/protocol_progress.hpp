@@ -31,6 +31,10 @@ struct ProtocolProgress
   std::int64_t escaped_grains = 0;  ///< grains that left the box through the gap, removed
   double escaped_volume = 0.0;      ///< m^3, their solid volume
   double lower_box_origin_x = 0.0;  ///< m, shear: lower floor x at the start of shear
+  /// Shear, box.upper_box_mass > 0: the floating upper frame's height above the lower frame and
+  /// its vertical velocity.
+  double upper_box_lift = 0.0;      ///< m
+  double upper_box_velocity = 0.0;  ///< m/s
   double cap_height_at_shear = 0.0; ///< m, shear: h0
   double next_record = 0.0;         ///< m, shear: displacement of the next recorded point
   std::vector<double> pending_snapshots; ///< m, shear: snapshot displacements still to come
@@ -44,7 +48,7 @@ struct ProtocolProgress
   {
     const std::string_view n = name;
     return n == "generation_friction" || n == "porosity_trials" || n == "last_trial_friction" ||
-           n == "last_trial_porosity";
+           n == "last_trial_porosity" || n == "upper_box_lift" || n == "upper_box_velocity";
   }
 
   /// Calls f(name, member) for every member, so that saving and loading cannot forget one.
@@ -68,6 +72,8 @@ struct ProtocolProgress
     f("escaped_grains", escaped_grains);
     f("escaped_volume", escaped_volume);
     f("lower_box_origin_x", lower_box_origin_x);
+    f("upper_box_lift", upper_box_lift);
+    f("upper_box_velocity", upper_box_velocity);
     f("cap_height_at_shear", cap_height_at_shear);
     f("next_record", next_record);
     f("pending_snapshots", pending_snapshots);
