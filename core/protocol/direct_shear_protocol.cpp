@@ -821,11 +821,13 @@ void DirectShearProtocol::float_upper_box()
   {
     v = -lift / dt; // lands on the lower frame this step
     if (lift > 0.0 && observer_ && !said_upper_box_landed_)
+    {
       observer_->on_message(fmt::format(
-        "the upper box came down onto the lower one at {:.3g} mm of shear: the wall friction "
-        "does not carry its {:.3g} N",
+        "the upper box came down onto the lower one at {:.3g} mm of shear: the grains do not "
+        "carry its {:.3g} N",
         shear_displacement() * 1e3, m * parameters_.real("solver.gravity")));
-    said_upper_box_landed_ = lift > 0.0;
+      said_upper_box_landed_ = true;
+    }
   }
   lift += v * dt;
   for (Wall& w : sim.walls())
