@@ -75,6 +75,32 @@ TEST(FigureExport, CurvesMatchBaseline)
   expect_matches("curves", {"--kind", "curves"}, 0.01);
 }
 
+TEST(FigureExport, NothingIsCutAtTheImageBorder)
+{
+  // A label or a panel cut by the edge of the picture leaves ink on its border rows or columns.
+  // (A guard: the demo fixture's labels did not reach the border before either; the colour-bar
+  // labels drawn over the bar's ends were found by looking.)
+  for (const char* kind : {"force-chains", "displacement", "particles"})
+    for (const char* size : {"800x500", "1280x720", "1600x1000"})
+    {
+      TempDir dir;
+      const fs::path out = dir / "border.png";
+      const Outcome o = run_shearbox(dir.path(),
+                                     {"figure", fixture().string(), "--kind", kind, "--size", size,
+                                      "--out", out.string()},
+                                     headless);
+      ASSERT_EQ(o.exit_code, 0) << shown(o);
+      const Picture p = load_png(out);
+      ASSERT_TRUE(p.image);
+      int ink = 0;
+      for (int x = 0; x < p.width; ++x)
+        ink += p.ink(x, 0) + p.ink(x, p.height - 1);
+      for (int y = 0; y < p.height; ++y)
+        ink += p.ink(0, y) + p.ink(p.width - 1, y);
+      EXPECT_EQ(ink, 0) << kind << " at " << size << " touches its border";
+    }
+}
+
 TEST(FigureExport, SlabKeepsOnlyItsParticles)
 {
   const Picture all = load_png(render("slab_all", {"--kind", "particles", "--at", "0"}));

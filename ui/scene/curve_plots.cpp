@@ -156,6 +156,7 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
   // Lab curves come against displacement; in strain mode they are divided by h0, and left out
   // when no run gives it.
   const double x_factor = strain ? (height > 0.0 ? 100.0 / height : 0.0) : 1e3;
+  double x_end = end.empty() ? 0.0 : *std::max_element(end.begin(), end.end());
   for (std::size_t c = 0; c < lab_curves.size() && x_factor > 0.0; ++c)
   {
     const auto& lab = lab_curves[c];
@@ -166,6 +167,7 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
       x.push_back(x_factor * lab.shear_displacement[k]);
       tau.push_back(1e-3 * lab.shear_stress[k]);
     }
+    x_end = std::max(x_end, x.empty() ? 0.0 : *std::max_element(x.begin(), x.end()));
     add_line(stress_, "lab: " + lab.label, x, tau, colour, true);
     if (lab.vertical_displacement.size() == lab.shear_displacement.size())
     {
@@ -175,6 +177,17 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
     }
   }
   for (vtkChartXY* chart : {stress_, dilation_})
+  {
     chart->RecalculateBounds();
+    // The x axis ends where the data end (left to itself it rounds 8 mm up to 9).
+    vtkAxis* x_axis = chart->GetAxis(vtkAxis::BOTTOM);
+    if (x_end > 0.0)
+    {
+      x_axis->SetBehavior(vtkAxis::FIXED);
+      x_axis->SetRange(0.0, x_end);
+    }
+    else
+      x_axis->SetBehavior(vtkAxis::AUTO);
+  }
 }
 } // namespace shearbox::scene

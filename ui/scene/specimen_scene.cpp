@@ -29,12 +29,15 @@ SpecimenScene::SpecimenScene()
 
   // Horizontal, under the box on the right; the force-chain legend sits under it on the left.
   colour_bar_->SetOrientationToHorizontal();
-  colour_bar_->SetNumberOfLabels(3);
-  colour_bar_->SetLabelFormat("%-#6.3g");
+  colour_bar_->SetNumberOfLabels(2); // the ends; the title sits between them
+  colour_bar_->SetLabelFormat("%.4g"); // 140.1 N reads 140.1, not "140."
   colour_bar_->SetBarRatio(0.3);
   colour_bar_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-  colour_bar_->SetTextPositionToPrecedeScalarBar(); // labels under the bar, title above
-  colour_bar_->GetPositionCoordinate()->SetValue(0.50, 0.03);
+  // Labels and title above the bar: below it (PrecedeScalarBar) VTK 9.1 draws the labels over
+  // the bar's ends when the font is larger than its layout expects.
+  colour_bar_->SetTextPositionToSucceedScalarBar();
+  colour_bar_->SetVerticalTitleSeparation(6);
+  colour_bar_->GetPositionCoordinate()->SetValue(0.46, 0.03); // room for the end label's half
   colour_bar_->SetWidth(0.42);
   colour_bar_->SetHeight(0.13);
   colour_bar_->UnconstrainedFontSizeOn();
