@@ -47,6 +47,48 @@ void add_line(vtkChartXY* chart, const std::string& label, const std::vector<dou
     line->GetPen()->SetLineType(vtkPen::DASH_LINE);
 }
 
+/// Puts the legend in the corner of the plot where the fewest points of its lines lie (bottom
+/// right when there is a tie), so that it never hides where a curve ends: a dense specimen's
+/// dilation ends top right, a loose one's bottom right.
+void place_legend(vtkChartXY* chart)
+{
+  std::vector<std::array<double, 2>> points;
+  for (vtkIdType p = 0; p < chart->GetNumberOfPlots(); ++p)
+    if (vtkTable* table = chart->GetPlot(p)->GetInput())
+      for (vtkIdType row = 0; row < table->GetNumberOfRows(); ++row)
+        points.push_back({table->GetValue(row, 0).ToDouble(), table->GetValue(row, 1).ToDouble()});
+  if (points.empty())
+    return;
+  std::array<double, 2> low = points[0], high = points[0];
+  for (const auto& q : points)
+    for (int a = 0; a < 2; ++a)
+    {
+      low[a] = std::min(low[a], q[a]);
+      high[a] = std::max(high[a], q[a]);
+    }
+  // Corners as (right?, top?), bottom right first; each spans 45 % of the width, 30 % of the height.
+  constexpr std::array<std::array<bool, 2>, 4> corners = {{{true, false}, {true, true}, {false, true}, {false, false}}};
+  int best = 0;
+  std::size_t fewest = points.size() + 1;
+  for (int c = 0; c < 4; ++c)
+  {
+    std::size_t inside = 0;
+    for (const auto& q : points)
+    {
+      const double u = high[0] > low[0] ? (q[0] - low[0]) / (high[0] - low[0]) : 0.5;
+      const double v = high[1] > low[1] ? (q[1] - low[1]) / (high[1] - low[1]) : 0.5;
+      inside += (corners[c][0] ? u > 0.55 : u < 0.45) && (corners[c][1] ? v > 0.7 : v < 0.3);
+    }
+    if (inside < fewest)
+    {
+      fewest = inside;
+      best = c;
+    }
+  }
+  chart->GetLegend()->SetHorizontalAlignment(corners[best][0] ? vtkChartLegend::RIGHT : vtkChartLegend::LEFT);
+  chart->GetLegend()->SetVerticalAlignment(corners[best][1] ? vtkChartLegend::TOP : vtkChartLegend::BOTTOM);
+}
+
 void style(vtkChartXY* chart, const char* x_title, const char* y_title)
 {
   chart->GetAxis(vtkAxis::BOTTOM)->SetTitle(x_title);
@@ -188,6 +230,7 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
     }
     else
       x_axis->SetBehavior(vtkAxis::AUTO);
+    place_legend(chart);
   }
 }
 } // namespace shearbox::scene
