@@ -259,7 +259,7 @@ void add_run_command(CLI::App& app, int& exit_code)
   CLI::App* cmd = app.add_subcommand("run", "Run a direct shear test: generation, consolidation, shear");
   cmd->add_option("CONFIG", o->config, "TOML configuration (see resources/configs/)")->required();
   cmd->add_option("-o,--out", o->out, "Output directory for results.h5, curves.csv and checkpoint.h5 (default results/<config name>)");
-  cmd->add_option("-s,--set", o->overrides, "Override a parameter, key=value (repeatable), e.g. --set material.friction=0.5");
+  cmd->add_option("-s,--set", o->overrides, "Override a parameter, key=value (repeatable), e.g. --set material.friction=0.5; a number may carry a unit of its dimension (--set test.normal_stress=80kPa); a bare number is SI");
   cmd->add_flag("--overwrite", o->overwrite, "Replace existing results (and any checkpoint) in the output directory");
   cmd->add_flag("--resume", o->resume, "Continue the run from DIR/checkpoint.h5 (same configuration and --set options); the result is bit-identical to an uninterrupted run");
   cmd->add_option("-j,--threads", o->threads, "Worker threads (0 = all cores); same as --set solver.threads=N");

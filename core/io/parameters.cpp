@@ -1,6 +1,7 @@
 #include "io/parameters.hpp"
 
 #include "contact/law_registry.hpp"
+#include "io/display_units.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -444,13 +445,15 @@ void Parameters::set(const std::string& key, const ParameterValue& value)
   values_[key] = coerce(spec_or_throw(key), value);
 }
 
-void Parameters::set_from_text(const std::string& key, const std::string& raw)
+void Parameters::set_from_text(const std::string& key, const std::string& raw, double bare_to_si)
 {
   const ParameterSpec& spec = spec_or_throw(key);
   const std::string s = trim(raw);
+  const Unit bare{bare_to_si == 1.0 ? spec.unit : display_unit(spec).name, bare_to_si};
   switch (spec.type)
   {
     case ParameterType::Real:
+      return set(key, parse_quantity(spec, s, bare));
     case ParameterType::Integer:
       if (auto x = parse_double(s))
         return set(key, *x);
@@ -472,10 +475,7 @@ void Parameters::set_from_text(const std::string& key, const std::string& raw)
       {
         if (trim(item).empty())
           continue;
-        auto x = parse_double(trim(item));
-        if (!x)
-          reject(spec, s, fmt::format("'{}' is not a number", trim(item)));
-        list.push_back(*x);
+        list.push_back(parse_quantity(spec, trim(item), bare));
       }
       return set(key, list);
     }

@@ -55,8 +55,10 @@ public:
 
   /// Sets `key` from a typed value; throws ConfigError naming key, value and what is allowed.
   void set(const std::string& key, const ParameterValue& value);
-  /// Sets `key` from text as given on the command line (`--set key=value`).
-  void set_from_text(const std::string& key, const std::string& text);
+  /// Sets `key` from text as given on the command line (`--set key=value`): a number may carry
+  /// a unit of its dimension ("160 kPa", io/display_units.hpp); a bare number is multiplied by
+  /// `bare_to_si` (1: SI, as in files; the parameter form passes its display unit's factor).
+  void set_from_text(const std::string& key, const std::string& text, double bare_to_si = 1.0);
 
   [[nodiscard]] double real(const std::string& key) const;
   [[nodiscard]] std::int64_t integer(const std::string& key) const;

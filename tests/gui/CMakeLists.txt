@@ -15,7 +15,7 @@ find_program(XVFB_RUN xvfb-run)
 foreach(test_function
     controllerPauseStepResumeStop controllerResetAndRestartAtAnyMoment
     controllerRunsToCompletionAndReplays windowContinuesARunFromItsCheckpoint
-    formRefusesInvalidParameter windowShowsLiveRun
+    formRefusesInvalidParameter formShowsAndTakesTheUnitsPeopleThinkIn windowShowsLiveRun
     executableRunsDemoAndTakesScreenshot)
   if(XVFB_RUN)
     add_test(NAME gui.${test_function}

@@ -9,6 +9,8 @@
 #include "gui/simulation_controller.hpp"
 #include "gui/specimen_view.hpp"
 
+#include <QLineEdit>
+
 #include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
 #include "io/results_file.hpp"
@@ -267,12 +269,42 @@ private slots:
     QVERIFY(form.error_text().contains("not a number"));
     // Cross-parameter rules are checked before a run too.
     QVERIFY(form.set_text("material.friction", "0.3"));
-    QVERIFY(form.set_text("test.shear_displacement", "0.5"));
+    QVERIFY(form.set_text("test.shear_displacement", "50")); // mm: more than half the box
     QVERIFY(!form.parameters().has_value());
     QVERIFY2(form.error_text().contains("test.shear_displacement"), qPrintable(form.error_text()));
-    QVERIFY(form.set_text("test.shear_displacement", "0.004"));
+    QVERIFY(form.set_text("test.shear_displacement", "4"));
     QVERIFY(form.parameters().has_value());
     QVERIFY(form.error_text().isEmpty());
+  }
+
+  void formShowsAndTakesTheUnitsPeopleThinkIn()
+  {
+    gui::MainWindow window;
+    QVERIFY(window.open_file(demo, true).isEmpty());
+    gui::ParameterForm& form = window.parameter_form();
+    // Shown in kPa and mm, files in Pa and m.
+    auto* stress = qobject_cast<QLineEdit*>(form.editor("test.normal_stress"));
+    QVERIFY(stress);
+    QCOMPARE(stress->text(), QString("160"));
+    QVERIFY2(stress->toolTip().contains("160000 Pa"), qPrintable(stress->toolTip()));
+    QVERIFY(form.set_text("test.normal_stress", "80"));
+    QCOMPARE(form.parameters()->real("test.normal_stress"), 80e3);
+    // Another unit typed with the number is converted; one of another dimension is refused.
+    QVERIFY(form.set_text("test.normal_stress", "0.04 MPa"));
+    QCOMPARE(form.parameters()->real("test.normal_stress"), 40e3);
+    QVERIFY(form.set_text("test.normal_stress", "160 mm"));
+    QVERIFY(!form.parameters().has_value());
+    QVERIFY2(form.error_text().contains("kPa") && form.error_text().contains("not a unit"),
+             qPrintable(form.error_text()));
+    QVERIFY(form.set_text("test.normal_stress", "160"));
+    QVERIFY(form.set_text("specimen.diameter_min", "1.2"));
+    QVERIFY(form.set_text("material.emod", "2"));
+    QVERIFY(form.set_text("test.shear_velocity", "10"));
+    const std::optional<Parameters> p = form.parameters();
+    QVERIFY2(p.has_value(), qPrintable(form.error_text()));
+    QCOMPARE(p->real("specimen.diameter_min"), 1.2e-3);
+    QCOMPARE(p->real("material.emod"), 2e9);
+    QCOMPARE(p->real("test.shear_velocity"), 0.01);
   }
 
   void windowShowsLiveRun()

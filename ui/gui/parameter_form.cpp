@@ -1,5 +1,6 @@
 #include "gui/parameter_form.hpp"
 
+#include "io/display_units.hpp"
 #include "util/error.hpp"
 
 #include <QCheckBox>
@@ -17,6 +18,12 @@ namespace
 {
 std::string section_of(const std::string& key) { return key.substr(0, key.find('.')); }
 std::string name_of(const std::string& key) { return key.substr(key.find('.') + 1); }
+
+/// Whether the form shows `spec` in a unit other than SI, typed without one.
+bool numeric(const ParameterSpec& spec)
+{
+  return spec.type == ParameterType::Real || spec.type == ParameterType::RealList;
+}
 } // namespace
 
 ParameterForm::ParameterForm(QWidget* parent) : QWidget(parent)
@@ -63,8 +70,15 @@ ParameterForm::ParameterForm(QWidget* parent) : QWidget(parent)
     tip += QString("\nkey: %1, default %2").arg(QString::fromStdString(spec.key), QString::fromStdString(format_value(spec.default_value)));
     if (spec.min > -1e299 || spec.max < 1e299)
       tip += QString(", allowed %1 to %2").arg(spec.min, 0, 'g', 6).arg(spec.max, 0, 'g', 6);
+    if (numeric(spec) && display_unit(spec).to_si != 1.0)
+      tip += QString("\nshown and typed in %1 (another unit may be typed with the number, e.g. "
+                     "\"0.16 MPa\"); the config file holds %2")
+               .arg(QString::fromStdString(display_unit(spec).name), QString::fromStdString(spec.unit));
+    tips_[spec.key] = tip;
     editor->setToolTip(tip);
-    const QString unit = spec.unit == "-" ? QString() : QString(" (%1)").arg(QString::fromStdString(spec.unit));
+    const std::string shown_unit = numeric(spec) ? display_unit(spec).name : spec.unit;
+    const QString unit = shown_unit.empty() || shown_unit == "-" ? QString()
+                                                                 : QString(" (%1)").arg(QString::fromStdString(shown_unit));
     auto* label = new QLabel(QString::fromStdString(name_of(spec.key)) + unit);
     label->setToolTip(tip);
     form->addRow(label, editor);
@@ -98,8 +112,9 @@ void ParameterForm::set_parameters(const Parameters& parameters)
     else if (auto* combo = qobject_cast<QComboBox*>(editor))
       combo->setCurrentText(QString::fromStdString(std::get<std::string>(value)));
     else if (auto* line = qobject_cast<QLineEdit*>(editor))
-      line->setText(QString::fromStdString(format_value(value)));
+      line->setText(QString::fromStdString(format_in_display_unit(*find_parameter(key), value)));
     mark(key, false);
+    show_si_value(key, value);
   }
   error_->clear();
   error_->hide();
@@ -124,7 +139,7 @@ std::optional<Parameters> ParameterForm::parameters()
     for (const auto& [key, editor] : editors_)
     {
       current = key;
-      p.set_from_text(key, text_of(key).toStdString());
+      set_typed(p, key);
       mark(key, false);
     }
     current.clear();
@@ -148,8 +163,9 @@ void ParameterForm::check_one(const std::string& key)
   Parameters scratch;
   try
   {
-    scratch.set_from_text(key, text_of(key).toStdString());
+    set_typed(scratch, key);
     mark(key, false);
+    show_si_value(key, scratch.value(key));
     error_->clear();
     error_->hide();
   }
@@ -159,6 +175,22 @@ void ParameterForm::check_one(const std::string& key)
     error_->setText(QString::fromStdString(e.what()));
     error_->show();
   }
+}
+
+void ParameterForm::set_typed(Parameters& p, const std::string& key) const
+{
+  const ParameterSpec& spec = *find_parameter(key);
+  p.set_from_text(key, text_of(key).toStdString(), numeric(spec) ? display_unit(spec).to_si : 1.0);
+}
+
+void ParameterForm::show_si_value(const std::string& key, const ParameterValue& value)
+{
+  const ParameterSpec& spec = *find_parameter(key);
+  if (!numeric(spec) || display_unit(spec).to_si == 1.0)
+    return;
+  editors_.at(key)->setToolTip(tips_.at(key) + QString("\nnow %1 %2").arg(
+                                                  QString::fromStdString(format_value(value)),
+                                                  QString::fromStdString(spec.unit)));
 }
 
 void ParameterForm::mark(const std::string& key, bool invalid)

@@ -1,8 +1,9 @@
 #pragma once
 // The run parameters as a form generated from shearbox::parameter_table(): one editor per
 // parameter, grouped by section (the part of the key before the dot), the unit beside it and the
-// doc string as tooltip. Every value goes through Parameters::set / set_from_text, so the form
-// refuses exactly what a config file or --set would refuse, with the same message.
+// doc string as tooltip. Numbers are shown and typed in the units people think in (kPa, GPa, mm,
+// mm/s; io/display_units.hpp), the SI value in the tooltip. Every value goes through
+// Parameters::set_from_text, so the form refuses what a config file or --set would refuse.
 #include "io/parameters.hpp"
 
 #include <QWidget>
@@ -42,8 +43,13 @@ private:
   void mark(const std::string& key, bool invalid);
   /// Checks one editor alone as it is edited (the cross-parameter rules wait for Run).
   void check_one(const std::string& key);
+  /// Sets `key` in `p` from its editor: a bare number in the editor's unit, or one with its own.
+  void set_typed(Parameters& p, const std::string& key) const;
+  /// Adds the SI value to the editor's tooltip.
+  void show_si_value(const std::string& key, const ParameterValue& value);
 
   std::map<std::string, QWidget*> editors_;
+  std::map<std::string, QString> tips_; ///< each editor's tooltip without its SI value
   QLabel* error_ = nullptr;
 };
 } // namespace shearbox::gui
