@@ -66,7 +66,8 @@ TEST(ParaViewExport, FilesLoadAndHoldEverySnapshot)
     const auto p = load(dir / "vtk" / particles[k]);
     ASSERT_EQ(p->GetNumberOfPoints(), static_cast<vtkIdType>(s.position.size()));
     EXPECT_EQ(p->GetNumberOfVerts(), p->GetNumberOfPoints());
-    for (const char* field : {"id", "radius", "velocity", "spin", "displacement", "contact_count"})
+    for (const char* field : {"id", "radius", "velocity", "spin", "displacement", "contact_count",
+                              "grain_contact_count", "wall_contact_count"})
       EXPECT_NE(p->GetPointData()->GetArray(field), nullptr) << field;
     const vtkIdType last = p->GetNumberOfPoints() - 1;
     EXPECT_DOUBLE_EQ(p->GetPointData()->GetArray("radius")->GetTuple1(last), s.radius.back());

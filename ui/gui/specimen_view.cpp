@@ -1,5 +1,6 @@
 #include "gui/specimen_view.hpp"
 
+#include "measure/contact_count.hpp"
 #include "scene/force_chain_layer.hpp"
 #include "scene/particle_quantity.hpp"
 
@@ -321,17 +322,17 @@ QString SpecimenView::picked_text() const
     return "No particle under the cursor.";
   const Snapshot& s = *snapshot_;
   const auto i = std::size_t(picked_);
-  int contacts = 0;
-  for (const auto& pair : s.contact_pair)
-    contacts += (pair[0] == picked_) + (pair[1] == picked_);
+  const ContactCounts counts = contact_counts(s);
   auto mm = [](const Vec3& v) { return QString("(%1, %2, %3)").arg(v.x() * 1e3, 0, 'f', 3).arg(v.y() * 1e3, 0, 'f', 3).arg(v.z() * 1e3, 0, 'f', 3); };
   const Vec3 displacement = i < s.displacement.size() ? s.displacement[i] : Vec3::Zero();
-  return QString("Particle %1: radius %2 mm, position %3 mm, velocity %4 mm/s, displacement %5 mm, %6 contacts")
+  return QString("Particle %1: radius %2 mm, position %3 mm, velocity %4 mm/s, displacement %5 mm, %6 contacts (%7 with grains, %8 with walls)")
     .arg(picked_)
     .arg(s.radius[i] * 1e3, 0, 'f', 3)
     .arg(mm(s.position[i]))
     .arg(mm(s.velocity[i]))
     .arg(mm(displacement))
-    .arg(contacts);
+    .arg(counts.total(i))
+    .arg(counts.grains[i])
+    .arg(counts.walls[i]);
 }
 } // namespace shearbox::gui

@@ -1,5 +1,6 @@
 #include "paraview/paraview_export.hpp"
 
+#include "measure/contact_count.hpp"
 #include "util/sync_to_disk.hpp"
 
 #include <vtkCellArray.h>
@@ -56,11 +57,13 @@ vtkSmartPointer<vtkPolyData> particles_of(const Snapshot& s)
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   auto vertices = vtkSmartPointer<vtkCellArray>::New();
-  std::vector<double> contacts(n, 0.0);
-  for (const auto& pair : s.contact_pair)
+  const ContactCounts counts = contact_counts(s);
+  std::vector<double> contacts(n), grain_contacts(n), wall_contacts(n);
+  for (std::size_t i = 0; i < n; ++i)
   {
-    contacts[static_cast<std::size_t>(pair[0])] += 1;
-    contacts[static_cast<std::size_t>(pair[1])] += 1;
+    contacts[i] = counts.total(i);
+    grain_contacts[i] = counts.grains[i];
+    wall_contacts[i] = counts.walls[i];
   }
   auto id = vtkSmartPointer<vtkIntArray>::New();
   id->SetName("id");
@@ -78,7 +81,9 @@ vtkSmartPointer<vtkPolyData> particles_of(const Snapshot& s)
   fields->AddArray(vector_array("velocity", s.velocity, n));
   fields->AddArray(vector_array("spin", s.spin, n));
   fields->AddArray(vector_array("displacement", s.displacement, n));
-  fields->AddArray(scalar_array("contact_count", contacts));
+  fields->AddArray(scalar_array("contact_count", contacts)); // grains + walls, as in the app
+  fields->AddArray(scalar_array("grain_contact_count", grain_contacts));
+  fields->AddArray(scalar_array("wall_contact_count", wall_contacts));
   return data;
 }
 

@@ -1,5 +1,6 @@
 #include "scene/particle_quantity.hpp"
 
+#include "measure/contact_count.hpp"
 #include "scene/specimen_bounds.hpp"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ const std::vector<ParticleQuantityInfo>& particle_quantities()
     {ParticleQuantity::Velocity, "velocity", "speed (mm/s)"},
     {ParticleQuantity::Spin, "spin", "spin (rad/s)"},
     {ParticleQuantity::BoxHalf, "box-half", "box half (0 lower, 1 upper)"},
-    {ParticleQuantity::ContactCount, "contact-count", "contacts per particle"},
+    {ParticleQuantity::ContactCount, "contact-count", "contacts per particle (grains + walls)"},
   };
   return table;
 }
@@ -95,14 +96,12 @@ std::vector<double> particle_values(const Snapshot& s, ParticleQuantity quantity
     break;
   }
   case ParticleQuantity::ContactCount:
-    for (const auto& pair : s.contact_pair)
-    {
-      values[static_cast<std::size_t>(pair[0])] += 1.0;
-      values[static_cast<std::size_t>(pair[1])] += 1.0;
-    }
-    for (const auto& wc : s.wall_contact)
-      values[static_cast<std::size_t>(wc[0])] += 1.0;
+  {
+    const ContactCounts counts = contact_counts(s);
+    for (std::size_t i = 0; i < n; ++i)
+      values[i] = counts.total(i);
     break;
+  }
   }
   return values;
 }
