@@ -191,6 +191,13 @@ private slots:
     QVERIFY(std::abs(window.specimen_view().snapshot()->shear_displacement - 0.001) < 1e-6);
     replay.set_index(0);
     QCOMPARE(window.specimen_view().snapshot()->step, result->snapshots[0].step);
+    // Beside the curves: the last point's sigma_n, tau and tau/sigma_n.
+    const CurvePoint& last = result->curve.back();
+    const QString reading = window.curve_view().reading();
+    QVERIFY2(reading.contains(QString("τ/σn %1").arg(last.shear_stress / last.normal_stress, 0, 'f', 3)),
+             qPrintable(reading));
+    QVERIFY2(reading.contains(QString("σn %1 kPa").arg(last.normal_stress / 1e3, 0, 'f', 1)), qPrintable(reading));
+    QVERIFY(gui::MainWindow::stage_in_words("consolidation", short_demo()).contains("160 kPa"));
 
     // Displacement vectors from a chosen snapshot instead of the start of shear.
     QVERIFY(!window.specimen_view().options().displacement_reference);

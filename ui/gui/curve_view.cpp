@@ -34,6 +34,9 @@ CurveView::CurveView(QWidget* parent) : QWidget(parent), view_(vtkSmartPointer<v
   row->addWidget(new QLabel("Curves"));
   row->addWidget(axis_);
   row->addStretch();
+  reading_ = new QLabel;
+  reading_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  row->addWidget(reading_);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(0, 0, 0, 0);
   layout->addLayout(row);
@@ -49,11 +52,29 @@ void CurveView::set_current(const scene::PlotRun& run)
 {
   current_ = run;
   dirty_ = true;
+  // The numbers a student reads off the curves, at their last point.
+  const std::vector<CurvePoint> shear = scene::shear_stage(run.curve);
+  if (shear.empty())
+  {
+    reading_->setText(run.curve.empty() ? QString()
+                                        : QString("before shear: σn %1 kPa")
+                                            .arg(run.curve.back().normal_stress / 1e3, 0, 'f', 1));
+    return;
+  }
+  const CurvePoint& p = shear.back();
+  reading_->setText(QString("at %1 mm: σn %2 kPa, τ %3 kPa, τ/σn %4")
+                      .arg(p.shear_displacement * 1e3, 0, 'f', 2)
+                      .arg(p.normal_stress / 1e3, 0, 'f', 1)
+                      .arg(p.shear_stress / 1e3, 0, 'f', 1)
+                      .arg(p.normal_stress > 0 ? p.shear_stress / p.normal_stress : 0.0, 0, 'f', 3));
 }
+
+QString CurveView::reading() const { return reading_->text(); }
 
 void CurveView::clear_current()
 {
   current_.reset();
+  reading_->clear();
   dirty_ = true;
 }
 

@@ -15,6 +15,8 @@ class QVTKOpenGLNativeWidget;
 class QComboBox;
 class QTimer;
 
+class QLabel;
+
 namespace shearbox::gui
 {
 class CurveView : public QWidget
@@ -39,10 +41,13 @@ public:
   [[nodiscard]] QVTKOpenGLNativeWidget* vtk_widget() const { return vtk_; }
   [[nodiscard]] std::size_t kept_runs() const { return kept_.size(); }
   [[nodiscard]] std::size_t lab_curves() const { return lab_curves_.size(); }
+  /// sigma_n, tau and tau/sigma_n of the current run's last point, as shown beside the curves.
+  [[nodiscard]] QString reading() const;
 
 private:
   QVTKOpenGLNativeWidget* vtk_ = nullptr;
   QComboBox* axis_ = nullptr;
+  QLabel* reading_ = nullptr;
   QTimer* timer_ = nullptr;
   vtkSmartPointer<vtkContextView> view_;
   scene::CurvePlots plots_;

@@ -272,6 +272,24 @@ void MainWindow::begin_live_run(const std::function<void()>& start)
   specimen_->reframe();
 }
 
+QString MainWindow::stage_in_words(const std::string& stage, const Parameters& p)
+{
+  const double stress = p.real("test.normal_stress") / 1e3;
+  if (stage == "generation")
+    return "making the specimen: the grains grow in a loose cloud";
+  if (stage == "equilibration")
+    return QString("settling: the cap presses the grains to %1 kPa").arg(stress, 0, 'g', 4);
+  if (stage == "consolidation")
+    return QString("consolidating: the cap holds σn = %1 kPa").arg(stress, 0, 'g', 4);
+  if (stage == "opening gap")
+    return QString("opening a %1 mm gap between the box halves").arg(p.real("box.gap") * 1e3, 0, 'g', 3);
+  if (stage == "shear")
+    return QString("shearing: the lower box moves at %1 mm/s, σn held at %2 kPa")
+      .arg(p.real("test.shear_velocity") * 1e3, 0, 'g', 3)
+      .arg(stress, 0, 'g', 4);
+  return QString::fromStdString(stage);
+}
+
 QString MainWindow::run_label() const
 {
   const QString name = config_path_.empty() ? QString("run") : preset_name(config_path_);
@@ -288,7 +306,7 @@ void MainWindow::poll()
     specimen_->set_snapshot(std::move(snapshot)); // drawn by the view's own frame timer
   if (const auto p = controller_->progress())
   {
-    stage_label_->setText(QString("stage: %1").arg(QString::fromStdString(p->stage)));
+    stage_label_->setText(stage_in_words(p->stage, controller_->parameters()));
     QString sheared = QString("sheared %1 / %2 mm").arg(p->shear_displacement * 1e3, 0, 'f', 2).arg(p->target_displacement * 1e3, 0, 'f', 2);
     if (p->escaped_grains > 0)
       sheared += QString(", %1 grains lost through the gap").arg(p->escaped_grains);

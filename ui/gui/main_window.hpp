@@ -29,6 +29,8 @@ class MainWindow : public QMainWindow
   Q_OBJECT
 
 public:
+  /// The stage of the test in words a student understands, with its target.
+  static QString stage_in_words(const std::string& stage, const Parameters& p);
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
@@ -71,6 +73,7 @@ private:
   void choose_lab_curve();
   void log(const QString& text);
   QString run_label() const;
+
 
   std::unique_ptr<SimulationController> controller_;
   SpecimenView* specimen_ = nullptr;
