@@ -139,12 +139,15 @@ int main(int argc, char** argv)
     window.parameter_form().set_text("solver.threads", parser.value(threads));
   for (const QString& assignment : parser.values(set))
   {
+    // As for `shearbox run`: a bare number is SI, a number may carry its unit.
     const int equals = assignment.indexOf('=');
-    if (equals <= 0 || !window.parameter_form().set_text(assignment.left(equals).trimmed().toStdString(),
-                                                          assignment.mid(equals + 1).trimmed()))
+    const QString problem =
+      equals <= 0 ? QString("expected KEY=VALUE with a key from `shearbox params`")
+                  : window.parameter_form().set_from_command_line(assignment.left(equals).trimmed().toStdString(),
+                                                                  assignment.mid(equals + 1).trimmed());
+    if (!problem.isEmpty())
     {
-      std::fprintf(stderr, "error: --set %s: expected KEY=VALUE with a key from `shearbox params`\n",
-                   qPrintable(assignment));
+      std::fprintf(stderr, "error: --set %s: %s\n", qPrintable(assignment), qPrintable(problem));
       return 1;
     }
   }

@@ -312,6 +312,15 @@ private slots:
     QCOMPARE(p->real("specimen.diameter_min"), 1.2e-3);
     QCOMPARE(p->real("material.emod"), 2e9);
     QCOMPARE(p->real("test.shear_velocity"), 0.01);
+    // shearbox-gui --set takes SI bare numbers, as shearbox run does.
+    QVERIFY(form.set_from_command_line("test.normal_stress", "40000").isEmpty());
+    QCOMPARE(stress->text(), QString("40"));
+    QVERIFY(form.set_from_command_line("test.normal_stress", "80 kPa").isEmpty());
+    QCOMPARE(form.parameters()->real("test.normal_stress"), 80e3);
+    QVERIFY(form.set_from_command_line("test.shear_displacement", "0.5").isEmpty()); // 0.5 m
+    QCOMPARE(qobject_cast<QLineEdit*>(form.editor("test.shear_displacement"))->text(), QString("500"));
+    QVERIFY(!form.parameters().has_value()); // more than half the box
+    QVERIFY(!form.set_from_command_line("no.such_key", "1").isEmpty());
   }
 
   void windowShowsLiveRun()

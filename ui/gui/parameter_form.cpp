@@ -215,6 +215,24 @@ bool ParameterForm::set_text(const std::string& key, const QString& text)
   return true;
 }
 
+QString ParameterForm::set_from_command_line(const std::string& key, const QString& text)
+{
+  const ParameterSpec* spec = find_parameter(key);
+  if (!spec || editors_.find(key) == editors_.end())
+    return QString("unknown parameter '%1' (see `shearbox params`)").arg(QString::fromStdString(key));
+  Parameters scratch;
+  try
+  {
+    scratch.set_from_text(key, text.toStdString());
+  }
+  catch (const ConfigError& e)
+  {
+    return QString::fromStdString(e.what());
+  }
+  set_text(key, QString::fromStdString(format_in_display_unit(*spec, scratch.value(key))));
+  return {};
+}
+
 QWidget* ParameterForm::editor(const std::string& key) const
 {
   const auto it = editors_.find(key);

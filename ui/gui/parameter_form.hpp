@@ -33,6 +33,9 @@ public:
 
   /// Sets the text of one editor as a user would type it (tests, presets); false if unknown key.
   bool set_text(const std::string& key, const QString& text);
+  /// Sets one editor from a command-line `--set` value, where a bare number is SI as for
+  /// `shearbox run`; returns the reason it is refused, empty if set.
+  QString set_from_command_line(const std::string& key, const QString& text);
   [[nodiscard]] QWidget* editor(const std::string& key) const;
 
 signals:
