@@ -557,17 +557,19 @@ bool DirectShearProtocol::porosity_search_done()
   }
   // Lowering the friction of a packing held at sigma_n lets it compact further and never looser
   // (the friction-reduction method of Yade's triaxial compaction, Chareyre et al. 2002); the next
-  // friction is aimed at the target by the secant of the last two packings in log(friction)
-  // (the porosity falls ever faster as the friction nears zero; against its logarithm it is
-  // close to a straight line), shortened and bounded so that one step does not compact past it.
+  // friction is aimed by the secant of the last two packings in log(friction) (the porosity
+  // falls ever faster as the friction nears zero; against its logarithm it is close to a straight
+  // line) at the upper half of the band, since a step too far cannot be undone, shortened and
+  // bounded so that one step does not compact past it (a loose packing can collapse at once).
+  const double aim = target + 0.5 * tolerance;
   double next = 0.7 * friction;
   const double dn = progress_.last_trial_porosity - n;
   if (progress_.last_trial_friction > friction && dn > 0.0)
   {
     const double dlog = std::log(progress_.last_trial_friction / friction);
-    next = friction * std::exp(-secant_share * (n - target) * dlog / dn);
+    next = friction * std::exp(-secant_share * (n - aim) * dlog / dn);
   }
-  next = std::clamp(next, 0.4 * friction, 0.9 * friction);
+  next = std::clamp(next, 0.6 * friction, 0.9 * friction);
   if (next < 1e-3)
     next = 0.0;
   say(fmt::format("porosity {:.4f} at generation friction {:.3g}, target {:.4g} +- {:.3g}: "
