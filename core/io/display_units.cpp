@@ -100,7 +100,7 @@ double parse_quantity(const ParameterSpec& spec, const std::string& raw, const U
   const char* end = begin + text.size();
   auto [ptr, ec] = std::from_chars(begin, end, x);
   if (ec != std::errc() || ptr == begin)
-    throw ConfigError(fmt::format("{} = {}: not a number", spec.key, raw));
+    throw ConfigError(fmt::format("{} = {}: '{}' is not a number", spec.key, raw, text));
   const std::string number(begin, ptr);
   const std::string unit = trimmed(std::string(ptr, end));
   if (unit.empty())
