@@ -4,11 +4,11 @@
 // opening of about a grain weakens the specimen and lowers its dilation.
 #include "measure/curve_summary.hpp"
 #include "protocol/direct_shear_protocol.hpp"
+#include "state/spheres.hpp"
 
 #include <gtest/gtest.h>
 
 #include <iostream>
-#include <numbers>
 
 using namespace shearbox;
 
@@ -30,8 +30,6 @@ Parameters small_box_with_gap(double gap)
   p.set("solver.threads", std::int64_t(1));
   return p;
 }
-
-double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 } // namespace
 
 TEST(BoxGap, GrainsThatLeaveThroughAWideGapAreRemovedAndCountedExactly)

@@ -11,7 +11,6 @@
 #include <bit>
 #include <cmath>
 #include <ctime>
-#include <numbers>
 
 namespace shearbox
 {
@@ -269,10 +268,7 @@ double DirectShearProtocol::solid_volume() const
 {
   double v = 0.0;
   for (SphereId id : simulation_->spheres().id)
-  {
-    const double r = progress_.full_radius_by_id[id];
-    v += 4.0 / 3.0 * std::numbers::pi * r * r * r;
-  }
+    v += sphere_volume(progress_.full_radius_by_id[id]);
   return v;
 }
 
@@ -402,15 +398,8 @@ void DirectShearProtocol::enter_stage()
       break;
     case Stage::Shear:
       progress_.lower_box_origin_x = sim.walls()[0].origin.x();
-      if (parameters_.real("box.gap") > 0.0)
-      {
-        // The real apparatus's gap screws lift the upper frame once the specimen is consolidated:
-        // slowly (at the shear velocity), the cap servo holding sigma_n meanwhile.
-        for (Wall& w : sim.walls())
-          if (w.assembly == WallAssembly::UpperBox)
-            w.velocity = Vec3(0, 0, parameters_.real("test.shear_velocity"));
-      }
-      else
+      // With a box.gap the upper frame is lifted first, chunk by chunk (open_gap_chunk).
+      if (!(parameters_.real("box.gap") > 0.0))
         start_shearing();
       break;
   }
@@ -424,6 +413,8 @@ bool DirectShearProtocol::shearing() const
 
 void DirectShearProtocol::open_gap_chunk()
 {
+  // The real apparatus's gap screws lift the upper frame once the specimen is consolidated:
+  // slowly (at the shear velocity), the cap servo holding sigma_n meanwhile.
   Simulation& sim = *simulation_;
   const double gap = parameters_.real("box.gap");
   const double velocity = parameters_.real("test.shear_velocity");
@@ -433,16 +424,12 @@ void DirectShearProtocol::open_gap_chunk()
     std::min<std::int64_t>(poll_interval, std::max<std::int64_t>(1, std::int64_t(std::ceil(left / (velocity * dt)))));
   // The last chunk lands exactly on the gap.
   const double speed = std::min(velocity, left / (double(steps) * dt));
-  for (Wall& w : sim.walls())
-    if (w.assembly == WallAssembly::UpperBox)
-      w.velocity = Vec3(0, 0, speed);
+  ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::UpperBox, Vec3(0, 0, speed));
   advance(steps, true);
   progress_.gap_opened = speed * double(steps) * dt >= left ? gap : progress_.gap_opened + speed * double(steps) * dt;
   if (progress_.gap_opened >= gap)
   {
-    for (Wall& w : sim.walls())
-      if (w.assembly == WallAssembly::UpperBox)
-        w.velocity = Vec3::Zero();
+    ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::UpperBox, Vec3::Zero());
     start_shearing();
   }
 }
@@ -457,7 +444,8 @@ void DirectShearProtocol::start_shearing()
   result_.info.specimen_height = progress_.cap_height_at_shear;
   progress_.upper_box_lift = parameters_.real("box.gap");
   progress_.upper_box_velocity = 0.0;
-  ShearBox::set_lower_box_velocity(sim.walls(), Vec3(parameters_.real("test.shear_velocity"), 0, 0));
+  ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::LowerBox,
+                                  Vec3(parameters_.real("test.shear_velocity"), 0, 0));
   record();
   progress_.next_record =
     parameters_.real("test.shear_displacement") / double(parameters_.integer("output.curve_points"));
@@ -483,7 +471,7 @@ void DirectShearProtocol::remove_escaped_grains()
     const Vec3& x = bodies.position[spheres.body[s]];
     const double r = spheres.radius[s];
     if (x.x() < x_min - r || x.x() > x_max + r || x.y() < -r || x.y() > g.width + r)
-      volume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      volume += sphere_volume(r);
     else
       kept.push_back(std::uint32_t(spheres.body[s]));
   }
@@ -710,10 +698,8 @@ void DirectShearProtocol::leave_stage()
       record();
       break;
     case Stage::Shear:
-      ShearBox::set_lower_box_velocity(sim.walls(), Vec3::Zero());
-      for (Wall& w : sim.walls())
-        if (w.assembly == WallAssembly::UpperBox)
-          w.velocity = Vec3::Zero();
+      ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::LowerBox, Vec3::Zero());
+      ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::UpperBox, Vec3::Zero());
       break;
   }
   progress_.stage_entered = false;
@@ -832,9 +818,7 @@ void DirectShearProtocol::float_upper_box()
     }
   }
   lift += v * dt;
-  for (Wall& w : sim.walls())
-    if (w.assembly == WallAssembly::UpperBox)
-      w.velocity = Vec3(0, 0, v);
+  ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::UpperBox, Vec3(0, 0, v));
   if (lift <= 0.0)
   {
     lift = 0.0;

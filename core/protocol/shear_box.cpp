@@ -38,10 +38,10 @@ Vec3 ShearBox::assembly_force(const std::vector<Wall>& walls, WallAssembly a)
   return f;
 }
 
-void ShearBox::set_lower_box_velocity(std::vector<Wall>& walls, const Vec3& v)
+void ShearBox::set_assembly_velocity(std::vector<Wall>& walls, WallAssembly a, const Vec3& v)
 {
   for (Wall& w : walls)
-    if (w.assembly == WallAssembly::LowerBox)
+    if (w.assembly == a)
       w.velocity = v;
 }
 } // namespace shearbox

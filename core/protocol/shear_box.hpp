@@ -28,8 +28,8 @@ struct ShearBox
 
   /// Sum of the forces of the particles on the walls of one assembly.
   [[nodiscard]] static Vec3 assembly_force(const std::vector<Wall>& walls, WallAssembly a);
-  /// Sets the velocity of every lower-box wall.
-  static void set_lower_box_velocity(std::vector<Wall>& walls, const Vec3& v);
+  /// Sets the velocity of every wall of one assembly (the box halves move as rigid bodies).
+  static void set_assembly_velocity(std::vector<Wall>& walls, WallAssembly a, const Vec3& v);
 };
 
 ShearBox make_shear_box(const ShearBoxGeometry& g);

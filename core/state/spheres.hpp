@@ -5,11 +5,15 @@
 #include "model/vec3.hpp"
 
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 namespace shearbox
 {
 using SphereId = std::uint32_t;
+
+/// m^3 of a sphere of radius r (m).
+inline double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 struct Spheres
 {
