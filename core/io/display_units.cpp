@@ -1,6 +1,7 @@
 #include "io/display_units.hpp"
 
 #include "util/error.hpp"
+#include "util/parse_number.hpp"
 
 #include <fmt/format.h>
 
@@ -13,13 +14,6 @@ namespace shearbox
 {
 namespace
 {
-std::string trimmed(const std::string& s)
-{
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
-
 std::string unit_list(const std::vector<Unit>& units)
 {
   std::string list;

@@ -2,6 +2,7 @@
 
 #include "contact/law_registry.hpp"
 #include "io/display_units.hpp"
+#include "util/parse_number.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -348,12 +349,6 @@ std::optional<double> parse_double(const std::string& s)
   return x;
 }
 
-std::string trim(const std::string& s)
-{
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
-}
 
 /// Levenshtein distance: insertions, deletions and substitutions to turn `a` into `b`.
 std::size_t edit_distance(const std::string& a, const std::string& b)
@@ -448,7 +443,7 @@ void Parameters::set(const std::string& key, const ParameterValue& value)
 void Parameters::set_from_text(const std::string& key, const std::string& raw, double bare_to_si)
 {
   const ParameterSpec& spec = spec_or_throw(key);
-  const std::string s = trim(raw);
+  const std::string s = trimmed(raw);
   const Unit bare{bare_to_si == 1.0 ? spec.unit : display_unit(spec).name, bare_to_si};
   switch (spec.type)
   {
@@ -473,9 +468,9 @@ void Parameters::set_from_text(const std::string& key, const std::string& raw, d
       std::stringstream in(body);
       for (std::string item; std::getline(in, item, ',');)
       {
-        if (trim(item).empty())
+        if (trimmed(item).empty())
           continue;
-        list.push_back(parse_quantity(spec, trim(item), bare));
+        list.push_back(parse_quantity(spec, trimmed(item), bare));
       }
       return set(key, list);
     }

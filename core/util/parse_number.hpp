@@ -8,6 +8,14 @@
 
 namespace shearbox
 {
+/// `text` without its leading and trailing blanks (spaces, tabs).
+inline std::string trimmed(const std::string& text)
+{
+  const auto b = text.find_first_not_of(" \t");
+  const auto e = text.find_last_not_of(" \t");
+  return b == std::string::npos ? std::string() : text.substr(b, e - b + 1);
+}
+
 inline std::optional<double> parse_finite_number(const std::string& text)
 {
   const char* begin = text.data();
