@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <random>
 
 using namespace shearbox;
@@ -46,6 +47,13 @@ protected:
   {
     std::error_code ignored;
     fs::remove_all(dir_, ignored);
+  }
+  /// `paused` saved to a checkpoint file and read back, ready to continue.
+  std::unique_ptr<DirectShearProtocol> through_file(const DirectShearProtocol& paused) const
+  {
+    const fs::path file = dir_ / "checkpoint.h5";
+    write_checkpoint(file, paused.checkpoint());
+    return std::make_unique<DirectShearProtocol>(read_checkpoint(file));
   }
   fs::path dir_;
 };
@@ -96,10 +104,7 @@ TEST_F(CheckpointTest, ARunContinuedFromAFileAtAnyStageEqualsOneThatNeverStopped
     DirectShearProtocol first(short_demo());
     const RunResult part = first.run(RunLimit{std::nullopt, stop});
     ASSERT_EQ(part.info.status.rfind("paused", 0), 0u) << part.info.status;
-    const fs::path file = dir_ / "checkpoint.h5";
-    write_checkpoint(file, first.checkpoint());
-    DirectShearProtocol continued(read_checkpoint(file));
-    expect_same_run(reference, continued.run());
+    expect_same_run(reference, through_file(first)->run());
   }
 }
 
@@ -124,10 +129,7 @@ TEST_F(CheckpointTest, ARunStoppedWhileTheGapOpensContinuesBitForBit)
   first.run(RunLimit{std::nullopt, (consolidated + shear_starts) / 2});
   ASSERT_GT(first.progress().gap_opened, 0.0);
   ASSERT_LT(first.progress().gap_opened, 0.0005);
-  const fs::path file = dir_ / "checkpoint.h5";
-  write_checkpoint(file, first.checkpoint());
-  DirectShearProtocol continued(read_checkpoint(file));
-  expect_same_run(reference, continued.run());
+  expect_same_run(reference, through_file(first)->run());
 }
 
 TEST_F(CheckpointTest, ARunWithAFloatingUpperBoxContinuesBitForBit)
@@ -146,11 +148,9 @@ TEST_F(CheckpointTest, ARunWithAFloatingUpperBoxContinuesBitForBit)
   DirectShearProtocol first(p);
   first.run(RunLimit{std::nullopt, mid_shear + 77});
   ASSERT_NE(first.progress().upper_box_lift, 0.0005); // the frame has moved
-  const fs::path file = dir_ / "checkpoint.h5";
-  write_checkpoint(file, first.checkpoint());
-  DirectShearProtocol continued(read_checkpoint(file));
-  expect_same_run(reference, continued.run());
-  EXPECT_EQ(continued.progress().upper_box_lift, whole.progress().upper_box_lift);
+  const auto continued = through_file(first);
+  expect_same_run(reference, continued->run());
+  EXPECT_EQ(continued->progress().upper_box_lift, whole.progress().upper_box_lift);
 }
 
 TEST_F(CheckpointTest, ARunPausesAfterANamedStage)
