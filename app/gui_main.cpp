@@ -28,8 +28,9 @@ namespace
 using namespace shearbox;
 
 /// Renders `frames` frames of a synthetic specimen at `size` and prints frames per second, for
-/// spheres alone and with every force chain, turning the camera a little each frame; and the
-/// cost of rebuilding the scene from a new snapshot (what a live update costs).
+/// spheres alone and with every force chain, and the light scene drawn while the view is dragged,
+/// turning the camera a little each frame; and the cost of rebuilding the scene from a new
+/// snapshot (what a live update costs).
 int bench(int frames, QSize size)
 {
   gui::SpecimenView view;
@@ -43,17 +44,21 @@ int bench(int frames, QSize size)
   {
     bool particles, chains, lines;
     const char* name;
+    bool light = false;
   };
   for (const Layers layers :
-       {Layers{true, false, false, "spheres only"}, Layers{true, true, false, "spheres + all chains (sticks)"},
+       {Layers{false, false, false, "box and labels only"}, Layers{true, false, false, "spheres only"},
+        Layers{true, true, false, "spheres + all chains (sticks)"},
         Layers{true, true, true, "spheres + all chains (lines)"}, Layers{false, true, false, "all chains only (sticks)"},
-        Layers{false, true, true, "all chains only (lines)"}})
+        Layers{false, true, true, "all chains only (lines)"},
+        Layers{true, true, false, "dragging (chains as lines)", true}})
     for (const bool rebuild : {false, true})
     {
       scene::SceneOptions o = view.options();
       o.particles = layers.particles;
       o.force_chains = layers.chains;
       o.chains_as_lines = layers.lines;
+      o.light = layers.light;
       o.force_threshold = 0.0;
       view.set_options(o);
       view.set_snapshot(shared);

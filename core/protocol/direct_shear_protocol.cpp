@@ -841,7 +841,9 @@ double DirectShearProtocol::shear_area() const
 
 double DirectShearProtocol::shear_displacement() const
 {
-  return shearing() ? simulation_->walls()[0].origin.x() - progress_.lower_box_origin_x : 0.0;
+  // A finished test keeps its displacement (the last progress report comes after the stage ends).
+  return shearing() || progress_.finished ? simulation_->walls()[0].origin.x() - progress_.lower_box_origin_x
+                                          : 0.0;
 }
 
 double DirectShearProtocol::shear_stress() const

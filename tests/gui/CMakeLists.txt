@@ -16,6 +16,7 @@ foreach(test_function
     controllerPauseStepResumeStop controllerResetAndRestartAtAnyMoment
     controllerRunsToCompletionAndReplays windowContinuesARunFromItsCheckpoint
     formRefusesInvalidParameter formShowsAndTakesTheUnitsPeopleThinkIn windowShowsLiveRun
+    draggingTheViewDrawsChainsAsLinesAndCylindersWhenItStops
     executableRunsDemoAndTakesScreenshot)
   if(XVFB_RUN)
     add_test(NAME gui.${test_function}

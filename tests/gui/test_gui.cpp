@@ -8,6 +8,7 @@
 #include "gui/replay_panel.hpp"
 #include "gui/simulation_controller.hpp"
 #include "gui/specimen_view.hpp"
+#include "gui/synthetic_snapshot.hpp"
 
 #include <QLineEdit>
 
@@ -369,6 +370,45 @@ private slots:
     window.controller().stop();
     QTRY_COMPARE_WITH_TIMEOUT(window.controller().state(), RunState::Finished, patience(10000));
     QTRY_VERIFY_WITH_TIMEOUT(window.replay_panel().result(), patience(5000)); // the finished run can be replayed at once
+  }
+
+  void draggingTheViewDrawsChainsAsLinesAndCylindersWhenItStops()
+  {
+    gui::SpecimenView view;
+    view.vtk_widget()->setFixedSize(800, 500);
+    view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&view));
+    view.set_snapshot(std::make_shared<const Snapshot>(gui::synthetic_snapshot({.particles = 6000, .contacts = 15000})));
+    scene::SceneOptions o = view.options();
+    QVERIFY2(o.chains_as_lines, "chains are lines by default (every chain at >= 10 fps)");
+    o.force_chains = true;
+    o.chains_as_lines = false; // cylinders: the light scene must draw lines instead
+    view.set_options(o);
+    view.render_now();
+    const auto& chains = view.scene().force_chains();
+    const vtkIdType all_particles = view.scene().particles().drawn(), all_chains = chains.drawn();
+    QCOMPARE(all_particles, vtkIdType(6000));
+    QCOMPARE(all_chains, vtkIdType(15000));
+    QVERIFY(chains.actor()->GetVisibility());
+
+    QWidget* gl = view.vtk_widget();
+    const QPoint centre = gl->rect().center();
+    QTest::mousePress(gl, Qt::LeftButton, Qt::NoModifier, centre);
+    QVERIFY(view.dragging());
+    // Every particle and every chain still, the chains as lines.
+    QCOMPARE(view.scene().particles().drawn(), all_particles);
+    QCOMPARE(chains.drawn(), all_chains);
+    QVERIFY(!chains.actor()->GetVisibility());
+    QVERIFY(chains.line_actors()[0]->GetVisibility());
+    QMouseEvent move(QEvent::MouseMove, centre + QPoint(60, 20), Qt::NoButton, Qt::LeftButton, Qt::NoModifier);
+    QApplication::sendEvent(gl, &move);
+    QVERIFY(view.dragging());
+
+    QTest::mouseRelease(gl, Qt::LeftButton, Qt::NoModifier, centre + QPoint(60, 20));
+    QVERIFY(!view.dragging());
+    QTRY_VERIFY_WITH_TIMEOUT(chains.actor()->GetVisibility(), 2000); // cylinders again at the next frame tick
+    QVERIFY(!chains.line_actors()[0]->GetVisibility());
+    QCOMPARE(chains.drawn(), all_chains);
   }
 
   void executableRunsDemoAndTakesScreenshot()

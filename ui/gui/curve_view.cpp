@@ -104,6 +104,12 @@ void CurveView::set_lab_envelope(std::vector<LabPeak> envelope)
   dirty_ = true;
 }
 
+void CurveView::resizeEvent(QResizeEvent* event)
+{
+  QWidget::resizeEvent(event);
+  dirty_ = true; // the axis titles' form depends on the height
+}
+
 void CurveView::render_if_needed()
 {
   if (dirty_ && isVisible())
@@ -120,6 +126,7 @@ void CurveView::render_now()
       runs.push_back(run);
   if (current_ && scene::shear_stage(current_->curve).size() >= 2)
     runs.push_back(*current_);
+  plots_.set_view_height(static_cast<int>(vtk_->height() * vtk_->devicePixelRatioF()));
   plots_.show(runs, lab_curves_, envelope_, scene::CurveAxis(axis_->currentData().toInt()));
   vtk_->renderWindow()->Render();
 }

@@ -44,6 +44,9 @@ public:
   /// sigma_n, tau and tau/sigma_n of the current run's last point, as shown beside the curves.
   [[nodiscard]] QString reading() const;
 
+protected:
+  void resizeEvent(QResizeEvent* event) override;
+
 private:
   QVTKOpenGLNativeWidget* vtk_ = nullptr;
   QComboBox* axis_ = nullptr;

@@ -312,7 +312,11 @@ void MainWindow::poll()
       sheared += QString(", %1 grains lost through the gap").arg(p->escaped_grains);
     sheared_label_->setText(sheared);
     speed_label_->setText(QString("%1 steps/s").arg(p->steps_per_second, 0, 'f', 0));
-    eta_label_->setText(p->eta_seconds >= 0 ? QString("%1 s left").arg(p->eta_seconds, 0, 'f', 0) : QString("time left: ?"));
+    if (controller_->state() == RunState::Finished)
+      eta_label_->setText("done");
+    else
+      eta_label_->setText(p->eta_seconds >= 0 ? QString("%1 s left").arg(p->eta_seconds, 0, 'f', 0)
+                                              : QString("time left: ?"));
   }
 }
 

@@ -17,6 +17,7 @@
 #include <QVBoxLayout>
 #include <QVTKOpenGLNativeWidget.h>
 
+#include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
 #include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
@@ -37,6 +38,10 @@ SpecimenView::SpecimenView(QWidget* parent) : QWidget(parent)
   vtk_->renderWindow()->AddRenderer(scene_.renderer());
   vtkNew<vtkInteractorStyleTrackballCamera> style; // free 3D rotation, zoom, pan
   vtk_->interactor()->SetInteractorStyle(style);
+  // A lighter scene while the mouse turns the view, the full one when it stops.
+  // (The style, not the interactor, announces the start and end of a rotation.)
+  style->AddObserver(vtkCommand::StartInteractionEvent, this, &SpecimenView::start_dragging);
+  style->AddObserver(vtkCommand::EndInteractionEvent, this, &SpecimenView::stop_dragging);
   vtk_->setMinimumSize(320, 240);
   vtk_->installEventFilter(this);
 
@@ -68,8 +73,9 @@ SpecimenView::SpecimenView(QWidget* parent) : QWidget(parent)
   chains_->setToolTip("One stick per particle contact, width and colour proportional to the normal "
                       "force; the force scale is the largest force seen in this run");
   chain_lines_ = new QCheckBox("as lines");
-  chain_lines_->setToolTip("Draw chains as flat lines 1-6 px wide in six classes of force instead of "
-                           "cylinders whose width is exactly proportional to the force");
+  chain_lines_->setChecked(true); // every chain at >= 10 fps on a software renderer; cylinders are not
+  chain_lines_->setToolTip("Draw chains as flat lines 1-6 px wide in six classes of force; off: "
+                           "cylinders whose width is exactly proportional to the force (slower)");
   threshold_ = new QSlider(Qt::Horizontal);
   threshold_->setRange(0, 1000);
   threshold_->setToolTip("Hide contacts weaker than this force");
@@ -196,6 +202,7 @@ scene::SceneOptions SpecimenView::options() const
   o.displacement_vectors = vectors_->isChecked();
   o.displacement_scale = vector_scale_->value();
   o.displacement_reference = reference_;
+  o.light = dragging_;
   return o;
 }
 
@@ -230,6 +237,20 @@ void SpecimenView::update_threshold_label()
   threshold_label_->setText(QString("%1 / %2 N")
                               .arg(force_scale_ * threshold_->value() / 1000.0, 0, 'g', 3)
                               .arg(force_scale_, 0, 'g', 3));
+}
+
+void SpecimenView::start_dragging()
+{
+  dragging_ = true;
+  // The interactor style renders right after this event; the light scene must be in place.
+  static const Snapshot nothing;
+  scene_.show(snapshot_ ? *snapshot_ : nothing, options());
+}
+
+void SpecimenView::stop_dragging()
+{
+  dragging_ = false;
+  dirty_ = true; // the full scene at the next frame tick
 }
 
 void SpecimenView::render_if_needed()

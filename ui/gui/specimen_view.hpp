@@ -50,6 +50,10 @@ public:
   /// Describes the particle hit by the view ray through widget pixel `position` (Qt coordinates).
   void pick(const QPoint& position);
   [[nodiscard]] int frames_rendered() const { return frames_; }
+  /// The mouse turns the view: draw the light scene (SceneOptions::light) until stop_dragging().
+  void start_dragging();
+  void stop_dragging();
+  [[nodiscard]] bool dragging() const { return dragging_; }
 
 protected:
   bool eventFilter(QObject* watched, QEvent* event) override;
@@ -77,6 +81,7 @@ private:
 
   std::shared_ptr<const Snapshot> snapshot_;
   bool dirty_ = false;
+  bool dragging_ = false;
   bool camera_set_ = false;
   bool slab_range_set_ = false;
   scene::ViewDirection direction_ = scene::ViewDirection::Front;

@@ -18,9 +18,12 @@ BoxLayer::BoxLayer()
   auto panel_mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   panel_mapper->SetInputData(panel_data_);
   panels_->SetMapper(panel_mapper);
-  panels_->GetProperty()->SetColor(0.55, 0.65, 0.75);
-  panels_->GetProperty()->SetOpacity(0.10);
+  // Opaque, and only the walls behind the specimen (each faces inwards; those facing away from the
+  // camera are culled): translucent panels send every frame through VTK's order-independent
+  // transparency pass, which on llvmpipe costs more than all the spheres.
+  panels_->GetProperty()->SetColor(0.955, 0.965, 0.975); // what 10 % of (0.55, 0.65, 0.75) gave on white
   panels_->GetProperty()->LightingOff();
+  panels_->GetProperty()->BackfaceCullingOn();
   auto outline_mapper = vtkSmartPointer<vtkPolyDataMapper>::New();
   outline_mapper->SetInputData(outline_data_);
   outline_->SetMapper(outline_mapper);
@@ -43,6 +46,12 @@ void BoxLayer::update(const Snapshot& s, const SceneOptions& options)
       cap = w.origin.z();
     floor = std::min(floor, w.origin.z());
   }
+  Vec3 box_centre = Vec3::Zero();
+  int counted = 0;
+  for (const auto& w : s.walls)
+    if (!is_gap_plate(w))
+      box_centre += w.origin + 0.5 * (w.edge_u + w.edge_v), ++counted;
+  box_centre /= std::max(counted, 1);
   auto points = vtkSmartPointer<vtkPoints>::New();
   points->SetDataTypeToDouble();
   auto quads = vtkSmartPointer<vtkCellArray>::New();
@@ -59,6 +68,8 @@ void BoxLayer::update(const Snapshot& s, const SceneOptions& options)
         if (edge->z() > 0 && w.origin.z() + edge->z() > top)
           *edge *= (top - w.origin.z()) / edge->z();
     }
+    if (u.cross(v).dot(box_centre - (w.origin + 0.5 * (u + v))) < 0)
+      std::swap(u, v); // wind the quad so that its front face looks into the box
     const Vec3 corners[4] = {w.origin, w.origin + u, w.origin + u + v, w.origin + v};
     vtkIdType ids[5];
     for (int k = 0; k < 4; ++k)

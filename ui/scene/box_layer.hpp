@@ -1,5 +1,6 @@
 #pragma once
-// The shear box: its walls as translucent panels with dark outlines, so the specimen stays visible.
+// The shear box: dark outlines of its walls, and pale panels for the walls behind the specimen
+// (the near ones are left out so that the specimen stays visible).
 #include "measure/snapshot.hpp"
 #include "scene/scene_options.hpp"
 

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstring>
 #include <array>
 #include <optional>
 
@@ -121,6 +122,7 @@ CurvePlots::CurvePlots() : matrix_(vtkSmartPointer<vtkChartMatrix>::New())
 
 void CurvePlots::set_font_size(int body)
 {
+  body_font_ = body;
   // Room for the axis titles outside the plot areas.
   matrix_->SetBorders(4 * body, 4 * body, body, 3 * body);
   for (vtkChartXY* chart : {stress_, dilation_})
@@ -141,9 +143,18 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
   stress_->ClearPlots();
   dilation_->ClearPlots();
   const bool strain = axis == CurveAxis::Strain;
-  style(stress_, strain ? "shear strain (%)" : "horizontal displacement (mm)", "shear stress (kPa)");
-  style(dilation_, strain ? "shear strain (%)" : "horizontal displacement (mm)",
-        strain ? "volumetric strain (%, + dilation)" : "vertical displacement (mm, + dilation)");
+  // A y title longer than its axis is cut at both ends: the short form where the long one would be.
+  const auto y_title = [this](const char* full, const char* brief)
+  {
+    const double plot_height = view_height_ - 8.0 * body_font_; // borders and the chart title
+    const double text_length = 0.6 * (body_font_ + 2) * static_cast<double>(std::strlen(full));
+    return view_height_ <= 0 || text_length <= plot_height ? full : brief;
+  };
+  const char* x_title = strain ? "shear strain (%)" : "horizontal displacement (mm)";
+  style(stress_, x_title, y_title("shear stress (kPa)", "stress (kPa)"));
+  style(dilation_, x_title,
+        strain ? y_title("volumetric strain (%, + dilation)", "dilation (%)")
+               : y_title("vertical displacement (mm, + dilation)", "dilation (mm)"));
   stress_->SetTitle("Shear stress");
   dilation_->SetTitle("Dilation");
 

@@ -36,6 +36,9 @@ public:
             const std::vector<LabPeak>& lab_envelope, CurveAxis axis);
   /// Tick-label and legend text in pixels; titles are a little larger.
   void set_font_size(int body);
+  /// Pixels the plots are drawn into, vertically (0 = unknown): below a size the y axis titles
+  /// take their short form so that none is cut.
+  void set_view_height(int pixels) { view_height_ = pixels; }
 
   [[nodiscard]] vtkChartMatrix* item() const { return matrix_; }
   [[nodiscard]] vtkChartXY* stress_chart() const { return stress_; }
@@ -45,6 +48,8 @@ private:
   vtkSmartPointer<vtkChartMatrix> matrix_;
   vtkChartXY* stress_ = nullptr;   // owned by matrix_
   vtkChartXY* dilation_ = nullptr; // owned by matrix_
+  int body_font_ = 14;
+  int view_height_ = 0;
 };
 
 /// The shear-stage points of a curve.

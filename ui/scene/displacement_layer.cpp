@@ -9,6 +9,9 @@
 #include <vtkGlyph3DMapper.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkTextProperty.h>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,8 +20,14 @@ namespace shearbox::scene
 {
 DisplacementLayer::DisplacementLayer()
   : data_(vtkSmartPointer<vtkPolyData>::New()), actor_(vtkSmartPointer<vtkActor>::New()),
-    colour_map_(diverging_colour_map())
+    colour_map_(diverging_colour_map()), legend_text_(vtkSmartPointer<vtkTextActor>::New())
 {
+  // Lower left, beside the colour bar and under the chain legend (which sits just below the box).
+  legend_text_->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+  legend_text_->GetPositionCoordinate()->SetValue(0.02, 0.025);
+  legend_text_->GetTextProperty()->SetColor(0.1, 0.1, 0.1);
+  legend_text_->GetTextProperty()->SetVerticalJustificationToBottom();
+  legend_text_->SetVisibility(false);
   auto arrow = vtkSmartPointer<vtkArrowSource>::New();
   arrow->SetTipResolution(8);
   arrow->SetShaftResolution(6);
@@ -43,6 +52,7 @@ DisplacementLayer::DisplacementLayer()
 void DisplacementLayer::update(const Snapshot& s, const SceneOptions& options)
 {
   actor_->SetVisibility(options.displacement_vectors);
+  legend_text_->SetVisibility(options.displacement_vectors && options.legend);
   if (!options.displacement_vectors)
     return;
   const auto kept = particles_in_slab(s, options.slab);
@@ -86,6 +96,12 @@ void DisplacementLayer::update(const Snapshot& s, const SceneOptions& options)
   data_->GetPointData()->AddArray(vector);
   data_->GetPointData()->AddArray(length);
   data_->GetPointData()->AddArray(vertical);
+  legend_text_->SetInput(
+    fmt::format("arrows: motion since {}, drawn x{:g}\ncolour: its vertical part (red up, blue down)",
+                reference ? fmt::format("{:g} mm of shear", 1e3 * reference->shear_displacement)
+                          : std::string("the start of shear"),
+                options.displacement_scale)
+      .c_str());
   if (extent <= 0.0)
     extent = 1e-6;
   colour_map_->SetTableRange(-extent, extent);

@@ -9,6 +9,7 @@
 #include <vtkLookupTable.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkTextActor.h>
 
 namespace shearbox::scene
 {
@@ -20,10 +21,13 @@ public:
   [[nodiscard]] vtkActor* actor() const { return actor_; }
   [[nodiscard]] vtkLookupTable* colour_map() const { return colour_map_; }
   [[nodiscard]] vtkIdType drawn() const { return data_->GetNumberOfPoints(); }
+  /// What the arrows mean (their reference, scale and colour), lower left.
+  [[nodiscard]] vtkTextActor* legend_text() const { return legend_text_; }
 
 private:
   vtkSmartPointer<vtkPolyData> data_;
   vtkSmartPointer<vtkActor> actor_;
   vtkSmartPointer<vtkLookupTable> colour_map_;
+  vtkSmartPointer<vtkTextActor> legend_text_;
 };
 } // namespace shearbox::scene

@@ -156,8 +156,10 @@ double ForceChainLayer::width_of(double force) const
   return full_width_ * std::clamp(force / force_scale_, 0.0, 1.0);
 }
 
-void ForceChainLayer::update(const Snapshot& s, const SceneOptions& options)
+void ForceChainLayer::update(const Snapshot& s, const SceneOptions& asked)
 {
+  SceneOptions options = asked;
+  options.chains_as_lines = asked.chains_as_lines || asked.light;
   const bool visible = options.force_chains;
   actor_->SetVisibility(visible && !options.chains_as_lines);
   for (auto& line : line_actors_)

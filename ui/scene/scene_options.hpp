@@ -55,5 +55,9 @@ struct SceneOptions
   bool colour_bar = true;
   bool legend = true;               ///< force-chain width legend
   std::string title;
+  /// A lighter drawing for while the view is dragged: chains and bridges as lines whatever
+  /// chains_as_lines says. (Drawing fewer particles or only the strong chains was measured and
+  /// gains nothing on llvmpipe: the cost is in the pixels of the visible surface.)
+  bool light = false;
 };
 } // namespace shearbox::scene

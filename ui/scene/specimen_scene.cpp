@@ -16,7 +16,6 @@ SpecimenScene::SpecimenScene()
 {
   renderer_->SetBackground(1.0, 1.0, 1.0);
   renderer_->AddActor(particles_.actor());
-  renderer_->AddActor(chains_.actor());
   for (const auto& line : chains_.line_actors())
     renderer_->AddActor(line);
   renderer_->AddActor(chains_.bridge_actor());
@@ -24,8 +23,10 @@ SpecimenScene::SpecimenScene()
   renderer_->AddActor(chains_.legend_actor());
   renderer_->AddActor2D(chains_.legend_text());
   renderer_->AddActor(displacements_.actor());
+  renderer_->AddActor2D(displacements_.legend_text());
   renderer_->AddActor(box_.outline());
   renderer_->AddActor(box_.panels());
+  renderer_->AddActor(chains_.actor());
 
   // Horizontal, under the box on the right; the force-chain legend sits under it on the left.
   colour_bar_->SetOrientationToHorizontal();
@@ -66,6 +67,7 @@ void SpecimenScene::set_font_size(int body)
   colour_bar_->GetLabelTextProperty()->SetFontSize(body);
   title_->GetTextProperty()->SetFontSize(body * 7 / 5);
   chains_.legend_text()->GetTextProperty()->SetFontSize(body);
+  displacements_.legend_text()->GetTextProperty()->SetFontSize(body);
 }
 
 void SpecimenScene::show(const Snapshot& snapshot, const SceneOptions& options)
