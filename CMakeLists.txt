@@ -37,6 +37,7 @@ pkg_check_modules(TOMLPLUSPLUS REQUIRED IMPORTED_TARGET tomlplusplus)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(MPI COMPONENTS CXX) # optional: `shearbox study` over MPI ranks
 
 if(SHEARBOX_BUILD_UI)
   find_package(VTK 9.1 REQUIRED COMPONENTS

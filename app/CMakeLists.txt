@@ -1,8 +1,13 @@
 # The command-line program: thin subcommands over shearbox_core (and, with the UI, the headless
 # figure export and a launcher for the desktop app).
 add_executable(shearbox main.cpp run_command.cpp info_command.cpp bench_command.cpp
-  params_command.cpp terminal_progress.cpp)
+  params_command.cpp study_command.cpp terminal_progress.cpp)
 target_link_libraries(shearbox PRIVATE shearbox_core CLI11::CLI11)
+# MPI (OpenMPI from Debian) lets `mpirun -np N shearbox study` share a study's cases over ranks.
+if(MPI_CXX_FOUND)
+  target_link_libraries(shearbox PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(shearbox PRIVATE SHEARBOX_HAVE_MPI)
+endif()
 target_compile_options(shearbox PRIVATE ${SHEARBOX_WARNINGS})
 if(SHEARBOX_BUILD_UI)
   target_sources(shearbox PRIVATE figure_command.cpp export_command.cpp gui_command.cpp

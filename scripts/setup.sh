@@ -10,6 +10,8 @@ run_example=1
 
 packages=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libtomlplusplus-dev
           libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+          # `mpirun -np N shearbox study`: OpenMPI
+          libopenmpi-dev openmpi-bin
           # figures and the desktop app: VTK with its Qt support, OSMesa for rendering with no
           # display, Xvfb for the window tests
           qtbase5-dev libvtk9-dev libvtk9-qt-dev libosmesa6-dev libegl-dev xvfb xauth)

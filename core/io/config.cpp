@@ -1,5 +1,6 @@
 #include "io/config.hpp"
 
+#include "io/toml_value.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -18,34 +19,6 @@ std::string where(const std::string& origin, const toml::source_region& src)
   return fmt::format("{}:{}", origin, src.begin.line);
 }
 
-/// The node as a ParameterValue; read_table adds the file and line to the messages.
-ParameterValue to_value(const toml::node& node, const std::string& key)
-{
-  if (auto v = node.as_floating_point())
-    return v->get();
-  if (auto v = node.as_integer())
-    return v->get();
-  if (auto v = node.as_boolean())
-    return v->get();
-  if (auto v = node.as_string())
-    return v->get();
-  if (auto arr = node.as_array())
-  {
-    std::vector<double> list;
-    for (const toml::node& item : *arr)
-    {
-      if (auto f = item.as_floating_point())
-        list.push_back(f->get());
-      else if (auto i = item.as_integer())
-        list.push_back(double(i->get()));
-      else
-        throw ConfigError(fmt::format("{} must be a list of numbers", key));
-    }
-    return list;
-  }
-  throw ConfigError(fmt::format("{} has a value of a kind shearbox does not read", key));
-}
-
 void read_table(const toml::table& table, const std::string& prefix, const std::string& origin,
                 Parameters& parameters)
 {
@@ -60,7 +33,7 @@ void read_table(const toml::table& table, const std::string& prefix, const std::
     }
     try
     {
-      parameters.set(key, to_value(node, key));
+      parameters.set(key, toml_to_value(node, key));
     }
     catch (const ConfigError& e)
     {

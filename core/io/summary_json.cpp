@@ -1,11 +1,11 @@
 #include "io/summary_json.hpp"
 
+#include "io/toml_value.hpp"
 #include "measure/curve_summary.hpp"
 
 #include <toml++/toml.h>
 
 #include <sstream>
-#include <type_traits>
 
 namespace shearbox
 {
@@ -14,21 +14,7 @@ std::string summary_json(const RunResult& result)
   const RunInfo& i = result.info;
   toml::table parameters;
   for (const ParameterSpec& spec : parameter_table())
-    std::visit(
-      [&](const auto& v)
-      {
-        using T = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<T, std::vector<double>>)
-        {
-          toml::array a;
-          for (double x : v)
-            a.push_back(x);
-          parameters.insert(spec.key, std::move(a));
-        }
-        else
-          parameters.insert(spec.key, v);
-      },
-      result.parameters.value(spec.key));
+    insert_value(parameters, spec.key, result.parameters.value(spec.key));
 
   const CurveSummary s = summarize_curve(result.curve);
   toml::table summary{

@@ -4,6 +4,7 @@
 #include "integrate/time_step.hpp"
 #include "protocol/specimen_generator.hpp"
 #include "util/error.hpp"
+#include "util/iso_time.hpp"
 
 #include <fmt/format.h>
 
@@ -30,16 +31,6 @@ constexpr int tolerance_hold = 20;
 /// A particle that moves this fraction of the smallest radius in one step is a sign of
 /// divergence: contact detection assumes much smaller steps.
 constexpr double step_motion_limit = 0.2;
-
-std::string iso_time_now()
-{
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&t, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
 
 bool distributed(const Parameters& p) { return p.text("specimen.method") == "distribute"; }
 

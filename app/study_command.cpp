@@ -1,0 +1,288 @@
+// shearbox study FILE --out DIR: the cases of a study file over the cores (--jobs), over the ranks
+// of an MPI job (mpirun -np N shearbox study ...), or one case per batch-array task (--case K);
+// resumable, a failed case reported and the others run on. See docs/studies.md.
+#include "commands.hpp"
+
+#include "study/study_cases.hpp"
+#include "study/study_index.hpp"
+#include "study/study_runner.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+#include <unistd.h>
+
+#ifdef SHEARBOX_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace shearbox::app
+{
+namespace
+{
+namespace fs = std::filesystem;
+std::atomic<bool> stop_study{false};
+extern "C" void on_study_interrupt(int) { stop_study.store(true); }
+
+struct StudyOptions
+{
+  std::string file;
+  std::string out;
+  int jobs = 0;
+  int threads = 0;
+  std::vector<std::size_t> only;
+  bool list = false;
+  bool retry_failed = false;
+  bool quiet = false;
+};
+
+/// Rank and size of the MPI job this process belongs to, {0, 1} outside one. MPI is initialised
+/// only when a launcher started us (its environment says so), so a plain `shearbox study` never
+/// waits for an MPI runtime.
+struct Ranks
+{
+  int rank = 0, size = 1;
+  bool mpi = false;
+  Ranks()
+  {
+#ifdef SHEARBOX_HAVE_MPI
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
+      if (std::getenv(v) != nullptr)
+        mpi = true;
+    if (mpi)
+    {
+      MPI_Init(nullptr, nullptr);
+      MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+      MPI_Comm_size(MPI_COMM_WORLD, &size);
+    }
+#endif
+  }
+  void barrier() const
+  {
+#ifdef SHEARBOX_HAVE_MPI
+    if (mpi)
+      MPI_Barrier(MPI_COMM_WORLD);
+#endif
+  }
+  /// The worst exit code of all ranks.
+  int worst(int code) const
+  {
+#ifdef SHEARBOX_HAVE_MPI
+    if (mpi)
+    {
+      int all = code;
+      MPI_Allreduce(&code, &all, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+      return all;
+    }
+#endif
+    return code;
+  }
+  ~Ranks()
+  {
+#ifdef SHEARBOX_HAVE_MPI
+    if (mpi)
+      MPI_Finalize();
+#endif
+  }
+  Ranks(const Ranks&) = delete;
+  Ranks& operator=(const Ranks&) = delete;
+};
+
+std::string duration(double seconds)
+{
+  if (seconds < 0)
+    return "?";
+  const long s = std::lround(seconds);
+  if (s < 120)
+    return fmt::format("{} s", s);
+  if (s < 7200)
+    return fmt::format("{} min", (s + 30) / 60);
+  return fmt::format("{}h{:02d}", s / 3600, (s % 3600 + 30) / 60);
+}
+
+std::string progress_line(const StudyProgress& p)
+{
+  std::string running;
+  for (const RunningCase& r : p.running)
+    running += fmt::format("{}{} ({})", running.empty() ? "" : ", ", r.name,
+                           r.stage == "shear" ? fmt::format("shear {:.0f} %", 100 * r.fraction)
+                                              : (r.stage.empty() ? std::string("starting") : r.stage));
+  return fmt::format("{}/{} complete, {} failed; {} running{}{}; {} elapsed, {} left", p.complete, p.total, p.failed,
+                     p.running.size(), running.empty() ? "" : ": ", running, duration(p.elapsed_seconds),
+                     duration(p.eta_seconds));
+}
+
+int run_study_command(const StudyOptions& o)
+{
+  StudySpec spec;
+  std::vector<StudyCase> cases;
+  try
+  {
+    spec = load_study(o.file);
+    cases = expand_cases(spec);
+    for (const StudyCase& c : cases) // every case's configuration is checked before any runs
+      (void)case_parameters(c);
+  }
+  catch (const ConfigError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return config_error;
+  }
+  for (std::size_t k : o.only)
+    if (k >= cases.size())
+    {
+      fmt::print(stderr, "error: --case {}: the study has cases 0 to {} (see --list)\n", k, cases.size() - 1);
+      return config_error;
+    }
+  const fs::path out = o.out.empty() ? fs::path("results") / spec.name : fs::path(o.out);
+
+  if (o.list)
+  {
+    for (const StudyCase& c : cases)
+    {
+      const auto record = read_case_record(out / "cases" / c.name / "status.toml");
+      fmt::print("{:4d}  {:<60} {}\n", c.index, c.name, record ? record->status : "pending");
+    }
+    return ok;
+  }
+
+  const Ranks ranks;
+  std::vector<std::size_t> mine;
+  for (const StudyCase& c : cases)
+    if (c.index % std::size_t(ranks.size) == std::size_t(ranks.rank) &&
+        (o.only.empty() || std::find(o.only.begin(), o.only.end(), c.index) != o.only.end()))
+      mine.push_back(c.index);
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  StudyRunOptions run;
+  run.out = out;
+  run.jobs = o.jobs > 0 ? o.jobs : std::max(1, ranks.mpi ? 1 : cores);
+  run.jobs = std::min(run.jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
+  run.threads_per_case = o.threads > 0 ? o.threads : std::max(1, (ranks.mpi ? 1 : cores) / run.jobs);
+  run.retry_failed = o.retry_failed;
+  run.only = mine;
+  run.stop = &stop_study;
+  const std::string who = ranks.mpi ? fmt::format("[rank {}] ", ranks.rank) : std::string();
+  std::mutex index_mutex;
+  const bool terminal = isatty(STDERR_FILENO) != 0 && !ranks.mpi;
+  auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  bool line_open = false;
+  const auto end_line = [&]
+  {
+    if (line_open)
+      fmt::print(stderr, "\n");
+    line_open = false;
+  };
+  run.on_progress = [&](const StudyProgress& p)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    if (o.quiet || (!terminal && now - last_line < std::chrono::seconds(30)))
+      return;
+    last_line = now;
+    if (terminal)
+    {
+      fmt::print(stderr, "\r\033[K[study] {}", progress_line(p));
+      line_open = true;
+    }
+    else
+      fmt::print(stderr, "{}[study] {}\n", who, progress_line(p));
+  };
+  run.on_case_end = [&](const StudyCase& c, const CaseRecord& r)
+  {
+    end_line();
+    if (r.status == "complete")
+      fmt::print(stderr, "{}case {} {}: complete in {}, peak tau/sigma_n {:.3f} at {:.2f} mm, residual {:.3f}\n", who,
+                 c.index, c.name, duration(r.wall_seconds), r.summary.peak_stress_ratio,
+                 1e3 * r.summary.peak_displacement, r.summary.residual_stress_ratio);
+    else if (r.status == "failed")
+      fmt::print(stderr, "{}case {} {}: FAILED: {}\n", who, c.index, c.name, r.error);
+    else
+      fmt::print(stderr, "{}case {} {}: {} (continues from its checkpoint next time)\n", who, c.index, c.name, r.status);
+    if (!ranks.mpi) // under MPI, rank 0 writes the index once every rank is done
+    {
+      const std::lock_guard lock(index_mutex);
+      try
+      {
+        write_study_index(out, fs::absolute(o.file).string(), cases);
+      }
+      catch (const ResultsFileError& e)
+      {
+        fmt::print(stderr, "warning: {}\n", e.what());
+      }
+    }
+  };
+
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec)
+  {
+    fmt::print(stderr, "error: cannot create output directory {}: {}\n", out.string(), ec.message());
+    return file_error;
+  }
+  std::signal(SIGINT, on_study_interrupt);
+  std::signal(SIGTERM, on_study_interrupt);
+  if (!o.quiet && ranks.rank == 0)
+    fmt::print(stderr, "study {}: {} cases{}, {} at a time, {} thread(s) each, into {}\n", spec.name, cases.size(),
+               ranks.mpi ? fmt::format(" over {} ranks", ranks.size) : std::string(), run.jobs,
+               run.threads_per_case, out.string());
+  const std::vector<CaseOutcome> outcomes = run_study(cases, run);
+  end_line();
+  int code = ok;
+  std::size_t failed = 0, unfinished = 0;
+  for (const CaseOutcome& c : outcomes)
+  {
+    failed += c.record.status == "failed";
+    unfinished += c.record.status != "complete" && c.record.status != "failed";
+  }
+  if (failed > 0)
+    code = simulation_error;
+  if (unfinished > 0 || stop_study.load())
+    code = interrupted;
+  ranks.barrier();
+  code = ranks.worst(code);
+  if (ranks.rank == 0)
+  {
+    try
+    {
+      write_study_index(out, fs::absolute(o.file).string(), cases);
+    }
+    catch (const ResultsFileError& e)
+    {
+      fmt::print(stderr, "error: {}\n", e.what());
+      return file_error;
+    }
+    if (!o.quiet)
+      fmt::print(stderr, "{}: index in {} and {}\n",
+                 code == ok ? "every case is complete"
+                 : code == interrupted ? "stopped; run the same command again to continue"
+                                       : "some cases failed (see above and study.csv); the others are complete",
+                 (out / "study.json").string(), (out / "study.csv").string());
+  }
+  return code;
+}
+} // namespace
+
+void add_study_command(CLI::App& app, int& exit_code)
+{
+  auto o = std::make_shared<StudyOptions>();
+  CLI::App* cmd = app.add_subcommand("study", "Run the cases of a study file (a grid, named cases, seeds) over the cores, resumable");
+  cmd->add_option("FILE", o->file, "Study file (see resources/studies/ and docs/studies.md)")->required();
+  cmd->add_option("-o,--out", o->out, "Output directory: cases/<name>/ for each case, study.json and study.csv (default results/<study name>)");
+  cmd->add_option("-j,--jobs", o->jobs, "Cases run at once (default: the number of cores; 1 per rank under MPI)");
+  cmd->add_option("-t,--threads", o->threads, "Solver threads of each case (default: cores / jobs; results do not depend on it)");
+  cmd->add_option("--case", o->only, "Run only case K (repeatable): one case per batch-array task, e.g. --case $SLURM_ARRAY_TASK_ID")->delimiter(',');
+  cmd->add_flag("--list", o->list, "Print the cases (index, name, status in --out) and exit");
+  cmd->add_flag("--retry-failed", o->retry_failed, "Run failed cases again (normally they are reported and left alone)");
+  cmd->add_flag("-q,--quiet", o->quiet, "Only the line of each case that ends");
+  cmd->footer("A study stopped by Ctrl-C, kill or a power cut continues where it stopped when run again with the same "
+              "--out: complete cases are kept, half-done ones continue from their checkpoints.\n"
+              "Under MPI (mpirun -np N shearbox study FILE --out DIR) rank r runs the cases K with K mod N = r and "
+              "rank 0 writes the index.\n"
+              "Exit status: 0 every case complete, 1 bad study file, 2 a case failed, 3 file problem, 130 interrupted.");
+  cmd->callback([o, &exit_code] { exit_code = run_study_command(*o); });
+}
+} // namespace shearbox::app

@@ -1,0 +1,29 @@
+#pragma once
+// What a study keeps of each case in DIR/cases/<name>/status.toml: how it ended and the numbers
+// of its curve. Small and written last, so it is what a resumed study and the index read.
+#include "measure/curve_summary.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace shearbox
+{
+struct CaseRecord
+{
+  std::string status;       ///< "complete", "failed" or "interrupted"
+  std::string error;        ///< why it failed (empty otherwise)
+  double wall_seconds = 0.0; ///< of its last run (a resumed case: since it was continued)
+  std::int64_t particles = 0;
+  std::int64_t steps = 0;
+  std::string finished;     ///< ISO 8601 UTC time the record was written
+  CurveSummary summary;     ///< of a complete case
+};
+
+/// Writes the record atomically. Throws ResultsFileError.
+void write_case_record(const std::filesystem::path& path, const CaseRecord& record);
+
+/// The record, or nothing if there is no file or it cannot be read (a case that never ended).
+std::optional<CaseRecord> read_case_record(const std::filesystem::path& path);
+} // namespace shearbox

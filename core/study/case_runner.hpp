@@ -1,0 +1,28 @@
+#pragma once
+// Runs one case of a study into its own directory, as `shearbox run --resume` would: the resolved
+// configuration in config.toml, a checkpoint every output.checkpoint_interval seconds, and at the
+// end results.h5, curves.csv, summary.json (what the study keeps) and status.toml. A case found
+// half done continues from its checkpoint; one of another configuration is refused, never
+// overwritten.
+#include "io/parameters.hpp"
+#include "protocol/run_observer.hpp"
+#include "study/case_record.hpp"
+#include "study/study_cases.hpp"
+
+#include <filesystem>
+
+namespace shearbox
+{
+/// The files of a case's directory.
+struct CaseFiles
+{
+  std::filesystem::path dir, config, results, curves, summary, checkpoint, record, log;
+  explicit CaseFiles(const std::filesystem::path& case_dir);
+};
+
+/// Runs (or continues) `c` with `parameters` into `files.dir`. A stop request of `observer` ends it
+/// with status "interrupted" and a checkpoint; a diverging or otherwise failing run ends with
+/// "failed" and its reason. Throws ConfigError or ResultsFileError only for a directory that holds
+/// another configuration or cannot be written. The record is also written to files.record.
+CaseRecord run_case(const StudyCase& c, const Parameters& parameters, const CaseFiles& files, RunObserver& observer);
+} // namespace shearbox

@@ -1,0 +1,186 @@
+#include "study/study_runner.hpp"
+
+#include "study/case_runner.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+namespace shearbox
+{
+namespace fs = std::filesystem;
+
+fs::path case_directory(const fs::path& out, const StudyCase& c) { return out / "cases" / c.name; }
+
+namespace
+{
+/// One running case: its messages go to its log, its progress to the study's line.
+class CaseObserver : public RunObserver
+{
+public:
+  CaseObserver(const fs::path& log, const std::atomic<bool>* stop) : log_(log, std::ios::app), stop_(stop) {}
+  void on_message(const std::string& text) override
+  {
+    std::lock_guard lock(mutex_);
+    log_ << text << '\n';
+    log_.flush();
+  }
+  void on_progress(const Progress& p) override
+  {
+    std::lock_guard lock(mutex_);
+    latest_ = p;
+  }
+  bool stop_requested() override { return stop_ != nullptr && stop_->load(); }
+  RunningCase running(const std::string& name)
+  {
+    std::lock_guard lock(mutex_);
+    RunningCase r{name, latest_.stage, 0.0};
+    if (latest_.stage == "shear" && latest_.target_displacement > 0)
+      r.fraction = std::clamp(latest_.shear_displacement / latest_.target_displacement, 0.0, 1.0);
+    return r;
+  }
+
+private:
+  std::mutex mutex_;
+  std::ofstream log_;
+  Progress latest_;
+  const std::atomic<bool>* stop_;
+};
+
+struct Slot // a case being run by a worker
+{
+  std::size_t index = 0;
+  std::shared_ptr<CaseObserver> observer;
+};
+} // namespace
+
+std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const StudyRunOptions& o)
+{
+  std::vector<std::size_t> todo = o.only;
+  if (todo.empty())
+    for (const StudyCase& c : cases)
+      todo.push_back(c.index);
+  std::vector<CaseOutcome> outcomes;
+  std::vector<std::size_t> queue; // cases to run now
+  StudyProgress progress;
+  progress.total = todo.size();
+  for (std::size_t k : todo)
+  {
+    const CaseFiles files(case_directory(o.out, cases.at(k)));
+    CaseOutcome outcome{k, {}, false};
+    const auto record = read_case_record(files.record);
+    if (record && (record->status == "complete" || (record->status == "failed" && !o.retry_failed)))
+    {
+      outcome.record = *record;
+      progress.complete += record->status == "complete";
+      progress.failed += record->status == "failed";
+    }
+    else
+      queue.push_back(k);
+    outcomes.push_back(outcome);
+  }
+
+  std::mutex mutex;
+  std::condition_variable changed;
+  std::size_t next = 0;
+  std::vector<Slot> running;
+  std::vector<std::pair<std::size_t, CaseRecord>> ended; // to report from the calling thread
+  const auto started = std::chrono::steady_clock::now();
+  auto worker = [&]
+  {
+    for (;;)
+    {
+      std::size_t k;
+      std::shared_ptr<CaseObserver> observer;
+      {
+        std::lock_guard lock(mutex);
+        if (next >= queue.size() || (o.stop && o.stop->load()))
+          return;
+        k = queue[next++];
+        const CaseFiles files(case_directory(o.out, cases[k]));
+        std::error_code ec;
+        fs::create_directories(files.dir, ec);
+        observer = std::make_shared<CaseObserver>(files.log, o.stop);
+        running.push_back({k, observer});
+      }
+      const StudyCase& c = cases[k];
+      const CaseFiles files(case_directory(o.out, c));
+      CaseRecord record;
+      try
+      {
+        Parameters p = case_parameters(c);
+        p.set("solver.threads", std::int64_t(o.threads_per_case));
+        record = run_case(c, p, files, *observer);
+      }
+      catch (const std::exception& e) // the configuration, or a directory that is not this case's
+      {
+        record.status = "failed";
+        record.error = e.what();
+        observer->on_message("error: " + record.error);
+        // Its directory may be another case's: write nothing into it.
+      }
+      std::lock_guard lock(mutex);
+      std::erase_if(running, [k](const Slot& s) { return s.index == k; });
+      ended.emplace_back(k, record);
+      changed.notify_all();
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int j = 0; j < std::max(1, o.jobs) && j < static_cast<int>(queue.size()); ++j)
+    workers.emplace_back(worker);
+
+  std::size_t finished_now = 0;
+  double finished_seconds = 0.0;
+  for (;;)
+  {
+    std::vector<std::pair<std::size_t, CaseRecord>> to_report;
+    bool done;
+    {
+      std::unique_lock lock(mutex);
+      changed.wait_for(lock, std::chrono::seconds(1));
+      to_report.swap(ended);
+      done = running.empty() && (next >= queue.size() || (o.stop && o.stop->load()));
+      progress.running.clear();
+      for (const Slot& s : running)
+        progress.running.push_back(s.observer->running(cases[s.index].name));
+    }
+    for (auto& [k, record] : to_report)
+    {
+      auto it = std::find_if(outcomes.begin(), outcomes.end(), [k = k](const CaseOutcome& x) { return x.index == k; });
+      it->record = record;
+      it->ran = true;
+      progress.complete += record.status == "complete";
+      progress.failed += record.status == "failed";
+      if (record.status == "complete")
+      {
+        ++finished_now;
+        finished_seconds += record.wall_seconds;
+      }
+      if (o.on_case_end)
+        o.on_case_end(cases[k], record);
+    }
+    progress.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    const std::size_t left = progress.total - progress.complete - progress.failed;
+    if (finished_now > 0)
+    {
+      double in_flight = 0.0;
+      for (const RunningCase& r : progress.running)
+        in_flight += r.fraction;
+      const double per_case = finished_seconds / double(finished_now); // wall time of one case
+      progress.eta_seconds = std::max(0.0, (double(left) - in_flight) * per_case / double(std::max(1, o.jobs)));
+    }
+    if (o.on_progress)
+      o.on_progress(progress);
+    if (done)
+      break;
+  }
+  for (std::thread& t : workers)
+    t.join();
+  return outcomes;
+}
+} // namespace shearbox

@@ -1,0 +1,260 @@
+#include "study/study_spec.hpp"
+
+#include "io/toml_value.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <set>
+
+namespace shearbox
+{
+namespace
+{
+namespace fs = std::filesystem;
+
+struct Reader
+{
+  std::string origin; // the file, for messages
+
+  [[noreturn]] void fail(const toml::node& at, const std::string& what) const
+  {
+    throw ConfigError(fmt::format("{}:{}: {}", origin, at.source().begin.line, what));
+  }
+
+  /// Parameter values of a table, nested tables flattened into dotted keys; each one is set on
+  /// scratch parameters so that an unknown key or a value of the wrong kind is named here.
+  void overrides(const toml::table& table, const std::string& prefix, Overrides& out,
+                 const std::set<std::string>& skip = {}) const
+  {
+    for (const auto& [name, node] : table)
+    {
+      const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+      if (skip.count(key) != 0)
+        continue;
+      if (const toml::table* sub = node.as_table())
+      {
+        overrides(*sub, key, out);
+        continue;
+      }
+      out.emplace_back(key, checked(node, key));
+    }
+  }
+
+  ParameterValue checked(const toml::node& node, const std::string& key) const
+  {
+    try
+    {
+      ParameterValue v = toml_to_value(node, key);
+      Parameters scratch;
+      scratch.set(key, v);
+      return scratch.value(key);
+    }
+    catch (const ConfigError& e)
+    {
+      fail(node, e.what());
+    }
+  }
+
+  void grid(const toml::table& table, const std::string& prefix,
+            std::vector<std::pair<std::string, std::vector<ParameterValue>>>& out) const
+  {
+    for (const auto& [name, node] : table)
+    {
+      const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+      if (const toml::table* sub = node.as_table())
+      {
+        grid(*sub, key, out);
+        continue;
+      }
+      const toml::array* values = node.as_array();
+      if (values == nullptr || values->empty())
+        fail(node, fmt::format("grid {} must be a non-empty list of the values to run, e.g. {} = [0.1, 0.3]", key, key));
+      std::vector<ParameterValue> list;
+      for (const toml::node& v : *values)
+        list.push_back(checked(v, key));
+      out.emplace_back(key, std::move(list));
+    }
+  }
+
+  std::string text(const toml::table& table, const std::string& key) const
+  {
+    const toml::node* node = table.get(key);
+    if (node == nullptr)
+      return {};
+    if (!node->is_string())
+      fail(*node, fmt::format("study.{} must be a text in quotes", key));
+    return node->as_string()->get();
+  }
+};
+
+bool plain_name(const std::string& name)
+{
+  return !name.empty() && name != "." && name != ".." &&
+         std::all_of(name.begin(), name.end(),
+                     [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.' || c == '+' || c == '='; });
+}
+
+StudySpec load(const fs::path& file, std::vector<fs::path>& including)
+{
+  const fs::path absolute = fs::absolute(file).lexically_normal();
+  if (std::find(including.begin(), including.end(), absolute) != including.end())
+    throw ConfigError(fmt::format("{}: the study includes itself (through {})", file.string(), including.back().string()));
+  if (!fs::exists(absolute))
+    throw ConfigError(fmt::format("cannot open study file '{}': no such file", file.string()));
+  toml::table root;
+  try
+  {
+    root = toml::parse_file(absolute.string());
+  }
+  catch (const toml::parse_error& e)
+  {
+    throw ConfigError(fmt::format("{}:{}:{}: TOML syntax error: {}", file.string(), e.source().begin.line,
+                                  e.source().begin.column, e.description()));
+  }
+  const Reader r{file.string()};
+  for (const auto& [name, node] : root)
+    if (name != "study" && name != "set" && name != "grid" && name != "case")
+      r.fail(node, fmt::format("unknown table [{}] (a study has [study], [set], [grid] and [[case]])", name.str()));
+  const toml::table* study = root["study"].as_table();
+  if (study == nullptr)
+    throw ConfigError(fmt::format("{}: no [study] table (a study file needs at least [study] with base = \"CONFIG.toml\")", file.string()));
+
+  StudySpec spec;
+  spec.file = absolute;
+  const std::set<std::string> known{"name", "description", "base", "seeds", "replicates", "keep",
+                                    "include", "figure", "panel_by", "series_by"};
+  for (const auto& [name, node] : *study)
+    if (known.count(std::string(name.str())) == 0)
+      r.fail(node, fmt::format("unknown key study.{} (known: name, description, base, seeds, replicates, keep, include, figure, panel_by, series_by)", name.str()));
+  spec.name = r.text(*study, "name");
+  if (spec.name.empty())
+    spec.name = file.stem().string();
+  if (!plain_name(spec.name))
+    r.fail(*study, fmt::format("study.name '{}' must be a plain name (letters, digits, _ - . + =): it names the cases' directory", spec.name));
+  spec.description = r.text(*study, "description");
+  spec.figure = r.text(*study, "figure");
+  spec.panel_by = r.text(*study, "panel_by");
+  spec.series_by = r.text(*study, "series_by");
+
+  const fs::path dir = absolute.parent_path();
+  if (const toml::node* include = study->get("include"))
+  {
+    const toml::array* files = include->as_array();
+    if (files == nullptr || files->empty())
+      r.fail(*include, "study.include must be a list of study files, e.g. include = [\"calibration_quick.toml\"]");
+    for (const char* alone : {"base", "seeds", "replicates"})
+      if (study->get(alone) != nullptr)
+        r.fail(*study->get(alone), fmt::format("a study that includes others has no {} of its own", alone));
+    for (const char* table : {"set", "grid", "case"})
+      if (root.get(table) != nullptr)
+        r.fail(*root.get(table), fmt::format("a study that includes others has no [{}] of its own", table));
+    including.push_back(absolute);
+    std::set<std::string> names;
+    for (const toml::node& f : *files)
+    {
+      if (!f.is_string())
+        r.fail(f, "study.include must list file names in quotes");
+      StudySpec part = load(dir / f.as_string()->get(), including);
+      if (!names.insert(part.name).second)
+        r.fail(f, fmt::format("two included studies are named '{}': their cases would share a directory", part.name));
+      spec.parts.push_back(std::move(part));
+    }
+    including.pop_back();
+    return spec;
+  }
+
+  const std::string base = r.text(*study, "base");
+  if (base.empty())
+    r.fail(*study, "study.base is missing: the configuration every case starts from, e.g. base = \"../configs/calibration_160kPa_x3.toml\"");
+  spec.base = (dir / base).lexically_normal();
+  if (!fs::exists(spec.base))
+    r.fail(*study->get("base"), fmt::format("study.base '{}' does not exist (looked for {})", base, spec.base.string()));
+
+  if (const toml::node* seeds = study->get("seeds"))
+  {
+    const toml::array* list = seeds->as_array();
+    if (list == nullptr || list->empty())
+      r.fail(*seeds, "study.seeds must be a list of packing seeds, e.g. seeds = [1, 2, 3]");
+    for (const toml::node& s : *list)
+    {
+      if (!s.is_integer() || s.as_integer()->get() < 0)
+        r.fail(s, "study.seeds must hold whole numbers >= 0");
+      spec.seeds.push_back(s.as_integer()->get());
+    }
+    if (std::set<std::int64_t>(spec.seeds.begin(), spec.seeds.end()).size() != spec.seeds.size())
+      r.fail(*seeds, "study.seeds lists a seed twice: the replicates would be the same packing");
+  }
+  if (const toml::node* replicates = study->get("replicates"))
+  {
+    if (study->get("seeds") != nullptr)
+      r.fail(*replicates, "give study.seeds or study.replicates, not both");
+    if (!replicates->is_integer() || replicates->as_integer()->get() < 1)
+      r.fail(*replicates, "study.replicates must be a whole number >= 1 (seeds 1, 2, ... N)");
+    for (std::int64_t k = 1; k <= replicates->as_integer()->get(); ++k)
+      spec.seeds.push_back(k);
+  }
+  if (const toml::node* keep = study->get("keep"))
+  {
+    const toml::array* list = keep->as_array();
+    if (list == nullptr)
+      r.fail(*keep, "study.keep must be a list, e.g. keep = [\"curves\", \"results\"]");
+    spec.keep = {false, false, false};
+    for (const toml::node& k : *list)
+    {
+      const std::string what = k.is_string() ? k.as_string()->get() : "";
+      if (what == "results")
+        spec.keep.results = true;
+      else if (what == "snapshots")
+        spec.keep.results = spec.keep.snapshots = true;
+      else if (what == "curves")
+        spec.keep.curves = true;
+      else
+        r.fail(k, "study.keep takes \"results\" (results.h5), \"snapshots\" (results.h5 with its snapshots) and \"curves\" (curves.csv)");
+    }
+  }
+
+  if (const toml::node* set = root.get("set"))
+  {
+    if (!set->is_table())
+      r.fail(*set, "[set] must be a table of parameter values");
+    r.overrides(*set->as_table(), "", spec.fixed);
+  }
+  if (const toml::node* grid = root.get("grid"))
+  {
+    if (!grid->is_table())
+      r.fail(*grid, "[grid] must be a table of parameter lists");
+    r.grid(*grid->as_table(), "", spec.grid);
+  }
+  if (const toml::node* cases = root.get("case"))
+  {
+    const toml::array* list = cases->as_array();
+    if (list == nullptr || !list->is_array_of_tables())
+      r.fail(*cases, "cases are written as [[case]] tables, each with a name and parameter values");
+    std::set<std::string> names;
+    for (const toml::node& c : *list)
+    {
+      const toml::table& t = *c.as_table();
+      NamedCase named;
+      const toml::node* name = t.get("name");
+      if (name == nullptr || !name->is_string() || !plain_name(name->as_string()->get()))
+        r.fail(c, "each [[case]] needs name = \"...\", a plain name (letters, digits, _ - . + =)");
+      named.name = name->as_string()->get();
+      if (!names.insert(named.name).second)
+        r.fail(c, fmt::format("two cases are named '{}'", named.name));
+      r.overrides(t, "", named.overrides, {"name"});
+      spec.cases.push_back(std::move(named));
+    }
+  }
+  return spec;
+}
+} // namespace
+
+StudySpec load_study(const std::filesystem::path& file)
+{
+  std::vector<fs::path> including;
+  return load(file, including);
+}
+} // namespace shearbox

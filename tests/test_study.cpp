@@ -1,0 +1,232 @@
+// Studies: a study file expanded into its cases (grid, named cases, seeds, gathered files) and
+// refused with the line and the reason when it is wrong; and `shearbox study` as a user runs it:
+// --list, --case K, a failing case that does not stop the others, a study killed with SIGKILL
+// that continues without recomputing what was complete and gives the same curves as one that
+// never stopped, and the same study over two MPI ranks.
+#include "cli_process.hpp"
+#include "study/study_cases.hpp"
+#include "util/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+namespace
+{
+namespace fs = std::filesystem;
+using namespace shearbox;
+using namespace shearbox::test_support;
+
+const fs::path quick_box = fs::path(SHEARBOX_SOURCE_DIR) / "tests/data/quick_box.toml";
+
+fs::path write(const TempDir& dir, const std::string& name, const std::string& text)
+{
+  std::ofstream(dir / name) << text;
+  return dir / name;
+}
+
+std::string study_text(const std::string& name, const std::string& rest)
+{
+  return "[study]\nname = \"" + name + "\"\nbase = \"" + quick_box.string() + "\"\n" + rest;
+}
+
+/// Half a millimetre of shear, no snapshots: a case takes a second or two.
+const std::string short_cases = "[set]\ntest.shear_displacement = 0.0005\ntest.snapshot_displacements = []\n"
+                                "output.checkpoint_interval = 0.2\n";
+
+std::string error_of(const fs::path& file)
+{
+  try
+  {
+    (void)expand_cases(load_study(file));
+  }
+  catch (const ConfigError& e)
+  {
+    return e.what();
+  }
+  return "(no error)";
+}
+} // namespace
+
+TEST(StudyFile, GridNamedCasesAndSeedsExpandToEveryCombination)
+{
+  const TempDir dir;
+  const fs::path file = write(dir, "s.toml", study_text("sweep", "seeds = [1, 2]\n" + short_cases +
+                                                                     "[grid]\n\"material.rolling_friction\" = [0.1, 0.3, 0.5]\n"
+                                                                     "test.normal_stress = [40e3, 80e3]\n"
+                                                                     "[[case]]\nname = \"dense\"\nspecimen.generation_friction = 0.05\n"
+                                                                     "[[case]]\nname = \"loose\"\nspecimen.generation_friction = 0.5\n"));
+  const std::vector<StudyCase> cases = expand_cases(load_study(file));
+  ASSERT_EQ(cases.size(), 2u * 3u * 2u * 2u);
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < cases.size(); ++k)
+  {
+    EXPECT_EQ(cases[k].index, k);
+    names.insert(cases[k].name);
+  }
+  EXPECT_EQ(names.size(), cases.size()) << "every case has its own directory";
+  // The seed varies fastest, then the last grid key; named cases slowest.
+  EXPECT_EQ(cases[0].name, "sweep/dense_rolling_friction=0.1_normal_stress=40000_seed=1");
+  EXPECT_EQ(cases[1].name, "sweep/dense_rolling_friction=0.1_normal_stress=40000_seed=2");
+  EXPECT_EQ(cases[2].name, "sweep/dense_rolling_friction=0.1_normal_stress=80000_seed=1");
+  EXPECT_EQ(cases[12].name, "sweep/loose_rolling_friction=0.1_normal_stress=40000_seed=1");
+  const Parameters p = case_parameters(cases[23]);
+  EXPECT_EQ(p.real("material.rolling_friction"), 0.5);
+  EXPECT_EQ(p.real("test.normal_stress"), 80e3);
+  EXPECT_EQ(p.integer("specimen.seed"), 2);
+  EXPECT_EQ(p.real("specimen.generation_friction"), 0.5);
+  EXPECT_EQ(p.real("test.shear_displacement"), 0.0005);
+  EXPECT_EQ(p.real("material.friction"), 0.3) << "what no override names stays the base's";
+  ASSERT_EQ(cases[23].varied.size(), 3u);
+  EXPECT_EQ(cases[23].varied[2].first, "specimen.seed");
+}
+
+TEST(StudyFile, AGatheringRunsItsStudiesOneAfterTheOther)
+{
+  const TempDir dir;
+  write(dir, "a.toml", study_text("a", "replicates = 3\n"));
+  write(dir, "b.toml", study_text("b", "[grid]\nmaterial.friction = [0.2, 0.4]\n"));
+  const fs::path all = write(dir, "all.toml", "[study]\nname = \"all\"\ninclude = [\"a.toml\", \"b.toml\"]\n");
+  const std::vector<StudyCase> cases = expand_cases(load_study(all));
+  ASSERT_EQ(cases.size(), 5u);
+  EXPECT_EQ(cases[0].name, "a/seed=1");
+  EXPECT_EQ(cases[2].name, "a/seed=3");
+  EXPECT_EQ(cases[3].name, "b/friction=0.2");
+  EXPECT_EQ(cases[4].index, 4u);
+  const fs::path single = write(dir, "one.toml", study_text("one", ""));
+  ASSERT_EQ(expand_cases(load_study(single)).size(), 1u);
+  EXPECT_EQ(expand_cases(load_study(single))[0].name, "one/base");
+}
+
+TEST(StudyFile, MistakesAreNamedWithTheirLine)
+{
+  const TempDir dir;
+  EXPECT_TRUE(mentions(error_of(write(dir, "u.toml", study_text("u", "[set]\nmaterial.fricton = 0.3\n"))),
+                       {"u.toml:5", "material.fricton"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "g.toml", study_text("g", "[grid]\nmaterial.friction = 0.3\n"))),
+                       {"g.toml:5", "grid material.friction must be a non-empty list"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "k.toml", study_text("k", "sedes = [1]\n"))), {"k.toml:4", "unknown key study.sedes"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "t.toml", study_text("t", "[grd]\n"))), {"unknown table [grd]"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "b.toml", "[study]\nbase = \"nowhere.toml\"\n")), {"study.base 'nowhere.toml' does not exist"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "d.toml", study_text("d", "seeds = [1, 1]\n"))), {"lists a seed twice"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "c.toml", study_text("c", "[[case]]\nname = \"x\"\n[[case]]\nname = \"x\"\n"))),
+                       {"two cases are named 'x'"}));
+  write(dir, "loop.toml", "[study]\ninclude = [\"loop2.toml\"]\n");
+  write(dir, "loop2.toml", "[study]\ninclude = [\"loop.toml\"]\n");
+  EXPECT_TRUE(mentions(error_of(dir / "loop.toml"), {"includes itself"}));
+  write(dir, "x.toml", study_text("same", ""));
+  write(dir, "y.toml", study_text("same", ""));
+  EXPECT_TRUE(mentions(error_of(write(dir, "xy.toml", "[study]\ninclude = [\"x.toml\", \"y.toml\"]\n")),
+                       {"two included studies are named 'same'"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "s.toml", "[study\nname = 1")), {"s.toml:1", "TOML syntax error"}));
+  EXPECT_TRUE(mentions(error_of(dir / "missing.toml"), {"cannot open study file", "no such file"}));
+}
+
+TEST(StudyCli, ListAndOneCaseOfABatchArray)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", short_cases + "[grid]\nmaterial.friction = [0.2, 0.3, 0.4]\n"));
+  const Outcome list = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--list"});
+  ASSERT_EQ(list.exit_code, 0) << shown(list);
+  EXPECT_TRUE(mentions(list.out, {"0  s/friction=0.2", "1  s/friction=0.3", "2  s/friction=0.4", "pending"}));
+
+  const Outcome one = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "1", "-q"});
+  ASSERT_EQ(one.exit_code, 0) << shown(one);
+  EXPECT_TRUE(fs::exists(dir / "out/cases/s/friction=0.3/curves.csv"));
+  EXPECT_FALSE(fs::exists(dir / "out/cases/s/friction=0.2"));
+  const std::string csv = read_file(dir / "out/study.csv");
+  EXPECT_TRUE(mentions(csv, {"0,s/friction=0.2,s,,0.2,pending", "1,s/friction=0.3,s,,0.3,complete"}));
+  const Outcome after = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--list"});
+  EXPECT_TRUE(mentions(after.out, {"s/friction=0.3", "complete"}));
+
+  const Outcome beyond = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "3"});
+  EXPECT_EQ(beyond.exit_code, 1);
+  EXPECT_TRUE(mentions(beyond.err, {"--case 3", "cases 0 to 2"}));
+}
+
+TEST(StudyCli, AFailingCaseIsReportedAndTheOthersRun)
+{
+  const TempDir dir;
+  // The middle case asks for a time step far above the stable one: refused when it starts.
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\n[[case]]\nname = \"unstable\"\n"
+                                                     "solver.time_step = 2e-4\n[[case]]\nname = \"c\"\n"));
+  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--jobs", "2"});
+  EXPECT_EQ(o.exit_code, 2) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"case 1 s/unstable: FAILED", "critical time step", "case 0 s/a: complete",
+                               "case 2 s/c: complete", "some cases failed"}));
+  const std::string csv = read_file(dir / "out/study.csv");
+  EXPECT_TRUE(mentions(csv, {"s/unstable,s,unstable,failed", "critical time step"}));
+  // Run again: the failure is reported, not recomputed, unless asked.
+  const Outcome again = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_TRUE(mentions(again.err, {"2/3 complete, 1 failed; 0 running"}));
+}
+
+TEST(StudyCli, AStudyKilledAtARandomMomentContinuesWithoutRecomputingAndGivesTheSameCurves)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", "seeds = [1, 2]\n" + short_cases + "[grid]\nmaterial.friction = [0.2, 0.4]\n"));
+  const Outcome whole = run_shearbox(dir.path(), {"study", "s.toml", "--out", "whole", "--jobs", "2", "-q"});
+  ASSERT_EQ(whole.exit_code, 0) << shown(whole);
+
+  // Kill while some cases are complete and others have a checkpoint.
+  std::mt19937 random(std::random_device{}());
+  bool mixed = false;
+  for (int attempt = 0; attempt < 8 && !mixed; ++attempt)
+  {
+    fs::remove_all(dir / "killed");
+    const double delay = std::uniform_real_distribution<double>(0.35, 0.75)(random) * whole.seconds;
+    const Outcome k = run_shearbox(dir.path(), {"study", "s.toml", "--out", "killed", "--jobs", "2", "-q"},
+                                   "timeout -s KILL " + std::to_string(delay) + " ");
+    int complete = 0, checkpoints = 0;
+    for (const auto& c : fs::recursive_directory_iterator(dir / "killed"))
+    {
+      complete += c.path().filename() == "summary.json";
+      checkpoints += c.path().filename() == "checkpoint.h5";
+    }
+    mixed = k.exit_code == 137 && complete >= 1 && checkpoints >= 1;
+  }
+  ASSERT_TRUE(mixed) << "no kill left both a complete case and a checkpoint";
+  std::map<fs::path, fs::file_time_type> finished;
+  for (const auto& c : fs::recursive_directory_iterator(dir / "killed"))
+    if (c.path().filename() == "curves.csv")
+      finished[c.path()] = fs::last_write_time(c.path());
+
+  const Outcome resumed = run_shearbox(dir.path(), {"study", "s.toml", "--out", "killed", "--jobs", "2"});
+  ASSERT_EQ(resumed.exit_code, 0) << shown(resumed);
+  for (const auto& [path, time] : finished)
+    EXPECT_EQ(fs::last_write_time(path), time) << path << " was computed again";
+  bool continued = false;
+  for (const auto& c : fs::recursive_directory_iterator(dir / "killed"))
+    if (c.path().filename() == "log.txt")
+      continued = continued || read_file(c.path()).find("continuing from its checkpoint") != std::string::npos;
+  EXPECT_TRUE(continued);
+  for (const char* name : {"friction=0.2_seed=1", "friction=0.2_seed=2", "friction=0.4_seed=1", "friction=0.4_seed=2"})
+  {
+    const fs::path curve = fs::path("cases/s") / name / "curves.csv";
+    EXPECT_EQ(read_file(dir / "whole" / curve), read_file(dir / "killed" / curve)) << name;
+    EXPECT_FALSE(fs::exists(dir / "killed/cases/s" / name / "checkpoint.h5"));
+  }
+}
+
+TEST(StudyCli, TwoMpiRanksShareTheCasesAndGiveTheSameCurves)
+{
+  if (std::system("command -v mpirun >/dev/null 2>&1") != 0)
+    GTEST_SKIP() << "mpirun is not installed (openmpi-bin)";
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", short_cases + "[grid]\nmaterial.friction = [0.2, 0.3, 0.4]\n"));
+  const Outcome threads = run_shearbox(dir.path(), {"study", "s.toml", "--out", "threads", "-q"});
+  ASSERT_EQ(threads.exit_code, 0) << shown(threads);
+  // run_shearbox puts the environment before the binary: here, the MPI launcher.
+  const Outcome mpi = run_shearbox(dir.path(), {"study", "s.toml", "--out", "mpi"},
+                                   "mpirun --allow-run-as-root --oversubscribe -np 2 ");
+  ASSERT_EQ(mpi.exit_code, 0) << shown(mpi);
+  EXPECT_TRUE(mentions(mpi.err, {"over 2 ranks", "[rank 0] case 0", "[rank 1] case 1", "[rank 0] case 2"}));
+  for (const char* name : {"friction=0.2", "friction=0.3", "friction=0.4"})
+  {
+    const fs::path curve = fs::path("cases/s") / name / "curves.csv";
+    EXPECT_EQ(read_file(dir / "threads" / curve), read_file(dir / "mpi" / curve)) << name;
+  }
+  EXPECT_EQ(read_file(dir / "mpi/study.csv").substr(0, 200), read_file(dir / "threads/study.csv").substr(0, 200));
+}
