@@ -10,7 +10,7 @@ if(MPI_CXX_FOUND)
 endif()
 target_compile_options(shearbox PRIVATE ${SHEARBOX_WARNINGS})
 if(SHEARBOX_BUILD_UI)
-  target_sources(shearbox PRIVATE figure_command.cpp export_command.cpp gui_command.cpp
+  target_sources(shearbox PRIVATE figure_command.cpp export_command.cpp report_command.cpp gui_command.cpp
     osmesa_gl_hooks.cpp)
   # OSMesa first: VTK's direct GL calls must bind to it, not to libGL (black images otherwise).
   target_link_libraries(shearbox PRIVATE PkgConfig::OSMESA shearbox_figure ${CMAKE_DL_LIBS})

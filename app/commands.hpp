@@ -23,6 +23,7 @@ void add_study_command(CLI::App& app, int& exit_code);
 #ifdef SHEARBOX_HAVE_UI
 void add_figure_command(CLI::App& app, int& exit_code);
 void add_export_command(CLI::App& app, int& exit_code);
+void add_report_command(CLI::App& app, int& exit_code);
 void add_gui_command(CLI::App& app, int& exit_code, const char* argv0);
 #endif
 } // namespace shearbox::app

@@ -18,6 +18,7 @@ int main(int argc, char** argv)
 #ifdef SHEARBOX_HAVE_UI
   shearbox::app::add_figure_command(app, exit_code);
   shearbox::app::add_export_command(app, exit_code);
+  shearbox::app::add_report_command(app, exit_code);
   shearbox::app::add_gui_command(app, exit_code, argv[0]);
 #endif
   try

@@ -230,3 +230,30 @@ TEST(StudyCli, TwoMpiRanksShareTheCasesAndGiveTheSameCurves)
   }
   EXPECT_EQ(read_file(dir / "mpi/study.csv").substr(0, 200), read_file(dir / "threads/study.csv").substr(0, 200));
 }
+
+TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", "seeds = [1, 2]\nfigure = \"5\"\npanel_by = \"test.normal_stress\"\n" + short_cases +
+                                         "[grid]\ntest.normal_stress = [80e3, 160e3]\n"));
+  const Outcome study = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  ASSERT_EQ(study.exit_code, 0) << shown(study);
+  const Outcome report = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
+  if (report.exit_code == 109) // CLI11: no such subcommand
+    GTEST_SKIP() << "built without the figure export: " << report.err;
+  ASSERT_EQ(report.exit_code, 0) << shown(report);
+  const std::string claims = read_file(dir / "out/claims.json");
+  for (int k = 1; k <= 10; ++k)
+    EXPECT_NE(claims.find("\"claim\" : " + std::to_string(k) + ",") , std::string::npos) << "claim " << k << " in\n" << claims;
+  EXPECT_TRUE(mentions(claims, {"\"verdict\" : \"does not hold\"", "\"verdict\" : \"not run\"", "\"criterion\""}));
+  // Half a millimetre of shear at x3: the peak is far above the lab's at 160 kPa (claim 1), and
+  // the sweeps were not run (claims 4-8).
+  const std::string page = read_file(dir / "out/report/index.html");
+  EXPECT_TRUE(mentions(page, {"Claims of the reference study", "Strength envelopes", "s/normal_stress=80000_seed=1"}));
+  EXPECT_TRUE(fs::exists(dir / "out/report/s_80_kPa.png"));
+  EXPECT_TRUE(fs::exists(dir / "out/report/s_160_kPa.png"));
+
+  const Outcome nothing = run_shearbox(dir.path(), {"report", "."}, "env -u DISPLAY ");
+  EXPECT_EQ(nothing.exit_code, 3);
+  EXPECT_TRUE(mentions(nothing.err, {"holds no study"}));
+}

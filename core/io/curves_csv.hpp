@@ -13,4 +13,8 @@ namespace shearbox
 void write_curves_csv(const std::filesystem::path& path,
                       const std::vector<CurvePoint>& curve,
                       bool overwrite);
+
+/// Reads a file written by write_curves_csv back into shear-stage points (SI units; columns it
+/// does not have read as zero). Throws ResultsFileError naming the file and the line.
+std::vector<CurvePoint> read_curves_csv(const std::filesystem::path& path);
 } // namespace shearbox

@@ -5,6 +5,7 @@
 #include "io/config.hpp"
 #include "io/results_file.hpp"
 #include "io/summary_json.hpp"
+#include "io/toml_value.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
 #include "util/iso_time.hpp"
@@ -12,8 +13,11 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <toml++/toml.h>
+
 #include <chrono>
 #include <memory>
+#include <sstream>
 
 namespace shearbox
 {
@@ -22,14 +26,32 @@ namespace fs = std::filesystem;
 CaseFiles::CaseFiles(const fs::path& case_dir)
   : dir(case_dir), config(case_dir / "config.toml"), results(case_dir / "results.h5"),
     curves(case_dir / "curves.csv"), summary(case_dir / "summary.json"), checkpoint(case_dir / "checkpoint.h5"),
-    record(case_dir / "status.toml"), log(case_dir / "log.txt")
+    record(case_dir / "status.toml"), log(case_dir / "log.txt"), description(case_dir / "case.toml")
 {
 }
 
 namespace
 {
+} // namespace
+
+std::string case_description(const StudyCase& c)
+{
+  toml::table varied;
+  for (const auto& [key, value] : c.varied)
+    insert_value(varied, key, value);
+  toml::table root{{"index", std::int64_t(c.index)}, {"name", c.name},           {"study", c.study},
+                   {"case", c.case_name},            {"figure", c.figure},       {"panel_by", c.panel_by},
+                   {"series_by", c.series_by},       {"varied", std::move(varied)}};
+  std::ostringstream text;
+  text << "# Which case of which study this directory holds (shearbox study; read by shearbox report).\n"
+       << root << "\n";
+  return text.str();
+}
+
+namespace
+{
 /// The directory is this case's, or new: anything else is refused before a file is touched.
-void claim_directory(const CaseFiles& files, const Parameters& parameters)
+void claim_directory(const StudyCase& c, const CaseFiles& files, const Parameters& parameters)
 {
   fs::create_directories(files.dir);
   if (fs::exists(files.config))
@@ -42,6 +64,7 @@ void claim_directory(const CaseFiles& files, const Parameters& parameters)
   }
   write_atomically(files.config, true, [&](const fs::path& temp)
                    { write_text_file(temp, "# The resolved configuration of this case (shearbox study).\n" + to_toml(parameters)); });
+  write_atomically(files.description, true, [&](const fs::path& temp) { write_text_file(temp, case_description(c)); });
 }
 
 std::unique_ptr<DirectShearProtocol> start_or_continue(const CaseFiles& files, const Parameters& parameters,
@@ -80,7 +103,7 @@ CaseRecord written(const CaseFiles& files, CaseRecord r)
 
 CaseRecord run_case(const StudyCase& c, const Parameters& parameters, const CaseFiles& files, RunObserver& observer)
 {
-  claim_directory(files, parameters);
+  claim_directory(c, files, parameters);
   const auto started = std::chrono::steady_clock::now();
   const auto seconds = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(); };
   std::unique_ptr<DirectShearProtocol> test;

@@ -16,9 +16,13 @@ namespace shearbox
 /// The files of a case's directory.
 struct CaseFiles
 {
-  std::filesystem::path dir, config, results, curves, summary, checkpoint, record, log;
+  std::filesystem::path dir, config, results, curves, summary, checkpoint, record, log, description;
   explicit CaseFiles(const std::filesystem::path& case_dir);
 };
+
+/// What the report needs to place a case (its case.toml): index, name, study, [[case]] name,
+/// figure, panel_by, series_by and the varied values.
+std::string case_description(const StudyCase& c);
 
 /// Runs (or continues) `c` with `parameters` into `files.dir`. A stop request of `observer` ends it
 /// with status "interrupted" and a checkpoint; a diverging or otherwise failing run ends with

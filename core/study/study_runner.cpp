@@ -1,6 +1,7 @@
 #include "study/study_runner.hpp"
 
 #include "study/case_runner.hpp"
+#include "io/atomic_file.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -76,6 +77,8 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     const auto record = read_case_record(files.record);
     if (record && (record->status == "complete" || (record->status == "failed" && !o.retry_failed)))
     {
+      if (!fs::exists(files.description)) // a case of a study run before case.toml existed
+        write_text_file(files.description, case_description(cases.at(k)));
       outcome.record = *record;
       progress.complete += record->status == "complete";
       progress.failed += record->status == "failed";

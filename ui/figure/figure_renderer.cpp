@@ -42,7 +42,7 @@ int body_font(const FigureRequest& request, int panel_height)
 
 fs::path output_path(const FigureRequest& request)
 {
-  if (!request.out.empty())
+  if (!request.out.empty() || request.results.empty())
     return request.out;
   const fs::path first = request.results.front();
   return (first.has_parent_path() ? first.parent_path() : fs::path(".")) /
@@ -51,7 +51,7 @@ fs::path output_path(const FigureRequest& request)
 
 void check_request(const FigureRequest& request)
 {
-  if (request.results.empty())
+  if (request.results.empty() && !(request.kind == FigureKind::Curves && !request.runs.empty()))
     throw FigureError("no results file given");
   if (request.kind != FigureKind::Curves && request.results.size() != 1)
     throw FigureError(fmt::format("--kind {} draws one results file, {} were given (only curves "
@@ -163,7 +163,7 @@ FigureReport render_figure(const FigureRequest& request)
 
   if (request.kind == FigureKind::Curves)
   {
-    std::vector<scene::PlotRun> runs;
+    std::vector<scene::PlotRun> runs = request.runs;
     for (std::size_t r = 0; r < results.size(); ++r)
     {
       const double sigma = results[r].parameters.real("test.normal_stress");
@@ -184,6 +184,8 @@ FigureReport render_figure(const FigureRequest& request)
       envelope = read_lab_envelope(default_lab_envelope_path());
     plots = std::make_unique<scene::CurvePlots>();
     plots->show(runs, lab, envelope, request.axis);
+    if (!request.stress_title.empty())
+      plots->set_titles(request.stress_title, request.dilation_title);
     plots->set_font_size(body_font(request, request.height));
     auto actor = vtkSmartPointer<vtkContextActor>::New();
     actor->GetScene()->AddItem(plots->item());

@@ -49,6 +49,10 @@ struct FigureRequest
   bool chain_lines = false;                   ///< force chains as flat lines in 6 width classes
   scene::ParticleQuantity colour = scene::ParticleQuantity::Radius;
   std::vector<std::filesystem::path> lab_curves;
+  /// curves: draw these instead of reading `results` (a study report's series), with these chart
+  /// titles when given.
+  std::vector<scene::PlotRun> runs;
+  std::string stress_title, dilation_title;
   scene::CurveAxis axis = scene::CurveAxis::Displacement;
   std::filesystem::path out;                  ///< empty = <results dir>/<kind>.png
   bool overwrite = false;

@@ -23,8 +23,8 @@ namespace
 constexpr std::array<std::array<unsigned char, 3>, 6> palette = {{
   {31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14}, {23, 190, 207}}};
 
-void add_line(vtkChartXY* chart, const std::string& label, const std::vector<double>& x,
-              const std::vector<double>& y, const std::array<unsigned char, 3>& colour, bool dashed)
+vtkPlot* add_line(vtkChartXY* chart, const std::string& label, const std::vector<double>& x,
+                  const std::vector<double>& y, const std::array<unsigned char, 3>& colour, bool dashed)
 {
   auto table = vtkSmartPointer<vtkTable>::New();
   auto xs = vtkSmartPointer<vtkFloatArray>::New();
@@ -46,6 +46,7 @@ void add_line(vtkChartXY* chart, const std::string& label, const std::vector<dou
   line->SetLabel(label);
   if (dashed)
     line->GetPen()->SetLineType(vtkPen::DASH_LINE);
+  return line;
 }
 
 /// Puts the legend in the corner of the plot where the fewest points of its lines lie (bottom
@@ -137,6 +138,12 @@ void CurvePlots::set_font_size(int body)
   }
 }
 
+void CurvePlots::set_titles(const std::string& stress, const std::string& dilation)
+{
+  stress_->SetTitle(stress);
+  dilation_->SetTitle(dilation);
+}
+
 void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCurve>& lab_curves,
                       const std::vector<LabPeak>& lab_envelope, CurveAxis axis)
 {
@@ -175,9 +182,10 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
       if (height == 0.0 && p.shear_strain > 0.0)
         height = p.shear_displacement / p.shear_strain;
     }
-    const auto& colour = palette[r % palette.size()];
-    add_line(stress_, runs[r].label, x, tau, colour, false);
-    add_line(dilation_, runs[r].label, x, dz, colour, false);
+    const auto& colour = palette[static_cast<std::size_t>(runs[r].colour >= 0 ? runs[r].colour : int(r)) % palette.size()];
+    for (vtkPlot* line : {add_line(stress_, runs[r].label, x, tau, colour, false),
+                          add_line(dilation_, runs[r].label, x, dz, colour, false)})
+      line->SetLegendVisibility(runs[r].in_legend);
     end[r] = x.empty() ? 0.0 : x.back();
     peak[r] = lab_peak_at(lab_envelope, runs[r].normal_stress);
   }

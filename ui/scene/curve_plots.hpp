@@ -20,6 +20,10 @@ struct PlotRun
   std::string label;
   std::vector<CurvePoint> curve; ///< every stage; only the shear stage is drawn
   double normal_stress = 0.0;    ///< Pa, target, to find the matching lab peak
+  /// Palette colour (replicates of one series share one; -1 = by the run's place) and whether the
+  /// run has its own legend entry (a series' second replicate has none).
+  int colour = -1;
+  bool in_legend = true;
 };
 
 enum class CurveAxis
@@ -34,6 +38,8 @@ public:
   CurvePlots();
   void show(const std::vector<PlotRun>& runs, const std::vector<LabCurve>& lab_curves,
             const std::vector<LabPeak>& lab_envelope, CurveAxis axis);
+  /// Replaces the two charts' titles ("Shear stress", "Dilation").
+  void set_titles(const std::string& stress, const std::string& dilation);
   /// Tick-label and legend text in pixels; titles are a little larger.
   void set_font_size(int body);
   /// Pixels the plots are drawn into, vertically (0 = unknown): below a size the y axis titles

@@ -1,0 +1,206 @@
+// The claim verdicts of `shearbox report`, each on small made-up results whose verdict is known:
+// the replicate scatter they rest on, a claim that holds, the same claim with the trend inside the
+// scatter or reversed, and a claim whose cases are missing; the envelope fit; the fluctuation
+// measure; and the snapshot measures of claims 9 and 10.
+#include "study/claims.hpp"
+#include "study/snapshot_measures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace
+{
+using namespace shearbox;
+
+struct Made
+{
+  std::string figure = "5";
+  double stress = 160e3;
+  std::int64_t seed = -1;
+  double peak = 1.0, residual = 0.8, final_mm = 1.0, contraction_mm = 0.0, max_dilation_mm = 1.0, rate = 0.3;
+  double peak_at_mm = 3.0;
+  Overrides set;
+  std::string case_name;
+};
+
+CaseResult made(const Made& m)
+{
+  CaseResult c;
+  c.figure = m.figure;
+  c.case_name = m.case_name;
+  c.name = m.figure + "/" + std::to_string(m.seed);
+  c.parameters.set("test.normal_stress", m.stress);
+  for (const auto& [k, v] : m.set)
+  {
+    c.parameters.set(k, v);
+    c.varied.emplace_back(k, v);
+  }
+  if (m.seed >= 0)
+    c.varied.emplace_back("specimen.seed", m.seed);
+  CaseRecord r;
+  r.status = "complete";
+  r.summary.has_shear = true;
+  r.summary.peak_stress_ratio = m.peak;
+  r.summary.residual_stress_ratio = m.residual;
+  r.summary.peak_displacement = 1e-3 * m.peak_at_mm;
+  r.summary.final_vertical_displacement = 1e-3 * m.final_mm;
+  r.summary.max_contraction = 1e-3 * m.contraction_mm;
+  r.summary.max_contraction_displacement = 0.5e-3;
+  r.summary.max_dilation = 1e-3 * m.max_dilation_mm;
+  r.summary.max_dilation_rate = m.rate;
+  c.record = r;
+  return c;
+}
+
+/// Calibration replicates: two seeds at each stress, peaks 0.05 apart (pooled SD 0.0354).
+std::vector<CaseResult> calibration(double peak160 = 0.77)
+{
+  std::vector<CaseResult> cases;
+  for (double stress : {40e3, 80e3, 160e3})
+    for (std::int64_t seed : {1, 2})
+    {
+      Made m;
+      m.stress = stress;
+      m.seed = seed;
+      m.peak = (stress == 160e3 ? peak160 : 0.8) + (seed == 1 ? -0.025 : 0.025);
+      m.residual = 0.6 + (seed == 1 ? -0.02 : 0.02);
+      m.final_mm = 0.5 + (seed == 1 ? -0.05 : 0.05);
+      m.contraction_mm = 0.05;
+      cases.push_back(made(m));
+    }
+  return cases;
+}
+
+const ClaimVerdict& claim(const std::vector<ClaimVerdict>& all, int k) { return all.at(static_cast<std::size_t>(k - 1)); }
+
+const std::vector<LabPeak> lab{{40e3, 36e3}, {80e3, 64e3}, {160e3, 120e3}};
+} // namespace
+
+TEST(Claims, ReplicateScatterIsThePooledStandardDeviationOverSeeds)
+{
+  const Scatter s = replicate_scatter(calibration());
+  EXPECT_EQ(s.replicate_groups, 3);
+  EXPECT_NEAR(s.peak, 0.05 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s.residual, 0.04 / std::sqrt(2.0), 1e-12);
+  EXPECT_NEAR(s.dilation, 0.1e-3 / std::sqrt(2.0), 1e-15);
+}
+
+TEST(Claims, TheCalibrationPeakHoldsNearTheLabAndNotFarFromIt)
+{
+  EXPECT_EQ(claim(judge_claims(calibration(0.77), lab), 1).verdict, "holds");
+  const auto far = judge_claims(calibration(1.10), lab);
+  EXPECT_EQ(claim(far, 1).verdict, "does not hold");
+  EXPECT_NE(claim(far, 1).findings.front().find("1.100"), std::string::npos);
+  // 40 and 80 kPa at 0.8: below 0.90 beyond the scatter, but not below 0.80.
+  EXPECT_EQ(claim(far, 2).verdict, "does not hold");
+  EXPECT_EQ(claim(judge_claims({}, lab), 1).verdict, "not run");
+}
+
+TEST(Claims, APeakThatGrowsWithRollingResistanceMustGrowBeyondTheScatter)
+{
+  const auto sweep = [](std::vector<double> peaks, std::vector<double> residuals, std::vector<double> dilations)
+  {
+    std::vector<CaseResult> cases = calibration();
+    const std::vector<double> mu_r{0.1, 0.5, 0.9};
+    for (std::size_t k = 0; k < mu_r.size(); ++k)
+    {
+      Made m;
+      m.figure = "8b";
+      m.peak = peaks[k];
+      m.residual = residuals[k];
+      m.final_mm = dilations[k];
+      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r[k]}};
+      cases.push_back(made(m));
+    }
+    return claim(judge_claims(cases, lab), 5);
+  };
+  // Single-run step limit: 2 sqrt 2 x 0.0354 = 0.1 in tau/sigma_n, 0.2 mm in dilation.
+  EXPECT_EQ(sweep({0.8, 1.0, 1.2}, {0.6, 0.62, 0.61}, {0.5, 0.9, 1.3}).verdict, "holds");
+  EXPECT_EQ(sweep({0.8, 0.85, 0.88}, {0.6, 0.62, 0.61}, {0.5, 0.9, 1.3}).verdict, "does not hold") << "within the scatter";
+  EXPECT_EQ(sweep({1.2, 1.0, 0.8}, {0.6, 0.62, 0.61}, {0.5, 0.9, 1.3}).verdict, "does not hold") << "reversed";
+  EXPECT_EQ(sweep({0.8, 1.0, 1.2}, {0.6, 0.9, 1.2}, {0.5, 0.9, 1.3}).verdict, "does not hold") << "residuals follow the peaks";
+  EXPECT_EQ(claim(judge_claims(calibration(), lab), 5).verdict, "not run");
+}
+
+TEST(Claims, DenseMediumAndLooseAreToldApartByPeakAndDilation)
+{
+  const auto judge = [](bool swapped)
+  {
+    std::vector<CaseResult> cases = calibration();
+    struct State
+    {
+      const char* name;
+      double peak, residual, contraction, max_dilation, final_mm, rate;
+    };
+    std::vector<State> states{{"dense", 1.1, 0.7, 0.0, 1.5, 1.4, 0.4},
+                              {"medium", 0.9, 0.7, 0.05, 0.8, 0.6, 0.2},
+                              {"loose", 0.72, 0.7, 0.6, 0.0, -0.5, 0.05}};
+    if (swapped)
+      std::swap(states[0].name, states[2].name);
+    for (const State& s : states)
+    {
+      Made m;
+      m.figure = "10";
+      m.case_name = s.name;
+      m.peak = s.peak, m.residual = s.residual, m.contraction_mm = s.contraction, m.max_dilation_mm = s.max_dilation;
+      m.final_mm = s.final_mm, m.rate = s.rate;
+      cases.push_back(made(m));
+    }
+    return claim(judge_claims(cases, lab), 7);
+  };
+  EXPECT_EQ(judge(false).verdict, "holds");
+  const ClaimVerdict wrong = judge(true);
+  EXPECT_EQ(wrong.verdict, "does not hold");
+  EXPECT_NE(wrong.findings.front().find("no: dense softens"), std::string::npos);
+}
+
+TEST(Claims, EnvelopeFitRecoversCohesionAndFrictionAngle)
+{
+  const double c = 8e3, phi = 35.0, t = std::tan(phi * std::numbers::pi / 180);
+  const EnvelopeFit exact = fit_envelope({{40e3, c + 40e3 * t}, {80e3, c + 80e3 * t}, {160e3, c + 160e3 * t}});
+  EXPECT_NEAR(exact.cohesion, c, 1e-6);
+  EXPECT_NEAR(exact.friction_angle, phi, 1e-9);
+  EXPECT_NEAR(exact.cohesion_error, 0.0, 1e-6);
+  const EnvelopeFit noisy = fit_envelope({{40e3, c + 40e3 * t + 2e3}, {40e3, c + 40e3 * t - 2e3}, {160e3, c + 160e3 * t + 2e3},
+                                          {160e3, c + 160e3 * t - 2e3}});
+  EXPECT_NEAR(noisy.friction_angle, phi, 1e-9);
+  EXPECT_GT(noisy.cohesion_error, 1e3);
+  EXPECT_GT(noisy.friction_angle_error, 0.5);
+}
+
+TEST(Claims, FluctuationMeasuresTheWanderAboutTheRunningMean)
+{
+  const auto curve = [](double amplitude)
+  {
+    std::vector<CurvePoint> points;
+    for (int k = 0; k <= 800; ++k)
+    {
+      CurvePoint p;
+      p.shear_displacement = 1e-5 * k;
+      p.normal_stress = 100e3;
+      p.shear_stress = 100e3 * (0.8 + 0.01 * k / 800.0 + amplitude * std::sin(2 * std::numbers::pi * k / 10.0));
+      points.push_back(p);
+    }
+    return points;
+  };
+  EXPECT_LT(stress_ratio_fluctuation(curve(0.0)), 1e-3);
+  EXPECT_NEAR(stress_ratio_fluctuation(curve(0.05)), 0.05 / std::sqrt(2.0), 0.005);
+}
+
+TEST(Claims, SnapshotMeasuresReadChainDirectionAndHalfMotions)
+{
+  Snapshot s;
+  const double tilt = 30.0 * std::numbers::pi / 180;
+  s.position = {Vec3(0, 0, 0.001), Vec3(0.01, 0, 0.02)};
+  s.displacement = {Vec3(0.006, 0, -0.0002), Vec3(0.001, 0, 0.0005)};
+  s.contact_pair = {{0, 1}, {0, 1}};
+  s.contact_normal = {Vec3(std::sin(tilt), 0, std::cos(tilt)), Vec3(-std::sin(tilt), 0, -std::cos(tilt))};
+  s.normal_force = {10.0, 5.0};
+  EXPECT_NEAR(major_force_direction(s), 30.0, 1e-9);
+  EXPECT_EQ(loaded_contacts(s), 2u);
+  const HalfMotion m = half_motion(s, 0.012);
+  EXPECT_NEAR(m.lower_dx, 0.006, 1e-12);
+  EXPECT_NEAR(m.upper_dz, 0.0005, 1e-12);
+}
