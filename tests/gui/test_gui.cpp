@@ -3,6 +3,7 @@
 // real window under Xvfb (pixels of the 3D view and the plots). Run under xvfb-run (see
 // CMakeLists.txt): the VTK widgets need a real GLX context.
 #include "gui/curve_view.hpp"
+#include "gui/lesson_panel.hpp"
 #include "gui/main_window.hpp"
 #include "gui/parameter_form.hpp"
 #include "gui/replay_panel.hpp"
@@ -409,6 +410,58 @@ private slots:
     QTRY_VERIFY_WITH_TIMEOUT(chains.actor()->GetVisibility(), 2000); // cylinders again at the next frame tick
     QVERIFY(!chains.line_actors()[0]->GetVisibility());
     QCOMPARE(chains.drawn(), all_chains);
+  }
+
+  void lessonRunsItsCasesOneAfterAnotherAndShowsEach()
+  {
+    // The shipped lessons: listed, with their text, and every case a valid configuration.
+    qunsetenv("SHEARBOX_LESSONS_DIR");
+    {
+      gui::LessonPanel shipped;
+      QVERIFY(shipped.lesson_count() >= 3);
+      for (int k = 0; k < shipped.lesson_count(); ++k)
+      {
+        shipped.select(k);
+        QVERIFY2(shipped.text().contains("What to look for"), qPrintable(shipped.title()));
+        const auto runs = shipped.runs();
+        QVERIFY(runs.size() >= 2 && runs.size() <= 3);
+      }
+    }
+    // A short lesson of two runs, as a teacher would write one.
+    QTemporaryDir dir;
+    QFile toml(dir.filePath("short.toml")), text(dir.filePath("short.md"));
+    QVERIFY(toml.open(QIODevice::WriteOnly) && text.open(QIODevice::WriteOnly));
+    toml.write(QString("[study]\ndescription = \"Smooth and rough\"\nbase = \"%1\"\n"
+                       "[set]\ntest.shear_displacement = 0.0005\ntest.snapshot_displacements = [0.0, 0.0005]\n"
+                       "[[case]]\nname = \"smooth\"\nmaterial.friction = 0.1\n[[case]]\nname = \"rough\"\nmaterial.friction = 0.6\n")
+                 .arg(QString::fromStdString(demo.string()))
+                 .toUtf8());
+    text.write("# Smooth and rough\n\n**What to look for**: the rough grains are stronger.\n");
+    toml.close();
+    text.close();
+    qputenv("SHEARBOX_LESSONS_DIR", dir.path().toUtf8());
+    gui::MainWindow window;
+    window.resize(1600, 1000);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QCOMPARE(window.lesson_panel().lesson_count(), 1);
+    QCOMPARE(window.lesson_panel().title(), QString("Smooth and rough"));
+    QVERIFY(window.lesson_panel().text().contains("rough grains are stronger"));
+    QVERIFY(window.start_lesson());
+    QVERIFY(!window.start_lesson()); // one lesson at a time
+    QTRY_VERIFY_WITH_TIMEOUT(window.lesson_panel().finished_count() == 2 && window.controller().state() == RunState::Finished,
+                             patience(90000));
+    QCOMPARE(window.curve_view().kept_runs(), std::size_t(1)); // the first run's curves under the second's
+    const auto smooth = window.lesson_panel().finished(0), rough = window.lesson_panel().finished(1);
+    QCOMPARE(smooth->parameters.real("material.friction"), 0.1);
+    QCOMPARE(rough->parameters.real("material.friction"), 0.6);
+    QVERIFY(window.show_lesson_run(0));
+    QCOMPARE(window.specimen_view().snapshot()->step, smooth->snapshots.back().step);
+    QVERIFY(window.show_lesson_run(1));
+    QCOMPARE(window.specimen_view().snapshot()->step, rough->snapshots.back().step);
+    window.specimen_view().render_now();
+    QVERIFY(window.grab_window_image().save(screenshot_path("lesson_window.png")));
+    qunsetenv("SHEARBOX_LESSONS_DIR");
   }
 
   void executableRunsDemoAndTakesScreenshot()

@@ -3,6 +3,7 @@
 #include "io/checkpoint_file.hpp"
 
 #include "gui/curve_view.hpp"
+#include "gui/lesson_panel.hpp"
 #include "gui/parameter_form.hpp"
 #include "gui/presets.hpp"
 #include "gui/replay_panel.hpp"
@@ -45,6 +46,7 @@ MainWindow::MainWindow(QWidget* parent)
   curves_ = new CurveView;
   form_ = new ParameterForm;
   replay_ = new ReplayPanel;
+  lesson_ = new LessonPanel;
   log_ = new QPlainTextEdit;
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(2000);
@@ -52,6 +54,7 @@ MainWindow::MainWindow(QWidget* parent)
   side_ = new QTabWidget;
   side_->addTab(form_, "Parameters");
   side_->addTab(replay_, "Replay");
+  side_->addTab(lesson_, "Lesson");
   side_->addTab(log_, "Messages");
   side_->setMinimumWidth(400);
 
@@ -88,6 +91,8 @@ MainWindow::MainWindow(QWidget* parent)
 
   connect(controller_.get(), &SimulationController::stateChanged, this, &MainWindow::state_changed);
   connect(replay_, &ReplayPanel::snapshotSelected, this, &MainWindow::show_replay_snapshot);
+  connect(lesson_, &LessonPanel::runRequested, this, &MainWindow::start_lesson);
+  connect(lesson_, &LessonPanel::showRequested, this, &MainWindow::show_lesson_run);
   connect(replay_, &ReplayPanel::referenceSelected, this,
           [this] { specimen_->set_displacement_reference(replay_->displacement_reference()); });
   poll_timer_ = new QTimer(this);
@@ -150,6 +155,8 @@ void MainWindow::build_actions()
   reset_ = bar->addAction("Reset", this,
                           [this]
                           {
+                            if (!lesson_run_.isEmpty())
+                              end_lesson("reset");
                             controller_->reset();
                             live_ = false;
                             live_curve_.clear();
@@ -292,6 +299,8 @@ QString MainWindow::stage_in_words(const std::string& stage, const Parameters& p
 
 QString MainWindow::run_label() const
 {
+  if (!lesson_run_.isEmpty())
+    return lesson_run_;
   const QString name = config_path_.empty() ? QString("run") : preset_name(config_path_);
   return QString("%1, %2 kPa").arg(name).arg(controller_->parameters().real("test.normal_stress") / 1e3, 0, 'g', 4);
 }
@@ -348,13 +357,101 @@ void MainWindow::state_changed(RunState state)
           .arg(double(result->info.steps) / std::max(result->info.wall_seconds, 1e-9), 0, 'f', 0));
     replay_->set_result(result, "this session's run: " + run_label());
     specimen_->set_displacement_reference(nullptr);
+    if (!lesson_run_.isEmpty())
+    {
+      lesson_->add_finished(lesson_run_, result);
+      if (result->info.status != "complete")
+        end_lesson("stopped");
+      else if (lesson_queue_.empty())
+        end_lesson("done: switch between its runs with \"show\" in the Lesson tab");
+      else
+        QTimer::singleShot(0, this, &MainWindow::start_next_lesson_run);
+    }
   }
   else if (state == RunState::Failed)
   {
+    if (!lesson_run_.isEmpty())
+      end_lesson("a run failed");
     log("run failed: " + QString::fromStdString(controller_->error()));
     statusBar()->showMessage("Run failed: " + QString::fromStdString(controller_->error()));
   }
   update_actions();
+}
+
+bool MainWindow::start_lesson()
+{
+  if (controller_->state() == RunState::Running || controller_->state() == RunState::Paused)
+  {
+    statusBar()->showMessage("A run is in progress: stop it first to start the lesson", 8000);
+    return false;
+  }
+  try
+  {
+    lesson_queue_ = lesson_->runs();
+  }
+  catch (const std::exception& e)
+  {
+    statusBar()->showMessage(QString("Cannot start the lesson: %1").arg(e.what()), 8000);
+    return false;
+  }
+  if (lesson_queue_.empty())
+    return false;
+  lesson_total_ = static_cast<int>(lesson_queue_.size());
+  lesson_->clear_finished();
+  curves_->clear_kept(); // the plots show the lesson's runs, overlaid
+  run_kept_ = true;
+  log(QString("lesson: %1 (%2 runs)").arg(lesson_->title()).arg(lesson_total_));
+  start_next_lesson_run();
+  return true;
+}
+
+void MainWindow::start_next_lesson_run()
+{
+  if (lesson_queue_.empty())
+    return;
+  LessonRun next = std::move(lesson_queue_.front());
+  lesson_queue_.erase(lesson_queue_.begin());
+  lesson_run_ = next.label;
+  form_->set_parameters(next.parameters);
+  try
+  {
+    begin_live_run([&] { controller_->start(next.parameters); });
+  }
+  catch (const ConfigError& e)
+  {
+    end_lesson(QString("not started: %1").arg(e.what()));
+    return;
+  }
+  const int number = lesson_total_ - static_cast<int>(lesson_queue_.size());
+  lesson_->set_status(QString("running %1 of %2: %3").arg(number).arg(lesson_total_).arg(lesson_run_));
+  log(QString("lesson run %1 of %2: %3").arg(number).arg(lesson_total_).arg(lesson_run_));
+  update_actions();
+}
+
+void MainWindow::end_lesson(const QString& why)
+{
+  lesson_queue_.clear();
+  lesson_run_.clear();
+  lesson_->set_status("");
+  log("lesson " + why);
+  statusBar()->showMessage("Lesson " + why, 8000);
+}
+
+bool MainWindow::show_lesson_run(int index)
+{
+  const auto result = lesson_->finished(index);
+  if (!result || controller_->state() == RunState::Running || controller_->state() == RunState::Paused)
+    return false;
+  double largest = 0.0;
+  for (const Snapshot& s : result->snapshots)
+    largest = std::max(largest, scene::ForceChainLayer::largest_force(s));
+  live_ = false;
+  specimen_->reset_force_scale(largest);
+  replay_->set_result(result, QString("lesson run: %1").arg(index + 1));
+  specimen_->set_displacement_reference(nullptr);
+  if (!result->snapshots.empty())
+    show_replay_snapshot(static_cast<int>(result->snapshots.size()) - 1); // the end of the shear shows most
+  return true;
 }
 
 void MainWindow::show_replay_snapshot(int index)

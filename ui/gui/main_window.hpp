@@ -20,6 +20,8 @@ class QTimer;
 namespace shearbox::gui
 {
 class CurveView;
+class LessonPanel;
+struct LessonRun;
 class ParameterForm;
 class ReplayPanel;
 class SpecimenView;
@@ -50,6 +52,12 @@ public:
   [[nodiscard]] CurveView& curve_view() { return *curves_; }
   [[nodiscard]] ParameterForm& parameter_form() { return *form_; }
   [[nodiscard]] ReplayPanel& replay_panel() { return *replay_; }
+  [[nodiscard]] LessonPanel& lesson_panel() { return *lesson_; }
+  /// Runs the chosen lesson's cases one after the other; false (with the reason in the status
+  /// bar) if a run is in progress or the lesson cannot be read.
+  bool start_lesson();
+  /// Shows finished lesson run `index` in the 3D view and the replay; false while a run is live.
+  bool show_lesson_run(int index);
   /// Live curve points of the current run received so far.
   [[nodiscard]] std::size_t live_curve_points() const { return live_curve_.size(); }
 
@@ -73,6 +81,8 @@ private:
   void choose_lab_curve();
   void log(const QString& text);
   QString run_label() const;
+  void start_next_lesson_run();
+  void end_lesson(const QString& why);
 
 
   std::unique_ptr<SimulationController> controller_;
@@ -80,6 +90,10 @@ private:
   CurveView* curves_ = nullptr;
   ParameterForm* form_ = nullptr;
   ReplayPanel* replay_ = nullptr;
+  LessonPanel* lesson_ = nullptr;
+  std::vector<LessonRun> lesson_queue_; ///< the lesson's runs still to start
+  QString lesson_run_;                  ///< label of the lesson run in progress, "" if none
+  int lesson_total_ = 0;
   QTabWidget* side_ = nullptr;
   QPlainTextEdit* log_ = nullptr;
   QComboBox* presets_ = nullptr;
