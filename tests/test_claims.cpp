@@ -204,3 +204,109 @@ TEST(Claims, SnapshotMeasuresReadChainDirectionAndHalfMotions)
   EXPECT_NEAR(m.lower_dx, 0.006, 1e-12);
   EXPECT_NEAR(m.upper_dz, 0.0005, 1e-12);
 }
+
+TEST(Claims, DilationNeedsContractionFirstAndLessOfItAtLowStress)
+{
+  const auto judge = [](double contraction_40, double contraction_160, double final_40, double final_160)
+  {
+    std::vector<CaseResult> cases;
+    for (double stress : {40e3, 160e3})
+      for (std::int64_t seed : {1, 2})
+      {
+        Made m;
+        m.stress = stress;
+        m.seed = seed;
+        m.peak = 0.8 + 0.01 * double(seed);
+        m.contraction_mm = (stress == 40e3 ? contraction_40 : contraction_160) + 0.005 * double(seed);
+        m.final_mm = (stress == 40e3 ? final_40 : final_160) + 0.02 * double(seed);
+        cases.push_back(made(m));
+      }
+    return claim(judge_claims(cases, lab), 3).verdict;
+  };
+  EXPECT_EQ(judge(0.02, 0.08, 1.0, 0.5), "holds");
+  EXPECT_EQ(judge(0.0, 0.08, 1.0, 0.5), "does not hold") << "no contraction at 40 kPa";
+  EXPECT_EQ(judge(0.08, 0.02, 1.0, 0.5), "does not hold") << "more contraction at low stress";
+  EXPECT_EQ(judge(0.02, 0.08, 0.5, 1.0), "does not hold") << "more dilation at high stress";
+}
+
+TEST(Claims, LowFrictionSweepHasNoPeakAndEqualResiduals)
+{
+  const auto judge = [](std::vector<double> peaks, std::vector<double> residuals)
+  {
+    std::vector<CaseResult> cases = calibration();
+    const std::vector<double> mu_r{0.2, 0.5, 0.9};
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      Made m;
+      m.figure = "8a";
+      m.peak = peaks[k];
+      m.residual = residuals[k];
+      m.final_mm = 0.5 + 0.05 * double(k);
+      m.set = {{"material.friction", 0.2}, {"material.rolling_friction", mu_r[k]}};
+      cases.push_back(made(m));
+    }
+    return claim(judge_claims(cases, lab), 4).verdict;
+  };
+  EXPECT_EQ(judge({0.62, 0.66, 0.67}, {0.6, 0.64, 0.65}), "holds");
+  EXPECT_EQ(judge({0.9, 0.66, 0.67}, {0.6, 0.64, 0.65}), "does not hold") << "a peak at mu_r 0.2";
+  EXPECT_EQ(judge({0.62, 0.66, 0.97}, {0.6, 0.64, 0.95}), "does not hold") << "residuals of mu_r > mu apart";
+}
+
+TEST(Claims, FrictionSweepsNeedEveryPart)
+{
+  const auto judge = [](double peak_at_mu_r_06_mm)
+  {
+    std::vector<CaseResult> cases = calibration();
+    for (const auto& [figure, mu_r] : {std::pair{"9a", 0.2}, std::pair{"9b", 0.6}})
+    {
+      const std::vector<double> mu{0.1, 0.3, 0.6};
+      for (std::size_t k = 0; k < 3; ++k)
+      {
+        Made m;
+        m.figure = figure;
+        m.peak = 0.6 + 0.3 * double(k);
+        m.residual = mu_r == 0.6 ? std::vector<double>{0.4, 0.7, 0.72}[k] : std::vector<double>{0.5, 0.6, 0.62}[k];
+        m.final_mm = 0.3 + 0.5 * double(k);
+        m.peak_at_mm = mu_r == 0.6 ? peak_at_mu_r_06_mm : 5.0;
+        m.set = {{"material.friction", mu[k]}, {"material.rolling_friction", mu_r}};
+        cases.push_back(made(m));
+      }
+    }
+    return claim(judge_claims(cases, lab), 6);
+  };
+  EXPECT_EQ(judge(2.0).verdict, "holds");
+  const ClaimVerdict late = judge(5.0);
+  EXPECT_EQ(late.verdict, "does not hold");
+  EXPECT_NE(late.findings.back().find("no: mean displacement at the peak"), std::string::npos);
+}
+
+TEST(Claims, LargerGrainsFluctuateAndDilateMore)
+{
+  const auto judge = [](double amplitude_x4, double final_x4_mm)
+  {
+    std::vector<CaseResult> cases = calibration();
+    for (const auto& [scale, amplitude, final_mm] : {std::tuple{3.0, 0.02, 1.0}, std::tuple{4.0, amplitude_x4, final_x4_mm}})
+    {
+      Made m;
+      m.figure = "11";
+      m.final_mm = final_mm;
+      m.set = {{"specimen.scale", scale}};
+      CaseResult c = made(m);
+      for (int k = 0; k <= 400; ++k)
+      {
+        CurvePoint p;
+        p.shear_displacement = 2e-5 * k;
+        p.normal_stress = 160e3;
+        p.shear_stress = 160e3 * (0.8 + amplitude * std::sin(k * 1.3));
+        c.curve.push_back(p);
+      }
+      cases.push_back(std::move(c));
+    }
+    return claim(judge_claims(cases, lab), 8);
+  };
+  const ClaimVerdict holds = judge(0.05, 1.5);
+  EXPECT_EQ(holds.verdict, "holds");
+  EXPECT_NE(holds.findings.back().find("proxy"), std::string::npos) << "no x1 case: said to be a proxy";
+  EXPECT_EQ(judge(0.01, 1.5).verdict, "does not hold") << "x4 steadier than x3";
+  EXPECT_EQ(judge(0.05, 1.1).verdict, "does not hold") << "dilation within the scatter";
+}

@@ -460,6 +460,7 @@ private slots:
     QVERIFY(window.show_lesson_run(1));
     QCOMPARE(window.specimen_view().snapshot()->step, rough->snapshots.back().step);
     window.specimen_view().render_now();
+    window.curve_view().render_now();
     QVERIFY(window.grab_window_image().save(screenshot_path("lesson_window.png")));
     qunsetenv("SHEARBOX_LESSONS_DIR");
   }

@@ -402,6 +402,7 @@ bool MainWindow::start_lesson()
   run_kept_ = true;
   log(QString("lesson: %1 (%2 runs)").arg(lesson_->title()).arg(lesson_total_));
   start_next_lesson_run();
+  side_->setCurrentWidget(lesson_); // its text beside the runs
   return true;
 }
 
