@@ -20,6 +20,7 @@ void add_info_command(CLI::App& app, int& exit_code);
 void add_bench_command(CLI::App& app, int& exit_code);
 void add_params_command(CLI::App& app, int& exit_code);
 void add_study_command(CLI::App& app, int& exit_code);
+void add_gap_command(CLI::App& app, int& exit_code);
 #ifdef SHEARBOX_HAVE_UI
 void add_figure_command(CLI::App& app, int& exit_code);
 void add_export_command(CLI::App& app, int& exit_code);

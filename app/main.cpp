@@ -15,6 +15,7 @@ int main(int argc, char** argv)
   shearbox::app::add_bench_command(app, exit_code);
   shearbox::app::add_params_command(app, exit_code);
   shearbox::app::add_study_command(app, exit_code);
+  shearbox::app::add_gap_command(app, exit_code);
 #ifdef SHEARBOX_HAVE_UI
   shearbox::app::add_figure_command(app, exit_code);
   shearbox::app::add_export_command(app, exit_code);

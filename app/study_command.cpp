@@ -2,6 +2,7 @@
 // of an MPI job (mpirun -np N shearbox study ...), or one case per batch-array task (--case K);
 // resumable, a failed case reported and the others run on. See docs/studies.md.
 #include "commands.hpp"
+#include "study_progress_line.hpp"
 
 #include "study/study_cases.hpp"
 #include "study/study_index.hpp"
@@ -92,30 +93,6 @@ struct Ranks
   Ranks(const Ranks&) = delete;
   Ranks& operator=(const Ranks&) = delete;
 };
-
-std::string duration(double seconds)
-{
-  if (seconds < 0)
-    return "?";
-  const long s = std::lround(seconds);
-  if (s < 120)
-    return fmt::format("{} s", s);
-  if (s < 7200)
-    return fmt::format("{} min", (s + 30) / 60);
-  return fmt::format("{}h{:02d}", s / 3600, (s % 3600 + 30) / 60);
-}
-
-std::string progress_line(const StudyProgress& p)
-{
-  std::string running;
-  for (const RunningCase& r : p.running)
-    running += fmt::format("{}{} ({})", running.empty() ? "" : ", ", r.name,
-                           r.stage == "shear" ? fmt::format("shear {:.0f} %", 100 * r.fraction)
-                                              : (r.stage.empty() ? std::string("starting") : r.stage));
-  return fmt::format("{}/{} complete, {} failed; {} running{}{}; {} elapsed, {} left", p.complete, p.total, p.failed,
-                     p.running.size(), running.empty() ? "" : ": ", running, duration(p.elapsed_seconds),
-                     duration(p.eta_seconds));
-}
 
 int run_study_command(const StudyOptions& o)
 {
@@ -229,7 +206,8 @@ int run_study_command(const StudyOptions& o)
     fmt::print(stderr, "study {}: {} cases{}, {} at a time, {} thread(s) each, into {}\n", spec.name, cases.size(),
                ranks.mpi ? fmt::format(" over {} ranks", ranks.size) : std::string(), run.jobs,
                run.threads_per_case, out.string());
-  const std::vector<CaseOutcome> outcomes = run_study(cases, run);
+  // A rank with no case of its own (more ranks than cases) runs none: an empty `only` means all.
+  const std::vector<CaseOutcome> outcomes = mine.empty() ? std::vector<CaseOutcome>{} : run_study(cases, run);
   end_line();
   int code = ok;
   std::size_t failed = 0, unfinished = 0;

@@ -229,6 +229,13 @@ TEST(StudyCli, TwoMpiRanksShareTheCasesAndGiveTheSameCurves)
     EXPECT_EQ(read_file(dir / "threads" / curve), read_file(dir / "mpi" / curve)) << name;
   }
   EXPECT_EQ(read_file(dir / "mpi/study.csv").substr(0, 200), read_file(dir / "threads/study.csv").substr(0, 200));
+
+  // More ranks than cases: the rank without a case runs none (it must not take them all).
+  write(dir, "one.toml", study_text("one", short_cases));
+  const Outcome one = run_shearbox(dir.path(), {"study", "one.toml", "--out", "one"}, "mpirun --allow-run-as-root --oversubscribe -np 2 ");
+  ASSERT_EQ(one.exit_code, 0) << shown(one);
+  EXPECT_NE(one.err.find("[rank 0] case 0 one/base: complete"), std::string::npos) << one.err;
+  EXPECT_EQ(one.err.find("[rank 1] case 0"), std::string::npos) << one.err;
 }
 
 TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)

@@ -29,19 +29,14 @@ std::vector<std::string> split_csv(const std::string& line)
   return fields;
 }
 
-/// A CSV table: the header's column names and the rows as numbers.
-struct Table
-{
-  std::map<std::string, std::size_t> column;
-  std::vector<std::vector<double>> rows;
-};
+} // namespace
 
-Table read_table(const std::filesystem::path& path)
+LabTable read_lab_table(const std::filesystem::path& path)
 {
   std::ifstream in(path);
   if (!in)
     throw ConfigError(fmt::format("cannot open lab data file '{}'", path.string()));
-  Table table;
+  LabTable table;
   std::string line;
   std::size_t line_number = 0;
   while (std::getline(in, line))
@@ -74,13 +69,16 @@ Table read_table(const std::filesystem::path& path)
       throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(),
                                     line_number, row.size(), table.column.size()));
     table.rows.push_back(std::move(row));
+    table.line.push_back(line_number);
   }
   if (table.column.empty())
     throw ConfigError(fmt::format("lab data file '{}' is empty", path.string()));
   return table;
 }
 
-std::size_t require_column(const Table& table, const std::string& name,
+namespace
+{
+std::size_t require_column(const LabTable& table, const std::string& name,
                            const std::filesystem::path& path)
 {
   const auto found = table.column.find(name);
@@ -92,7 +90,7 @@ std::size_t require_column(const Table& table, const std::string& name,
 
 std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path)
 {
-  const Table table = read_table(path);
+  const LabTable table = read_lab_table(path);
   const auto sigma = require_column(table, "normal_stress_kPa", path);
   const auto tau = require_column(table, "peak_shear_stress_kPa", path);
   std::vector<LabPeak> envelope;
@@ -116,7 +114,7 @@ std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double 
 
 LabCurve read_lab_curve(const std::filesystem::path& path)
 {
-  const Table table = read_table(path);
+  const LabTable table = read_lab_table(path);
   const auto x = require_column(table, "shear_displacement_mm", path);
   const auto tau = require_column(table, "shear_stress_kPa", path);
   const auto dz = table.column.find("vertical_displacement_mm");

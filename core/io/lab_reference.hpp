@@ -3,6 +3,7 @@
 // reference study (resources/reference/lab_envelope.csv) and user-supplied lab curves (CSV with
 // shear_displacement_mm, shear_stress_kPa and optionally vertical_displacement_mm columns).
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,6 +23,17 @@ struct LabCurve
   std::vector<double> shear_stress;          ///< Pa
   std::vector<double> vertical_displacement; ///< m, empty when the file has no such column
 };
+
+/// A CSV table of numbers: the header's column names and the rows.
+struct LabTable
+{
+  std::map<std::string, std::size_t> column;
+  std::vector<std::vector<double>> rows;
+  std::vector<std::size_t> line; ///< the file's line number of each row
+};
+/// Reads a CSV file with a header line ('#' lines and blank lines skipped). Throws ConfigError
+/// naming the file and line for a value that is not a finite number or a row of the wrong length.
+LabTable read_lab_table(const std::filesystem::path& path);
 
 /// Reads normal_stress_kPa,peak_shear_stress_kPa rows. Throws ConfigError naming the file and line.
 std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path);

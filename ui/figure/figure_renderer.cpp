@@ -180,7 +180,9 @@ FigureReport render_figure(const FigureRequest& request)
     for (const auto& path : request.lab_curves)
       lab.push_back(read_lab_curve(path));
     std::vector<LabPeak> envelope;
-    if (fs::exists(default_lab_envelope_path()))
+    if (request.lab_envelope)
+      envelope = *request.lab_envelope;
+    else if (fs::exists(default_lab_envelope_path()))
       envelope = read_lab_envelope(default_lab_envelope_path());
     plots = std::make_unique<scene::CurvePlots>();
     plots->show(runs, lab, envelope, request.axis);

@@ -1,6 +1,7 @@
 #pragma once
 // What `shearbox figure` is asked to draw: the kind (the paper's Figs. 5-7 and a coloured
 // specimen), from which results, at which shear displacements, at what size and from where.
+#include "io/lab_reference.hpp"
 #include "scene/curve_plots.hpp"
 #include "scene/scene_options.hpp"
 
@@ -49,6 +50,8 @@ struct FigureRequest
   bool chain_lines = false;                   ///< force chains as flat lines in 6 width classes
   scene::ParticleQuantity colour = scene::ParticleQuantity::Radius;
   std::vector<std::filesystem::path> lab_curves;
+  /// curves: the lab peaks drawn as levels; unset: the reference study's envelope.
+  std::optional<std::vector<LabPeak>> lab_envelope;
   /// curves: draw these instead of reading `results` (a study report's series), with these chart
   /// titles when given.
   std::vector<scene::PlotRun> runs;

@@ -1,0 +1,403 @@
+// shearbox gap LAB --out DIR: the sim-to-real gap diagnosis (docs/gap.md). Writes DIR/gap.json,
+// DIR/index.html with a picture of the gap and, with the UI built, one figure per normal stress
+// (lab, the model as it is, the model with the diagnosed effect).
+#include "commands.hpp"
+#include "study_progress_line.hpp"
+
+#include "gap/gap_diagnosis.hpp"
+#include "gap/gap_json.hpp"
+#include "io/atomic_file.hpp"
+#include "util/error.hpp"
+
+#ifdef SHEARBOX_HAVE_UI
+#include "figure/figure_renderer.hpp"
+#endif
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <sstream>
+#include <thread>
+#include <unistd.h>
+
+namespace shearbox::app
+{
+namespace
+{
+namespace fs = std::filesystem;
+std::atomic<bool> stop_gap{false};
+extern "C" void on_gap_interrupt(int) { stop_gap.store(true); }
+
+struct GapCommandOptions
+{
+  std::string lab, model, out, candidates, cache;
+  std::vector<std::int64_t> seeds{1, 2, 3};
+  double scale = 0.0;
+  double max_shear_mm = 8.0;
+  int jobs = 0, threads = 0;
+  bool no_rerun = false, overwrite = false, quiet = false;
+};
+
+std::string html(const std::string& text)
+{
+  std::string out;
+  for (char c : text)
+    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
+  return out;
+}
+
+std::string number(double v, int digits = 3)
+{
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : "&ndash;";
+}
+
+/// The gap as a picture: for each normal stress a row of bars, one per feature, of
+/// (lab - model) / sigma, shaded beyond two sigma; an inline SVG, no image file needed.
+std::string gap_picture(const GapDiagnosis& g)
+{
+  const auto& specs = feature_specs();
+  const int bar = 26, gap = 10, left = 210, row_height = 150, top = 30;
+  const int width = left + int(g.stresses.size()) * (int(specs.size()) * bar + 40) + 20;
+  const int height = top + row_height + 60;
+  const double limit = 6.0; // sigma at the edge of the plot
+  std::ostringstream svg;
+  svg << fmt::format("<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{}\" height=\"{}\" font-family=\"sans-serif\" font-size=\"11\">\n",
+                     width, height);
+  const int mid = top + row_height / 2;
+  const auto y_of = [&](double z) { return mid - int(std::lround(std::clamp(z, -limit, limit) / limit * (row_height / 2))); };
+  svg << fmt::format("<text x=\"4\" y=\"{}\">lab above the model</text><text x=\"4\" y=\"{}\">lab below the model</text>\n",
+                     top + 10, top + row_height - 2);
+  for (double z : {-4.0, -2.0, 0.0, 2.0, 4.0})
+    svg << fmt::format("<line x1=\"{}\" x2=\"{}\" y1=\"{}\" y2=\"{}\" stroke=\"{}\" stroke-dasharray=\"{}\"/>"
+                       "<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{:+.0f} &#963;</text>\n",
+                       left - 5, width - 10, y_of(z), y_of(z), z == 0 ? "#000" : "#bbb", z == 0 ? "" : "3,3", left - 8,
+                       y_of(z) + 4, z);
+  for (std::size_t i = 0; i < g.stresses.size(); ++i)
+  {
+    const int x0 = left + int(i) * (int(specs.size()) * bar + 40);
+    svg << fmt::format("<text x=\"{}\" y=\"{}\" font-weight=\"bold\">{:g} kPa{}</text>\n", x0, top - 10, g.stresses[i] / 1e3,
+                       g.held_out[i] ? " (held out)" : "");
+    for (std::size_t k = 0; k < specs.size(); ++k)
+    {
+      const int x = x0 + int(k) * bar;
+      for (const FeatureGap& f : g.features)
+        if (f.normal_stress == g.stresses[i] && f.name == specs[k].name && f.sigma > 0)
+        {
+          const double z = f.difference() / f.sigma;
+          const int y = y_of(z);
+          svg << fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"><title>{}: lab {} model {} ({:+.1f} sigma)</title></rect>\n",
+                             x + 2, std::min(y, mid), bar - gap / 2, std::max(1, std::abs(y - mid)),
+                             !f.significant ? "#c8c8c8" : z > 0 ? "#c0392b" : "#2e6fba", f.name, number(f.lab),
+                             number(f.sim), z);
+        }
+      svg << fmt::format("<text transform=\"translate({},{}) rotate(45)\">{}</text>\n", x + 8, top + row_height + 4,
+                         html(specs[k].name.substr(0, 14)));
+    }
+  }
+  svg << "</svg>\n";
+  return svg.str();
+}
+
+std::string feature_table(const GapDiagnosis& g, const std::vector<FeatureGap>& features)
+{
+  std::ostringstream t;
+  t << "<table><tr><th>&sigma;n (kPa)</th><th class=l>feature</th><th>unit</th><th>lab</th><th>model</th>"
+       "<th>difference</th><th>&sigma;</th><th>z</th><th></th></tr>\n";
+  for (const FeatureGap& f : features)
+    t << fmt::format("<tr{}><td>{:g}</td><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:+.1f}</td><td class=l>{}</td></tr>\n",
+                     f.significant ? " class=gap" : "", f.normal_stress / 1e3, html(f.name),
+                     feature_specs()[feature_index(f.name)].unit, number(f.lab), number(f.sim), number(f.difference()),
+                     number(f.sigma, 2), f.sigma > 0 ? f.difference() / f.sigma : 0.0,
+                     f.significant ? "gap" : (feature_specs()[feature_index(f.name)].fitted ? "" : "(not fitted)"));
+  (void)g;
+  t << "</table>\n";
+  return t.str();
+}
+
+struct Figure
+{
+  std::string file, caption;
+};
+
+std::vector<Figure> stress_figures(const GapDiagnosis& g, const fs::path& dir, std::vector<std::string>& problems)
+{
+  std::vector<Figure> figures;
+#ifdef SHEARBOX_HAVE_UI
+  for (const StressCurves& s : g.curves)
+  {
+    figure::FigureRequest r;
+    r.kind = figure::FigureKind::Curves;
+    r.width = 1500;
+    r.height = 560;
+    r.overwrite = true;
+    std::vector<LabPeak> peaks;
+    for (const LabTest& t : g.lab.tests)
+      if (std::abs(t.normal_stress - s.normal_stress) <= 0.02 * s.normal_stress)
+      {
+        if (t.has_curve)
+          r.lab_curves.push_back(t.file);
+        else
+          peaks.push_back({s.normal_stress, t.peak_shear_stress});
+      }
+    r.lab_envelope = peaks;
+    if (!s.before.empty())
+      r.runs.push_back({"model as it is", s.before, s.normal_stress, 0, true});
+    if (!s.after.empty())
+      r.runs.push_back({"model with " + g.verdict, s.after, s.normal_stress, 1, true});
+    if (r.runs.empty())
+      continue;
+    const std::string title = fmt::format("{:g} kPa{}", s.normal_stress / 1e3, [&] {
+      for (std::size_t i = 0; i < g.stresses.size(); ++i)
+        if (g.stresses[i] == s.normal_stress && g.held_out[i])
+          return std::string(" (held out)");
+      return std::string(" (fitted)");
+    }());
+    r.stress_title = "shear stress, " + title;
+    r.dilation_title = "dilation, " + title;
+    const std::string file = fmt::format("gap_{:g}kPa.png", s.normal_stress / 1e3);
+    r.out = dir / file;
+    try
+    {
+      figure::render_figure(r);
+      figures.push_back({file, title});
+    }
+    catch (const std::exception& e)
+    {
+      problems.push_back(fmt::format("figure {}: {}", file, e.what()));
+    }
+  }
+#else
+  (void)g;
+  (void)dir;
+  problems.push_back("this shearbox was built without the UI: no figures (the tables and gap.json are complete)");
+#endif
+  return figures;
+}
+
+std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figures, const std::vector<std::string>& problems)
+{
+  std::ostringstream p;
+  p << "<!DOCTYPE html><html><head><meta charset=\"utf-8\"><title>shearbox gap diagnosis</title><style>"
+       "body{font-family:sans-serif;max-width:1500px;margin:2em auto;color:#222}table{border-collapse:collapse;margin:1em 0}"
+       "td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}.l{text-align:left}tr.gap{background:#fde8e4}"
+       ".verdict{font-size:1.2em;background:#eef4fb;padding:1em;border-left:5px solid #2e6fba}img{max-width:100%}</style></head><body>\n";
+  p << "<h1>Sim-to-real gap diagnosis</h1>\n";
+  p << fmt::format("<p class=verdict>{}</p>\n", html(g.verdict_text));
+  if (std::isfinite(g.gap_before))
+    p << fmt::format("<p>Normalised gap on the held-out normal stresses (RMS of (lab &minus; model)/&sigma; over their "
+                     "features; about 1 is as close as the scatter allows): <b>{:.2f}</b> for the model as it is, "
+                     "<b>{:.2f}</b> {}.</p>\n",
+                     g.gap_before, g.gap_after,
+                     g.reran ? fmt::format("re-run with {}", html(g.verdict)) : std::string("(not re-run)"));
+  p << "<h2>Inputs</h2><table>\n";
+  const auto row = [&](const std::string& k, const std::string& v) {
+    p << fmt::format("<tr><th class=l>{}</th><td class=l>{}</td></tr>\n", k, v);
+  };
+  row("lab data", html(g.lab.source.string()) + (g.lab.envelope_only ? " (peak points only)" : ""));
+  std::string tests;
+  for (const LabTest& t : g.lab.tests)
+    tests += fmt::format("{}{} ({:g} kPa)", tests.empty() ? "" : ", ", html(t.label), t.normal_stress / 1e3);
+  row("tests", tests);
+  row("model", html(g.model_file));
+  row("grains", fmt::format("model {:.2f} mm mean, lab {:.2f} mm", 1e3 * g.model_grain, 1e3 * g.lab_grain));
+  row("shear compared", fmt::format("{:g} mm", 1e3 * g.shear_distance));
+  row("replicates", fmt::format("{} packing seeds for the model as it is; each probe on the first", g.seeds));
+  std::string fitted, held;
+  for (std::size_t i = 0; i < g.stresses.size(); ++i)
+    (g.held_out[i] ? held : fitted) += fmt::format("{}{:g} kPa", (g.held_out[i] ? held : fitted).empty() ? "" : ", ", g.stresses[i] / 1e3);
+  row("fitted at", fitted);
+  row("checked at (held out)", held);
+  row("signature", html(g.signature_dir.string()));
+  row("wall time", duration(g.wall_seconds));
+  p << "</table>\n";
+  if (!g.notes.empty())
+  {
+    p << "<h2>Notes</h2><ul>\n";
+    for (const auto& n : g.notes)
+      p << "<li>" << html(n) << "</li>\n";
+    p << "</ul>\n";
+  }
+  p << "<h2>Where the gap lies</h2>\n<p>Each bar is a feature's difference, lab minus model, in standard deviations "
+       "of what the comparison can resolve (the model's replicate scatter and the lab's reading uncertainty); grey "
+       "bars are within two.</p>\n"
+    << gap_picture(g) << feature_table(g, g.features);
+  p << "<h2>Which effect</h2>\n<p>Each candidate's parameters fitted to the fitted stresses' features through its "
+       "signature; ranked by BIC = &chi;&sup2; + k ln n (k parameters, n observations). An effect is diagnosed only "
+       "when its BIC is at least 6 below that of <code>recalibration</code> (re-fitting the model's own parameters) "
+       "and it fits neither curve worse. The verdict comes first.</p>\n<table><tr><th class=l>candidate</th>"
+       "<th class=l>fitted parameters (&plusmn; 1 sd)</th><th>explained</th><th>on &tau;</th><th>on dilation</th>"
+       "<th>&chi;&sup2;</th><th>BIC</th><th>&Delta;BIC vs recalibration</th></tr>\n";
+  for (const RankedEffect& e : g.effects)
+  {
+    std::string values;
+    for (std::size_t a = 0; a < e.fit.keys.size(); ++a)
+      values += fmt::format("{}{} = {} &plusmn; {}", values.empty() ? "" : "<br>", e.fit.keys[a], number(e.fit.values[a]),
+                            number(e.fit.sd[a], 2));
+    const auto pct = [](double f) { return std::isfinite(f) ? fmt::format("{:.0f} %", 100 * f) : std::string("&ndash;"); };
+    p << fmt::format("<tr><td class=l>{}</td><td class=l>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1f}</td>"
+                     "<td>{:.1f}</td><td>{:+.1f}</td></tr>\n",
+                     html(e.fit.name), values, pct(e.explained_fraction), pct(e.explained_stress), pct(e.explained_dilation),
+                     e.fit.chi2, e.fit.bic, e.delta_bic);
+  }
+  p << "</table>\n<h3>What no candidate explains</h3>\n";
+  if (g.unexplained.empty())
+    p << "<p>Nothing: after the verdict's fit every feature of the fitted stresses is within two standard deviations.</p>\n";
+  else
+  {
+    p << "<ul>\n";
+    for (const auto& u : g.unexplained)
+      p << "<li>" << html(u) << "</li>\n";
+    p << "</ul>\n";
+  }
+  p << "<h2>How far it shrinks</h2>\n<p>The held-out stresses were not used by the fit. Before: the model as it is; "
+       "after: re-run with the verdict at its fitted values; both on the same packing seed.</p>\n<h3>Before</h3>"
+    << feature_table(g, g.held_out_before) << "<h3>After</h3>" << feature_table(g, g.held_out_after);
+  p << "<h2>Curves</h2>\n";
+  for (const Figure& f : figures)
+    p << fmt::format("<h3>{}</h3><img src=\"{}\" alt=\"{}\">\n", html(f.caption), html(f.file), html(f.caption));
+  if (!problems.empty())
+  {
+    p << "<h2>What could not be drawn</h2><ul>\n";
+    for (const auto& x : problems)
+      p << "<li>" << html(x) << "</li>\n";
+    p << "</ul>\n";
+  }
+  p << "</body></html>\n";
+  return p.str();
+}
+
+int gap(const GapCommandOptions& c)
+{
+  const fs::path out = c.out;
+  if (fs::exists(out / "gap.json") && !c.overwrite)
+  {
+    fmt::print(stderr, "error: {} already holds a diagnosis (gap.json); give --overwrite to replace it (its runs are kept "
+                       "and reused)\n", out.string());
+    return file_error;
+  }
+  GapOptions o;
+  o.lab = c.lab;
+  o.model = c.model;
+  o.candidates = c.candidates;
+  o.cache = c.cache.empty() ? default_gap_cache() : fs::path(c.cache);
+  o.out = out;
+  o.seeds = c.seeds;
+  o.scale = c.scale;
+  o.max_shear = 1e-3 * c.max_shear_mm;
+  o.rerun = !c.no_rerun;
+  const int cores = std::max(1, int(std::thread::hardware_concurrency()));
+  o.jobs = c.jobs > 0 ? c.jobs : cores;
+  o.threads = c.threads > 0 ? c.threads : std::max(1, cores / o.jobs);
+  o.stop = &stop_gap;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  bool line_open = false;
+  auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  o.on_message = [&](const std::string& m) {
+    if (c.quiet)
+      return;
+    fmt::print(stderr, "{}[gap] {}\n", line_open ? "\n" : "", m);
+    line_open = false;
+  };
+  o.on_progress = [&](const StudyProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (c.quiet || (!terminal && now - last < std::chrono::seconds(30)))
+      return;
+    last = now;
+    if (terminal)
+    {
+      fmt::print(stderr, "\r\033[K[gap] {}", progress_line(p));
+      line_open = true;
+    }
+    else
+      fmt::print(stderr, "[gap] {}\n", progress_line(p));
+  };
+  std::signal(SIGINT, on_gap_interrupt);
+  std::signal(SIGTERM, on_gap_interrupt);
+  GapDiagnosis g;
+  try
+  {
+    fs::create_directories(out);
+    g = diagnose_gap(o);
+  }
+  catch (const GapInterrupted& e)
+  {
+    fmt::print(stderr, "\n{}\n", e.what());
+    return interrupted;
+  }
+  catch (const ConfigError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return config_error;
+  }
+  catch (const ResultsFileError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return file_error;
+  }
+  catch (const SimulationError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return simulation_error;
+  }
+  catch (const fs::filesystem_error& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return file_error;
+  }
+  if (line_open)
+    fmt::print(stderr, "\n");
+  std::vector<std::string> problems;
+  const std::vector<Figure> figures = stress_figures(g, out, problems);
+  try
+  {
+    const std::string json = gap_json(g);
+    write_atomically(out / "gap.json", true, [&](const fs::path& t) { write_text_file(t, json); });
+    const std::string page = report_page(g, figures, problems);
+    write_atomically(out / "index.html", true, [&](const fs::path& t) { write_text_file(t, page); });
+  }
+  catch (const ResultsFileError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return file_error;
+  }
+  fmt::print("{}\n", g.verdict_text);
+  for (std::size_t i = 0; i < std::min<std::size_t>(g.effects.size(), 5); ++i)
+    fmt::print("  {}. {:<28} explains {:>4.0f} %  dBIC {:+7.1f}\n", i + 1, g.effects[i].fit.name,
+               100 * g.effects[i].explained_fraction, g.effects[i].delta_bic);
+  if (std::isfinite(g.gap_before))
+    fmt::print("held-out gap {:.2f} -> {:.2f}{}\n", g.gap_before, g.gap_after, g.reran ? "" : " (not re-run)");
+  for (const auto& n : g.notes)
+    fmt::print(stderr, "note: {}\n", n);
+  for (const auto& x : problems)
+    fmt::print(stderr, "warning: {}\n", x);
+  fmt::print("{} and {}\n", (out / "index.html").string(), (out / "gap.json").string());
+  return ok;
+}
+} // namespace
+
+void add_gap_command(CLI::App& app, int& exit_code)
+{
+  auto o = std::make_shared<GapCommandOptions>();
+  CLI::App* cmd = app.add_subcommand("gap", "Diagnose the gap between a model and lab data: where, which unmodelled effect, how far it shrinks");
+  cmd->add_option("LAB", o->lab, "Folder of lab test CSVs (shear_displacement_mm, shear_stress_kPa, vertical_displacement_mm, "
+                                 "normal_stress_kPa; optional dataset.toml), or an envelope CSV")->required();
+  cmd->add_option("--out", o->out, "Folder for gap.json, index.html, the figures and the re-run")->required();
+  cmd->add_option("--model", o->model, "Model configuration (default: the reference calibration at x3 grains)");
+  cmd->add_option("--candidates", o->candidates, "Candidates file (default: resources/gap/candidates.toml)");
+  cmd->add_option("--cache", o->cache, "Where signatures are kept (default: $SHEARBOX_CACHE/gap or ~/.cache/shearbox/gap)");
+  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates (the first is shared by the probes)")
+    ->delimiter(',');
+  cmd->add_option("--scale", o->scale, "Grain up-scaling factor of the model (default: the model's)")->check(CLI::Range(1.0, 10.0));
+  cmd->add_option("--max-shear", o->max_shear_mm, "Longest shear the model runs, mm")->check(CLI::Range(0.5, 20.0));
+  cmd->add_option("-j,--jobs", o->jobs, "Simulations at once (default: the cores)");
+  cmd->add_option("--threads", o->threads, "Solver threads per simulation (default: cores / jobs)");
+  cmd->add_flag("--no-rerun", o->no_rerun, "Do not re-run the model with the verdict (the held-out gap is then not re-measured)");
+  cmd->add_flag("--overwrite", o->overwrite, "Replace the diagnosis in --out (its runs are reused)");
+  cmd->add_flag("-q,--quiet", o->quiet, "No progress lines");
+  cmd->footer("Interrupted (Ctrl-C), it continues where it stopped when run again. See docs/gap.md.");
+  cmd->callback([o, &exit_code] { exit_code = gap(*o); });
+}
+} // namespace shearbox::app

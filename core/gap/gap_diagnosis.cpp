@@ -1,0 +1,582 @@
+#include "gap/gap_diagnosis.hpp"
+
+#include "gap/gap_signature.hpp"
+#include "io/config.hpp"
+#include "io/atomic_file.hpp"
+#include "study/study_results.hpp"
+#include "util/error.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+
+namespace shearbox
+{
+namespace fs = std::filesystem;
+
+namespace
+{
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr double significance = 2.0;    // |difference| / sigma beyond which a gap is reported
+constexpr double strong_evidence = 6.0; // BIC difference an effect must win by over a re-fit
+constexpr double envelope_shear = 0.005; // m: the shear an envelope-only diagnosis runs
+
+void say(const GapOptions& o, const std::string& text)
+{
+  if (o.on_message)
+    o.on_message(text);
+}
+
+double mean_grain(const Parameters& p)
+{
+  return 0.5 * (p.real("specimen.diameter_min") + p.real("specimen.diameter_max")) * p.real("specimen.scale");
+}
+
+/// The smallest spread a feature is trusted to: below it two values count as the same.
+double resolution(std::size_t feature)
+{
+  static const std::map<std::string, double> floor{
+    {"initial_stiffness", 0.0},         {"peak_stress_ratio", 0.005}, {"peak_displacement", 0.05},
+    {"softening", 0.005},               {"residual_stress_ratio", 0.005}, {"max_contraction", 0.005},
+    {"dilation_rate", 0.005},           {"final_vertical_displacement", 0.01}};
+  return floor.at(feature_specs()[feature].name);
+}
+
+/// One standard deviation of a lab feature from the lab's reading uncertainty.
+double lab_sigma(std::size_t feature, const FeatureValues& lab, double normal_stress, double shear_distance,
+                 const LabUncertainty& u)
+{
+  const std::string& name = feature_specs()[feature].name;
+  const double tau = u.shear_stress / normal_stress;
+  const double v_mm = 1e3 * u.vertical_displacement;
+  if (name == "peak_stress_ratio" || name == "residual_stress_ratio")
+    return tau;
+  if (name == "softening")
+    return std::sqrt(2.0) * tau;
+  if (name == "initial_stiffness")
+  {
+    const double peak = lab[feature_index("peak_stress_ratio")];
+    return std::isfinite(peak) && peak > 0 ? std::abs(lab[feature]) * tau / (0.5 * peak) : 0.0;
+  }
+  if (name == "max_contraction" || name == "final_vertical_displacement")
+    return v_mm;
+  if (name == "dilation_rate")
+    return 2.0 * v_mm / (0.1 * 1e3 * shear_distance);
+  return 0.0; // peak displacement: read off the displacement axis, taken as exact
+}
+
+FeatureValues mean_of(const std::vector<FeatureValues>& rows)
+{
+  FeatureValues m(feature_specs().size(), nan);
+  for (std::size_t k = 0; k < m.size(); ++k)
+  {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const auto& r : rows)
+      if (std::isfinite(r[k]))
+      {
+        sum += r[k];
+        ++n;
+      }
+    if (n)
+      m[k] = sum / double(n);
+  }
+  return m;
+}
+
+std::string sanitized(std::string name)
+{
+  std::replace(name.begin(), name.end(), '+', '_');
+  return name;
+}
+
+std::string value_text(double v)
+{
+  const std::string t = fmt::format("{}", v);
+  return t.find_first_of(".eEn") == std::string::npos ? t + ".0" : t;
+}
+
+struct RerunCase
+{
+  std::string name;
+  Overrides overrides;
+};
+
+/// Writes and runs the study of the verdict at its fitted values; returns the curves per stress.
+std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& signature_dir,
+                                           const RerunCase& c, const std::vector<double>& stresses,
+                                           std::int64_t seed)
+{
+  const fs::path dir = o.out / "rerun";
+  fs::create_directories(dir);
+  fs::copy_file(signature_dir / "model.toml", dir / "model.toml", fs::copy_options::overwrite_existing);
+  std::vector<std::string> s;
+  for (double x : stresses)
+    s.push_back(value_text(x));
+  std::string text = fmt::format("# The model re-run with the diagnosed effect at its fitted values (shearbox gap).\n"
+                                 "[study]\nname = \"rerun\"\nbase = \"model.toml\"\nseeds = [{}]\nkeep = [\"curves\"]\n"
+                                 "[grid]\ntest.normal_stress = [{}]\n\n[[case]]\nname = \"{}\"\n",
+                                 seed, fmt::join(s, ", "), sanitized(c.name));
+  for (const auto& [key, value] : c.overrides)
+    text += fmt::format("{} = {}\n", key,
+                        std::holds_alternative<std::string>(value) ? fmt::format("\"{}\"", std::get<std::string>(value))
+                        : std::holds_alternative<double>(value)    ? value_text(std::get<double>(value))
+                                                                   : format_case_value(value));
+  write_atomically(dir / "rerun.toml", true, [&](const fs::path& t) { write_text_file(t, text); });
+  const auto cases = expand_cases(load_study(dir / "rerun.toml"));
+  StudyRunOptions run;
+  run.out = dir;
+  run.jobs = o.jobs;
+  run.threads_per_case = o.threads;
+  run.stop = o.stop;
+  run.on_progress = o.on_progress;
+  (void)run_study(cases, run);
+  std::vector<std::vector<CurvePoint>> curves(stresses.size());
+  for (const CaseResult& r : load_study_results(dir))
+    for (std::size_t i = 0; i < stresses.size(); ++i)
+      if (r.complete() && r.name == cases[i].name)
+        curves[i] = r.curve;
+  return curves;
+}
+} // namespace
+
+fs::path default_gap_model()
+{
+  return fs::path(SHEARBOX_RESOURCE_DIR) / "configs" / "calibration_160kPa_x3.toml";
+}
+
+fs::path default_gap_cache()
+{
+  if (const char* c = std::getenv("SHEARBOX_CACHE"); c && *c)
+    return fs::path(c) / "gap";
+  if (const char* x = std::getenv("XDG_CACHE_HOME"); x && *x)
+    return fs::path(x) / "shearbox" / "gap";
+  if (const char* h = std::getenv("HOME"); h && *h)
+    return fs::path(h) / ".cache" / "shearbox" / "gap";
+  return fs::temp_directory_path() / "shearbox-gap";
+}
+
+GapDiagnosis diagnose_gap(const GapOptions& o)
+{
+  const auto started = std::chrono::steady_clock::now();
+  GapDiagnosis g;
+  g.lab = read_lab_dataset(o.lab);
+  std::vector<Candidate> candidates =
+    load_candidates(o.candidates.empty() ? default_candidates_path() : o.candidates);
+  g.model_file = (o.model.empty() ? default_gap_model() : o.model).string();
+  Parameters model = load_config(g.model_file);
+
+  const double default_grain = mean_grain(model);
+  // The model takes what the lab knows of its test; a known porosity is prepared, not diagnosed.
+  double lab_scale = 1.0;
+  bool lab_diameters = false;
+  for (const auto& [key, value] : g.lab.known)
+  {
+    if (key == "specimen.scale")
+    {
+      lab_scale = std::get<double>(value);
+      continue;
+    }
+    if (key == "specimen.porosity")
+    {
+      model.set("specimen.porosity_control", std::string("friction"));
+      model.set("specimen.generation_friction", 0.3);
+      model.set("specimen.generation_rolling_friction", 0.25);
+      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                      [](const Candidate& c) { return c.name == "density"; }),
+                       candidates.end());
+      g.notes.push_back(fmt::format("The lab's porosity ({}) is known: the model is prepared at it and "
+                                    "`density` is not a candidate.", format_case_value(value)));
+    }
+    lab_diameters = lab_diameters || key == "specimen.diameter_min" || key == "specimen.diameter_max";
+    model.set(key, value);
+  }
+  // The model runs at its own grain size (what it affords) unless the lab's grains are coarser:
+  // with the lab's gradation, scaled up to that size.
+  if (lab_diameters && o.scale <= 0.0)
+  {
+    const double base = 0.5 * (model.real("specimen.diameter_min") + model.real("specimen.diameter_max"));
+    model.set("specimen.scale", std::max(lab_scale, default_grain / base));
+  }
+  if (o.scale > 0.0)
+    model.set("specimen.scale", o.scale);
+  {
+    Parameters lab_grains = model;
+    lab_grains.set("specimen.scale", lab_scale);
+    g.lab_grain = lab_diameters ? mean_grain(lab_grains) : 0.5 * (1.2e-3 + 2.15e-3);
+  }
+  g.model_grain = mean_grain(model);
+  if (std::abs(g.model_grain / g.lab_grain - 1.0) > 0.05)
+    g.notes.push_back(fmt::format(
+      "The model's grains ({:.2f} mm mean) are {:.1f} times the lab's ({:.2f} mm): up-scaled grains make the "
+      "model stiffer, stronger and more dilatant (docs/validation_runs.md), and the diagnosis does not separate "
+      "that from the model's own parameters; read `recalibration` with this in mind.",
+      1e3 * g.model_grain, g.model_grain / g.lab_grain, 1e3 * g.lab_grain));
+
+  double lab_end = 0.0;
+  for (const LabTest& t : g.lab.tests)
+    if (t.has_curve)
+      lab_end = std::max(lab_end, t.shear_displacement.back() - t.shear_displacement.front());
+  // Whole half millimetres, a curve that ends a hair beyond one not rounded up to the next.
+  g.shear_distance = g.lab.envelope_only ? std::min(envelope_shear, o.max_shear)
+                                         : std::min(o.max_shear, std::ceil(lab_end / 5e-4 - 0.02) * 5e-4);
+  model.set("test.shear_displacement", g.shear_distance);
+  model.set("test.snapshot_displacements", std::vector<double>{0.0, g.shear_distance});
+  model.validate();
+  if (std::none_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return c.name == "shape"; }))
+    g.notes.push_back("`shape` (grains that are not spheres) is not weighed: the engine has no clumps yet "
+                      "(docs/effects.md); rolling resistance, re-fitted by `recalibration`, stands in for it.");
+
+  for (double s : lab_normal_stresses(g.lab))
+    g.stresses.push_back(100.0 * std::round(s / 100.0));
+  const std::size_t ns = g.stresses.size();
+  // Held out: every other interior stress (the middle one of three); the higher of two.
+  g.held_out.assign(ns, false);
+  if (ns == 2)
+    g.held_out[1] = true;
+  for (std::size_t i = 1; i + 1 < ns; i += 2)
+    g.held_out[i] = true;
+
+  SignatureRequest request{model, g.stresses, o.seeds, candidates};
+  g.signature_dir = o.cache / signature_key(request);
+  g.seeds = o.seeds.size();
+  say(o, fmt::format("signature: {} in {}", g.lab.envelope_only ? "envelope points" : "curves", g.signature_dir.string()));
+  const std::vector<StudyCase> cases = prepare_signature_study(request, g.signature_dir);
+  {
+    StudyRunOptions run;
+    run.out = g.signature_dir;
+    run.jobs = o.jobs;
+    run.threads_per_case = o.threads;
+    run.stop = o.stop;
+    run.on_progress = o.on_progress;
+    (void)run_study(cases, run);
+  }
+  if (o.stop && o.stop->load())
+    throw GapInterrupted("interrupted while the signature ran; run the same command again to continue");
+  const SignatureRuns runs = read_signature_runs(request, g.signature_dir);
+
+  // The compared range at each stress: the lab's own shear, at most the model's.
+  std::vector<double> range(ns, g.shear_distance);
+  std::vector<std::vector<const LabTest*>> lab_at(ns);
+  for (const LabTest& t : g.lab.tests)
+    for (std::size_t i = 0; i < ns; ++i)
+      if (std::abs(t.normal_stress - g.stresses[i]) <= 0.02 * g.stresses[i])
+        lab_at[i].push_back(&t);
+  std::vector<FeatureValues> lab_features(ns), model_mean(ns), seed_one(ns);
+  std::vector<std::vector<FeatureValues>> model_seeds(ns);
+  g.curves.resize(ns);
+  for (std::size_t i = 0; i < ns; ++i)
+  {
+    g.curves[i].normal_stress = g.stresses[i];
+    std::vector<FeatureValues> rows;
+    for (const LabTest* t : lab_at[i])
+    {
+      if (t->has_curve)
+      {
+        range[i] = std::min(g.shear_distance, t->shear_displacement.back() - t->shear_displacement.front());
+        ShearCurve c{t->shear_displacement, t->shear_stress, t->vertical_displacement, t->normal_stress};
+        rows.push_back(curve_features(c, range[i]));
+        g.curves[i].lab.push_back(std::move(c));
+      }
+      else
+        rows.push_back(envelope_point_features(t->normal_stress, t->peak_shear_stress, t->residual_shear_stress));
+    }
+    lab_features[i] = mean_of(rows);
+    std::vector<std::string> failed;
+    for (std::size_t k = 0; k < runs.baseline[i].size(); ++k)
+    {
+      const SimulatedTest& t = runs.baseline[i][k];
+      if (!t.ok())
+      {
+        failed.push_back(fmt::format("seed {}: {}", o.seeds[k], t.error));
+        continue;
+      }
+      model_seeds[i].push_back(curve_features(shear_curve(t.curve), range[i]));
+    }
+    if (model_seeds[i].size() < std::min<std::size_t>(2, o.seeds.size()) || !runs.baseline[i].front().ok())
+      throw SimulationError(fmt::format("the model as it is did not run at {} kPa ({}); see {}", g.stresses[i] / 1e3,
+                                        fmt::join(failed, "; "), (g.signature_dir / "cases" / "baseline").string()));
+    model_mean[i] = mean_of(model_seeds[i]);
+    seed_one[i] = curve_features(shear_curve(runs.baseline[i].front().curve), range[i]);
+    g.curves[i].before = runs.baseline[i].front().curve;
+  }
+
+  // The replicate scatter of each feature, pooled over the stresses.
+  const auto& specs = feature_specs();
+  const std::size_t nf = specs.size();
+  FeatureValues scatter(nf, 0.0);
+  for (std::size_t k = 0; k < nf; ++k)
+  {
+    double sum = 0.0;
+    std::size_t dof = 0;
+    for (std::size_t i = 0; i < ns; ++i)
+      for (const FeatureValues& r : model_seeds[i])
+        if (std::isfinite(r[k]) && std::isfinite(model_mean[i][k]))
+        {
+          sum += (r[k] - model_mean[i][k]) * (r[k] - model_mean[i][k]);
+          ++dof;
+        }
+    dof = dof > ns ? dof - ns : 0;
+    scatter[k] = dof ? std::sqrt(sum / double(dof)) : 0.0;
+    if (specs[k].name == "initial_stiffness")
+    {
+      double level = 0.0;
+      for (std::size_t i = 0; i < ns; ++i)
+        level += std::isfinite(model_mean[i][k]) ? std::abs(model_mean[i][k]) / double(ns) : 0.0;
+      scatter[k] = std::max(scatter[k], 0.05 * level);
+    }
+    scatter[k] = std::max(scatter[k], resolution(k));
+  }
+  const auto sigma_of = [&](std::size_t i, std::size_t k, double model_runs) {
+    const double n_lab = double(std::max<std::size_t>(lab_at[i].size(), 1));
+    const double lab_part = lab_sigma(k, lab_features[i], g.stresses[i], range[i], g.lab.uncertainty);
+    return std::sqrt(scatter[k] * scatter[k] * (1.0 / n_lab + 1.0 / model_runs) + lab_part * lab_part / n_lab);
+  };
+
+  std::vector<Observation> observations;
+  bool any_gap = false;
+  for (std::size_t i = 0; i < ns; ++i)
+    for (std::size_t k = 0; k < nf; ++k)
+    {
+      if (!std::isfinite(lab_features[i][k]) || !std::isfinite(model_mean[i][k]))
+        continue;
+      FeatureGap f{g.stresses[i], specs[k].name, lab_features[i][k], model_mean[i][k],
+                   sigma_of(i, k, double(model_seeds[i].size())), !g.held_out[i], false};
+      f.significant = std::abs(f.difference()) > significance * f.sigma;
+      any_gap = any_gap || (f.significant && specs[k].fitted);
+      g.features.push_back(f);
+      if (!g.held_out[i] && specs[k].fitted)
+        observations.push_back({i, k, f.lab, f.sim, f.sigma});
+    }
+
+  // One axis per candidate parameter, from its probes.
+  std::map<std::string, std::vector<SignatureAxis>> axes;
+  double baseline_porosity = 0.0;
+  for (std::size_t i = 0; i < ns; ++i)
+    baseline_porosity += runs.baseline[i].front().initial_porosity / double(ns);
+  for (std::size_t ci = 0; ci < candidates.size(); ++ci)
+  {
+    const Candidate& c = candidates[ci];
+    bool usable = true;
+    for (std::size_t pi = 0; pi < c.parameters.size() && usable; ++pi)
+    {
+      const CandidateParameter& p = c.parameters[pi];
+      SignatureAxis axis;
+      axis.candidate = c.name;
+      axis.key = p.key;
+      axis.lower = p.lower;
+      axis.upper = p.upper;
+      axis.off = p.off == OffValue::Given ? p.off_value : p.off == OffValue::Model ? model.real(p.key) : baseline_porosity;
+      std::vector<std::pair<double, std::vector<FeatureValues>>> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0))}};
+      for (const ProbeRuns& probe : runs.probes)
+      {
+        if (probe.candidate != ci || probe.parameter != pi)
+          continue;
+        std::vector<FeatureValues> change(ns, FeatureValues(nf, nan));
+        double porosity = 0.0;
+        std::size_t ok = 0;
+        for (std::size_t i = 0; i < ns; ++i)
+        {
+          if (!probe.tests[i].ok())
+          {
+            g.notes.push_back(fmt::format("The probe {} = {} of `{}` did not complete at {} kPa ({}); its change "
+                                          "there is not known.", p.key, probe.value, c.name, g.stresses[i] / 1e3,
+                                          probe.tests[i].error));
+            continue;
+          }
+          const FeatureValues f = curve_features(shear_curve(probe.tests[i].curve), range[i]);
+          for (std::size_t k = 0; k < nf; ++k)
+            change[i][k] = f[k] - seed_one[i][k];
+          porosity += probe.tests[i].initial_porosity;
+          ++ok;
+        }
+        if (ok == 0)
+          continue;
+        // A porosity target is reached within a tolerance: the axis takes the porosity reached.
+        const double at = p.off == OffValue::InitialPorosity ? porosity / double(ok) : probe.value;
+        points.emplace_back(at, std::move(change));
+      }
+      std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      if (points.size() < 2)
+      {
+        usable = false;
+        g.notes.push_back(fmt::format("`{}` is left out: no probe of {} completed.", c.name, p.key));
+        break;
+      }
+      axis.lower = std::min(axis.lower, points.front().first);
+      axis.upper = std::max(axis.upper, points.back().first);
+      for (auto& [v, change] : points)
+      {
+        axis.values.push_back(v);
+        axis.change.push_back(std::move(change));
+      }
+      axes[c.name].push_back(std::move(axis));
+    }
+    if (!usable)
+      axes.erase(c.name);
+  }
+  if (!axes.count("recalibration"))
+    throw SimulationError("no probe of the null candidate `recalibration` completed; the diagnosis cannot weigh "
+                          "an effect against a re-fit");
+
+  // Fit every candidate, and every pair of them.
+  const double chi2_model = gap_chi2({}, {}, observations);
+  double chi2_model_stress = 0.0, chi2_model_dilation = 0.0;
+  (void)gap_chi2({}, {}, observations, &chi2_model_stress, &chi2_model_dilation);
+  std::vector<std::string> names;
+  for (const Candidate& c : candidates)
+    if (axes.count(c.name))
+      names.push_back(c.name);
+  std::vector<CandidateFit> fits;
+  const auto fit_of = [&](const std::vector<std::string>& members) {
+    std::vector<const SignatureAxis*> a;
+    for (const auto& m : members)
+      for (const SignatureAxis& x : axes.at(m))
+        a.push_back(&x);
+    return fit_candidate(fmt::format("{}", fmt::join(members, "+")), members, a, observations);
+  };
+  say(o, fmt::format("fitting {} candidates and their pairs to {} observations", names.size(), observations.size()));
+  for (std::size_t a = 0; a < names.size(); ++a)
+    fits.push_back(fit_of({names[a]}));
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = a + 1; b < names.size(); ++b)
+    {
+      // recalibration goes second in a pair's name: "cohesion+recalibration".
+      if (names[a] == "recalibration")
+        fits.push_back(fit_of({names[b], names[a]}));
+      else
+        fits.push_back(fit_of({names[a], names[b]}));
+    }
+  const CandidateFit& recal = *std::find_if(fits.begin(), fits.end(), [](const CandidateFit& f) { return f.name == "recalibration"; });
+  const auto explained = [](double after, double before) { return before > 0 ? 1.0 - after / before : nan; };
+  for (const CandidateFit& f : fits)
+  {
+    RankedEffect e;
+    e.fit = f;
+    e.delta_bic = f.bic - recal.bic;
+    e.explained_fraction = explained(f.chi2, chi2_model);
+    e.explained_stress = explained(f.chi2_stress, chi2_model_stress);
+    e.explained_dilation = explained(f.chi2_dilation, chi2_model_dilation);
+    g.effects.push_back(e);
+  }
+  std::sort(g.effects.begin(), g.effects.end(), [](const RankedEffect& a, const RankedEffect& b) { return a.fit.bic < b.fit.bic; });
+
+  // The verdict: an effect only when it beats the re-fit clearly, and on both curves.
+  const bool has_dilation = chi2_model_dilation > 0.0;
+  const RankedEffect* chosen = nullptr;
+  for (const RankedEffect& e : g.effects)
+  {
+    if (e.fit.name == "recalibration")
+      continue;
+    const bool clearly = e.delta_bic <= -strong_evidence;
+    const bool both = e.fit.chi2_stress <= recal.chi2_stress + 2.0 && (!has_dilation || e.fit.chi2_dilation <= recal.chi2_dilation + 2.0);
+    if (clearly && both)
+    {
+      chosen = &e;
+      break;
+    }
+  }
+  if (!chosen)
+    chosen = &*std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
+  if (!any_gap)
+  {
+    g.verdict = "none";
+    g.verdict_text = "No gap beyond the scatter: every fitted feature of the model is within two standard deviations "
+                     "of the lab's at the fitted normal stresses.";
+  }
+  else
+  {
+    g.verdict = chosen->fit.name;
+    std::vector<std::string> values;
+    for (std::size_t a = 0; a < chosen->fit.keys.size(); ++a)
+      values.push_back(fmt::format("{} = {:.4g}", chosen->fit.keys[a], chosen->fit.values[a]));
+    g.verdict_text =
+      g.verdict == "recalibration"
+        ? fmt::format("Re-calibration suffices: re-fitting the model's own parameters ({}) explains the gap as well "
+                      "as any unmodelled effect (no effect wins by a BIC margin of {}, on both curves).",
+                      fmt::join(values, ", "), strong_evidence)
+        : fmt::format("The gap is attributed to {} ({}): it explains {:.0f} % of the gap on the fitted stresses, "
+                      "{:.1f} BIC units better than re-fitting the model's own parameters.",
+                      g.verdict, fmt::join(values, ", "), 100.0 * chosen->explained_fraction, -chosen->delta_bic);
+  }
+  // The verdict first, the rest by BIC.
+  const RankedEffect verdict_effect = *chosen;
+  g.effects.erase(std::remove_if(g.effects.begin(), g.effects.end(),
+                                 [&](const RankedEffect& e) { return e.fit.name == verdict_effect.fit.name; }),
+                  g.effects.end());
+  g.effects.insert(g.effects.begin(), verdict_effect);
+
+  // What the verdict leaves unexplained on the fitted stresses.
+  {
+    std::vector<const SignatureAxis*> a;
+    for (const auto& m : verdict_effect.fit.members)
+      for (const SignatureAxis& x : axes.at(m))
+        a.push_back(&x);
+    for (const Observation& ob : observations)
+    {
+      const double chi = gap_chi2(a, verdict_effect.fit.values, {ob});
+      if (std::sqrt(chi) > significance)
+        g.unexplained.push_back(fmt::format("{} at {} kPa ({:.1f} sigma after the fit)", specs[ob.feature].name,
+                                            g.stresses[ob.stress] / 1e3, std::sqrt(chi)));
+    }
+  }
+
+  // How far it shrinks: the held-out stresses, before and after, same packing seed.
+  const auto held_out_gap = [&](const std::vector<std::vector<CurvePoint>>& curves, std::vector<FeatureGap>& out) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ns; ++i)
+    {
+      if (!g.held_out[i] || curves[i].empty())
+        continue;
+      const FeatureValues f = curve_features(shear_curve(curves[i]), range[i]);
+      for (std::size_t k = 0; k < nf; ++k)
+      {
+        if (!specs[k].fitted || !std::isfinite(f[k]) || !std::isfinite(lab_features[i][k]))
+          continue;
+        FeatureGap x{g.stresses[i], specs[k].name, lab_features[i][k], f[k], sigma_of(i, k, 1.0), false, false};
+        x.significant = std::abs(x.difference()) > significance * x.sigma;
+        sum += (x.difference() / x.sigma) * (x.difference() / x.sigma);
+        ++n;
+        out.push_back(x);
+      }
+    }
+    return n ? std::sqrt(sum / double(n)) : nan;
+  };
+  std::vector<std::vector<CurvePoint>> before(ns);
+  for (std::size_t i = 0; i < ns; ++i)
+    before[i] = g.curves[i].before;
+  g.gap_before = held_out_gap(before, g.held_out_before);
+  g.gap_after = g.gap_before;
+  if (g.verdict != "none" && o.rerun)
+  {
+    RerunCase c{g.verdict, {}};
+    for (const auto& m : verdict_effect.fit.members)
+      for (const Candidate& cand : candidates)
+        if (cand.name == m)
+          c.overrides.insert(c.overrides.end(), cand.set.begin(), cand.set.end());
+    for (std::size_t a = 0; a < verdict_effect.fit.keys.size(); ++a)
+      c.overrides.emplace_back(verdict_effect.fit.keys[a], verdict_effect.fit.values[a]);
+    say(o, fmt::format("re-running the model with {} at its fitted values", g.verdict));
+    const auto after = rerun(o, g.signature_dir, c, g.stresses, o.seeds.front());
+    if (o.stop && o.stop->load())
+      throw GapInterrupted("interrupted while the re-run ran; run the same command again to continue");
+    for (std::size_t i = 0; i < ns; ++i)
+    {
+      g.curves[i].after = after[i];
+      if (after[i].empty())
+        g.notes.push_back(fmt::format("The re-run at {} kPa did not complete (see {}).", g.stresses[i] / 1e3,
+                                      (o.out / "rerun").string()));
+    }
+    g.gap_after = held_out_gap(after, g.held_out_after);
+    g.reran = true;
+  }
+  g.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return g;
+}
+} // namespace shearbox

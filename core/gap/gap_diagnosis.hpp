@@ -1,0 +1,104 @@
+#pragma once
+// The sim-to-real gap diagnosis (docs/gap.md): where the model departs from the lab, which
+// unmodelled effect explains it (weighed against re-fitting the model's own parameters), and how
+// far the gap shrinks when the model is re-run with that effect, judged on normal stresses the
+// fit did not use.
+#include "gap/curve_features.hpp"
+#include "gap/gap_candidates.hpp"
+#include "gap/gap_fit.hpp"
+#include "gap/lab_dataset.hpp"
+#include "measure/curve_point.hpp"
+#include "study/study_runner.hpp"
+
+#include <atomic>
+#include <filesystem>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+/// A diagnosis stopped by its stop flag (Ctrl-C); running the same command again continues it.
+class GapInterrupted : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+struct GapOptions
+{
+  std::filesystem::path lab;        ///< folder of test CSVs, or an envelope CSV
+  std::filesystem::path model;      ///< model configuration (default: the x3 calibration)
+  std::filesystem::path candidates; ///< default resources/gap/candidates.toml
+  std::filesystem::path cache;      ///< signatures, one folder per model key
+  std::filesystem::path out;        ///< this diagnosis' folder (the re-runs go to out/rerun)
+  std::vector<std::int64_t> seeds{1, 2, 3}; ///< replicate packings of the baseline
+  double scale = 0.0;               ///< grain up-scaling of the model; 0: the model's own
+  double max_shear = 0.008;         ///< m, the longest shear the model runs
+  bool rerun = true;                ///< re-run the best candidate (false: the linearised answer only)
+  int jobs = 1, threads = 1;
+  const std::atomic<bool>* stop = nullptr;
+  std::function<void(const std::string&)> on_message;      ///< a stage begins, a note
+  std::function<void(const StudyProgress&)> on_progress;   ///< while simulations run
+};
+
+/// One feature at one normal stress, lab against model.
+struct FeatureGap
+{
+  double normal_stress = 0.0; ///< Pa
+  std::string name;
+  double lab = 0.0, sim = 0.0, sigma = 0.0;
+  bool fitted = false;      ///< the normal stress is one the fit used (else held out)
+  bool significant = false; ///< |lab - sim| > 2 sigma
+  [[nodiscard]] double difference() const { return lab - sim; }
+};
+
+struct RankedEffect
+{
+  CandidateFit fit;
+  double delta_bic = 0.0;          ///< BIC minus that of `recalibration` (< 0: better)
+  double explained_fraction = 0.0; ///< 1 - chi2 / chi2 of the model as it is, on the fitted stresses
+  double explained_stress = 0.0, explained_dilation = 0.0; ///< the same on each curve (NaN: no gap there)
+};
+
+struct StressCurves
+{
+  double normal_stress = 0.0;
+  std::vector<ShearCurve> lab;          ///< its tests (none for an envelope point)
+  std::vector<CurvePoint> before, after; ///< the model as it is and re-run (same packing seed)
+};
+
+struct GapDiagnosis
+{
+  LabDataset lab;
+  std::string model_file;
+  double model_grain = 0.0, lab_grain = 0.0; ///< m, mean diameters as run and as in the lab
+  double shear_distance = 0.0;                ///< m
+  std::filesystem::path signature_dir;
+  std::vector<double> stresses;   ///< Pa
+  std::vector<bool> held_out;     ///< per stress
+  std::size_t seeds = 0;
+  std::vector<FeatureGap> features;       ///< lab against the model as it is (mean over the seeds)
+  std::vector<RankedEffect> effects;      ///< best first: the verdict, then by BIC
+  std::string verdict;                    ///< an effect, a pair "a+b", "recalibration" or "none"
+  std::string verdict_text;               ///< the verdict in a sentence
+  std::vector<std::string> unexplained;   ///< features still significant after the best fit
+  bool reran = false;
+  std::vector<FeatureGap> held_out_before, held_out_after; ///< same packing seed, before and after
+  double gap_before = 0.0, gap_after = 0.0; ///< RMS of (lab - sim) / sigma on the held-out stresses
+  std::vector<StressCurves> curves;
+  std::vector<std::string> notes; ///< what the reader must know: scale, candidates left out, failures
+  double wall_seconds = 0.0;
+};
+
+/// Runs (or reuses) the signature, fits, ranks, re-runs and judges. Throws ConfigError for bad
+/// input (naming every problem), ResultsFileError for folders it cannot use, and SimulationError
+/// when the model as it is cannot be run at some normal stress.
+GapDiagnosis diagnose_gap(const GapOptions& options);
+
+/// The default model: the reference calibration at x3 grains.
+std::filesystem::path default_gap_model();
+/// $SHEARBOX_CACHE/gap, else $XDG_CACHE_HOME/shearbox/gap, else ~/.cache/shearbox/gap.
+std::filesystem::path default_gap_cache();
+} // namespace shearbox

@@ -1,0 +1,181 @@
+#include "gap/gap_fit.hpp"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace shearbox
+{
+namespace
+{
+constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+
+/// Grid points per axis: fine for one parameter, coarser as the box grows in dimensions.
+std::size_t grid_size(std::size_t dimensions)
+{
+  return dimensions == 1 ? 401 : dimensions == 2 ? 61 : 21;
+}
+} // namespace
+
+FeatureValues SignatureAxis::at(double x, std::size_t stress) const
+{
+  const std::size_t features = change.front()[stress].size();
+  FeatureValues out(features, nan);
+  x = std::clamp(x, lower, upper);
+  for (std::size_t k = 0; k < features; ++k)
+  {
+    // The points of this feature that exist at this stress.
+    std::vector<std::pair<double, double>> points;
+    for (std::size_t i = 0; i < values.size(); ++i)
+      if (std::isfinite(change[i][stress][k]))
+        points.emplace_back(values[i], change[i][stress][k]);
+    if (points.size() < 2)
+      continue; // only the model itself gave it: no change known
+
+    // Segment that holds x, or the end segment to extrapolate from.
+    std::size_t s = 0;
+    while (s + 2 < points.size() && x > points[s + 1].first)
+      ++s;
+    const auto [x0, y0] = points[s];
+    const auto [x1, y1] = points[s + 1];
+    out[k] = y0 + (y1 - y0) * (x - x0) / (x1 - x0);
+  }
+  return out;
+}
+
+double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector<double>& theta,
+                const std::vector<Observation>& observations, double* stress_part, double* dilation_part)
+{
+  const auto& specs = feature_specs();
+  double total = 0.0;
+  // Changes per stress, computed once per stress for all its observations.
+  std::vector<FeatureValues> change;
+  std::vector<bool> have;
+  for (const Observation& o : observations)
+  {
+    if (o.stress >= change.size())
+    {
+      change.resize(o.stress + 1);
+      have.resize(o.stress + 1, false);
+    }
+    if (!have[o.stress])
+    {
+      FeatureValues sum(specs.size(), 0.0);
+      for (std::size_t a = 0; a < axes.size(); ++a)
+      {
+        const FeatureValues d = axes[a]->at(theta[a], o.stress);
+        for (std::size_t k = 0; k < sum.size(); ++k)
+          sum[k] += d[k];
+      }
+      change[o.stress] = std::move(sum);
+      have[o.stress] = true;
+    }
+    double d = change[o.stress][o.feature];
+    if (!std::isfinite(d))
+      d = 0.0; // a probe that did not give this feature: no change measured, none predicted
+    const double z = (o.lab - o.model - d) / o.sigma;
+    total += z * z;
+    if (specs[o.feature].curve == FeatureCurve::Stress && stress_part)
+      *stress_part += z * z;
+    if (specs[o.feature].curve == FeatureCurve::Dilation && dilation_part)
+      *dilation_part += z * z;
+  }
+  return total;
+}
+
+CandidateFit fit_candidate(const std::string& name, const std::vector<std::string>& members,
+                           const std::vector<const SignatureAxis*>& axes,
+                           const std::vector<Observation>& observations)
+{
+  const std::size_t dims = axes.size();
+  CandidateFit fit;
+  fit.name = name;
+  fit.members = members;
+  fit.observations = observations.size();
+  for (const SignatureAxis* a : axes)
+    fit.keys.push_back(a->key);
+
+  const auto chi2 = [&](const std::vector<double>& t) { return gap_chi2(axes, t, observations); };
+
+  // A grid over the box, then a pattern search from its best point with steps that halve.
+  const std::size_t n = grid_size(dims);
+  std::vector<double> best(dims), point(dims);
+  for (std::size_t a = 0; a < dims; ++a)
+    best[a] = axes[a]->off;
+  double best_chi2 = chi2(best);
+  std::vector<std::size_t> index(dims, 0);
+  while (true)
+  {
+    for (std::size_t a = 0; a < dims; ++a)
+      point[a] = axes[a]->lower + (axes[a]->upper - axes[a]->lower) * double(index[a]) / double(n - 1);
+    const double c = chi2(point);
+    if (c < best_chi2)
+    {
+      best_chi2 = c;
+      best = point;
+    }
+    std::size_t a = 0;
+    while (a < dims && ++index[a] == n)
+      index[a++] = 0;
+    if (a == dims)
+      break;
+  }
+  std::vector<double> step(dims);
+  for (std::size_t a = 0; a < dims; ++a)
+    step[a] = (axes[a]->upper - axes[a]->lower) / double(n - 1);
+  for (int round = 0; round < 40; ++round)
+  {
+    bool moved = false;
+    for (std::size_t a = 0; a < dims; ++a)
+      for (double sign : {-1.0, 1.0})
+      {
+        point = best;
+        point[a] = std::clamp(best[a] + sign * step[a], axes[a]->lower, axes[a]->upper);
+        const double c = chi2(point);
+        if (c < best_chi2 - 1e-12)
+        {
+          best_chi2 = c;
+          best = point;
+          moved = true;
+        }
+      }
+    if (!moved)
+      for (double& s : step)
+        s *= 0.5;
+  }
+  fit.values = best;
+  fit.chi2 = gap_chi2(axes, best, observations, &fit.chi2_stress, &fit.chi2_dilation);
+  fit.bic = fit.chi2 + double(dims) * std::log(double(std::max<std::size_t>(observations.size(), 1)));
+
+  // Standard deviations from the curvature: chi2 ~ chi2_min + d^T H d / 2 gives cov = 2 H^-1.
+  Eigen::MatrixXd hessian(dims, dims);
+  std::vector<double> h(dims);
+  for (std::size_t a = 0; a < dims; ++a)
+    h[a] = 0.01 * (axes[a]->upper - axes[a]->lower);
+  const auto shifted = [&](std::size_t a, double da, std::size_t b, double db) {
+    std::vector<double> t = best;
+    t[a] += da;
+    t[b] += db;
+    return chi2(t);
+  };
+  for (std::size_t a = 0; a < dims; ++a)
+    for (std::size_t b = a; b < dims; ++b)
+    {
+      const double v = (shifted(a, h[a], b, h[b]) - shifted(a, h[a], b, -h[b]) - shifted(a, -h[a], b, h[b]) +
+                        shifted(a, -h[a], b, -h[b])) /
+                       (4.0 * h[a] * h[b]);
+      hessian(Eigen::Index(a), Eigen::Index(b)) = hessian(Eigen::Index(b), Eigen::Index(a)) = v;
+    }
+  fit.sd.assign(dims, nan);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(hessian);
+  if (eigen.info() == Eigen::Success && eigen.eigenvalues().minCoeff() > 1e-12 * std::max(1.0, eigen.eigenvalues().maxCoeff()))
+  {
+    const Eigen::MatrixXd covariance = 2.0 * hessian.inverse();
+    for (std::size_t a = 0; a < dims; ++a)
+      fit.sd[a] = std::sqrt(covariance(Eigen::Index(a), Eigen::Index(a)));
+  }
+  return fit;
+}
+} // namespace shearbox

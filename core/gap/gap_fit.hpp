@@ -1,0 +1,58 @@
+#pragma once
+// Fitting a candidate's parameters to the observed gap. Each parameter is an axis along which
+// the signature gives the change of every feature at each normal stress, measured at the probes
+// and interpolated piecewise linearly through the model's own value (extrapolated linearly to
+// the axis' bounds); a candidate of several axes adds their changes. The fit minimises
+//   chi2 = sum over observations ((lab - model - change(theta)) / sigma)^2
+// over the bounded box (a grid, then a shrinking pattern search) and scores the result by the
+// Bayesian information criterion BIC = chi2 + k ln n (k parameters, n observations).
+#include "gap/curve_features.hpp"
+
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+struct SignatureAxis
+{
+  std::string candidate; ///< the candidate it belongs to
+  std::string key;       ///< its configuration key
+  double off = 0.0, lower = 0.0, upper = 0.0;
+  std::vector<double> values;                       ///< ascending, `off` among them
+  std::vector<std::vector<FeatureValues>> change;   ///< [value][stress]: features minus the model's
+  /// The change of every feature at stress index `stress` for the parameter at `x` (clamped to
+  /// the bounds); NaN where a probe did not give the feature.
+  [[nodiscard]] FeatureValues at(double x, std::size_t stress) const;
+};
+
+/// One compared number: a feature at a normal stress.
+struct Observation
+{
+  std::size_t stress = 0;  ///< index into the diagnosis' stresses
+  std::size_t feature = 0; ///< index into feature_specs()
+  double lab = 0.0, model = 0.0, sigma = 1.0;
+};
+
+struct CandidateFit
+{
+  std::string name;                 ///< "cohesion", or "cohesion+density" for a pair
+  std::vector<std::string> members; ///< the candidates it adds
+  std::vector<std::string> keys;    ///< its parameters
+  std::vector<double> values;       ///< fitted, one per key
+  std::vector<double> sd;           ///< their standard deviations from the chi2 curvature (NaN: not identified)
+  double chi2 = 0.0, chi2_stress = 0.0, chi2_dilation = 0.0;
+  double bic = 0.0;
+  std::size_t observations = 0;
+};
+
+/// chi2 of the observations with the axes at `theta`; the parts on each curve added to the
+/// pointers when given.
+double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector<double>& theta,
+                const std::vector<Observation>& observations, double* stress_part = nullptr,
+                double* dilation_part = nullptr);
+
+/// The best parameters of the candidate made of `axes` for the observations.
+CandidateFit fit_candidate(const std::string& name, const std::vector<std::string>& members,
+                           const std::vector<const SignatureAxis*>& axes,
+                           const std::vector<Observation>& observations);
+} // namespace shearbox

@@ -1,0 +1,117 @@
+#include "gap/gap_json.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <sstream>
+
+namespace shearbox
+{
+namespace
+{
+void put(toml::table& t, const std::string& key, double value)
+{
+  if (std::isfinite(value))
+    t.insert_or_assign(key, value);
+}
+
+toml::array stresses_kpa(const GapDiagnosis& g, int which) // 0 all, 1 fitted, 2 held out
+{
+  toml::array a;
+  for (std::size_t i = 0; i < g.stresses.size(); ++i)
+    if (which == 0 || (which == 1) == !g.held_out[i])
+      a.push_back(g.stresses[i] / 1e3);
+  return a;
+}
+
+toml::array feature_list(const std::vector<FeatureGap>& features, double normal_stress)
+{
+  toml::array list;
+  for (const FeatureGap& f : features)
+  {
+    if (f.normal_stress != normal_stress)
+      continue;
+    toml::table t{{"name", f.name}, {"unit", feature_specs()[feature_index(f.name)].unit},
+                  {"significant", f.significant}};
+    put(t, "lab", f.lab);
+    put(t, "sim", f.sim);
+    put(t, "difference", f.difference());
+    put(t, "sigma", f.sigma);
+    list.push_back(std::move(t));
+  }
+  return list;
+}
+
+toml::array per_stress(const GapDiagnosis& g, const std::vector<FeatureGap>& features, bool held_out_only)
+{
+  toml::array out;
+  for (std::size_t i = 0; i < g.stresses.size(); ++i)
+    if (!held_out_only || g.held_out[i])
+      out.push_back(toml::table{{"normal_stress_kPa", g.stresses[i] / 1e3},
+                                {"fitted", !g.held_out[i]},
+                                {"features", feature_list(features, g.stresses[i])}});
+  return out;
+}
+} // namespace
+
+std::string gap_json(const GapDiagnosis& g)
+{
+  toml::array effects;
+  for (const RankedEffect& e : g.effects)
+  {
+    toml::table parameters, sd;
+    for (std::size_t a = 0; a < e.fit.keys.size(); ++a)
+    {
+      put(parameters, e.fit.keys[a], e.fit.values[a]);
+      put(sd, e.fit.keys[a], e.fit.sd[a]);
+    }
+    toml::array members;
+    for (const auto& m : e.fit.members)
+      members.push_back(m);
+    toml::table t{{"name", e.fit.name},         {"members", std::move(members)},
+                  {"parameters", std::move(parameters)}, {"parameter_sd", std::move(sd)},
+                  {"chi2", e.fit.chi2},         {"bic", e.fit.bic},
+                  {"delta_bic", e.delta_bic},   {"observations", std::int64_t(e.fit.observations)}};
+    put(t, "explained_fraction", e.explained_fraction);
+    put(t, "explained_stress", e.explained_stress);
+    put(t, "explained_dilation", e.explained_dilation);
+    effects.push_back(std::move(t));
+  }
+  toml::array unexplained, notes;
+  for (const auto& u : g.unexplained)
+    unexplained.push_back(u);
+  for (const auto& n : g.notes)
+    notes.push_back(n);
+  toml::table root{
+    {"shearbox_version", SHEARBOX_VERSION},
+    {"lab", g.lab.source.string()},
+    {"envelope_only", g.lab.envelope_only},
+    {"model", g.model_file},
+    {"model_grain_mm", 1e3 * g.model_grain},
+    {"lab_grain_mm", 1e3 * g.lab_grain},
+    {"shear_distance_mm", 1e3 * g.shear_distance},
+    {"replicates", std::int64_t(g.seeds)},
+    {"signature", g.signature_dir.string()},
+    {"normal_stresses_kPa", stresses_kpa(g, 0)},
+    {"fitted_stresses_kPa", stresses_kpa(g, 1)},
+    {"held_out_stresses_kPa", stresses_kpa(g, 2)},
+    {"criterion", "BIC = chi2 + k ln n over the fitted features at the fitted stresses; an effect is diagnosed "
+                  "when its BIC is at least 6 below that of recalibration and it fits neither curve worse"},
+    {"features", per_stress(g, g.features, false)},
+    {"effects", std::move(effects)},
+    {"verdict", g.verdict},
+    {"verdict_text", g.verdict_text},
+    {"unexplained", std::move(unexplained)},
+    {"reran", g.reran},
+    {"held_out_before", per_stress(g, g.held_out_before, true)},
+    {"held_out_after", per_stress(g, g.held_out_after, true)},
+    {"notes", std::move(notes)},
+    {"wall_seconds", g.wall_seconds},
+  };
+  put(root, "gap_before", g.gap_before);
+  put(root, "gap_after", g.gap_after);
+  std::ostringstream out;
+  out << toml::json_formatter{root} << '\n';
+  return out.str();
+}
+} // namespace shearbox

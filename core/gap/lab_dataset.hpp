@@ -1,0 +1,54 @@
+#pragma once
+// The laboratory side of a gap diagnosis: a folder of direct shear tests, one CSV file each
+// (shear_displacement_mm, shear_stress_kPa, vertical_displacement_mm, normal_stress_kPa), with an
+// optional dataset.toml of what the lab knows of its test; or only peak (and residual) points
+// per normal stress, as resources/reference/lab_envelope.csv. See docs/gap.md.
+#include "study/study_spec.hpp"
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace shearbox
+{
+/// One lab test, in SI units. A point of an envelope file has no curve, only its peak (and
+/// residual, where the file gives one).
+struct LabTest
+{
+  std::filesystem::path file;
+  std::string label;
+  double normal_stress = 0.0; ///< Pa: the mean of its normal_stress_kPa column
+  std::vector<double> shear_displacement, shear_stress, vertical_displacement; ///< m, Pa, m
+  bool has_curve = true;
+  double peak_shear_stress = 0.0;     ///< Pa, envelope points only
+  double residual_shear_stress = -1.0; ///< Pa, envelope points only; < 0: not given
+};
+
+/// How precisely the lab measured (one standard deviation of a reading).
+struct LabUncertainty
+{
+  double shear_stress = 1.0e3;          ///< Pa
+  double vertical_displacement = 5.0e-6; ///< m
+};
+
+struct LabDataset
+{
+  std::filesystem::path source; ///< the folder, or the envelope file
+  std::vector<LabTest> tests;   ///< by increasing normal stress
+  bool envelope_only = false;
+  /// From dataset.toml: the test's box, grains, porosity and shear velocity in the config's keys.
+  Overrides known;
+  LabUncertainty uncertainty;
+  /// Every file the reader opened (a blind benchmark checks that no answer key is among them).
+  std::vector<std::filesystem::path> files_read;
+};
+
+/// The normal stresses of the dataset's tests, replicates (within 2 %) counted once, ascending.
+std::vector<double> lab_normal_stresses(const LabDataset& lab);
+
+/// Reads a lab folder (every *.csv in it, and dataset.toml if present) or one envelope CSV file.
+/// Throws ConfigError naming every problem found, one per line: no tests, a missing column,
+/// displacements that do not increase, values that look like metres instead of millimetres or
+/// pascals instead of kilopascals, a single normal stress, an unknown dataset.toml key.
+LabDataset read_lab_dataset(const std::filesystem::path& source);
+} // namespace shearbox

@@ -1,0 +1,294 @@
+// The gap diagnosis' parts against what they must give: curve features read off curves of known
+// shape (with and without reading noise), the fit recovering known parameters from a known
+// signature and preferring the simpler candidate when both explain the gap, the lab reader
+// naming every problem of a bad lab folder, and the blind benchmark's answer key kept out of
+// the diagnosis' reach.
+#include "cli_process.hpp"
+#include "gap/curve_features.hpp"
+#include "gap/gap_candidates.hpp"
+#include "gap/gap_fit.hpp"
+#include "gap/lab_dataset.hpp"
+#include "util/error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <regex>
+
+namespace
+{
+namespace fs = std::filesystem;
+using namespace shearbox;
+using namespace shearbox::test_support;
+
+/// tau rises linearly to 100 kPa at 1 mm, falls to 80 kPa at 2 mm and stays; the cap sinks to
+/// -0.05 mm at 0.5 mm, then rises at dv/du = 0.2 to the end (5 mm); sigma_n = 100 kPa.
+ShearCurve known_curve(double tau_noise, double v_noise, unsigned seed)
+{
+  std::mt19937 random(seed);
+  std::normal_distribution<double> tau_n(0.0, tau_noise), v_n(0.0, v_noise);
+  ShearCurve c;
+  c.normal_stress = 100e3;
+  for (int k = 0; k <= 1000; ++k)
+  {
+    const double u = 5e-3 * k / 1000.0; // m
+    const double mm = 1e3 * u;
+    const double tau = mm <= 1 ? 100e3 * mm : mm <= 2 ? 100e3 - 20e3 * (mm - 1) : 80e3;
+    const double v = mm <= 0.5 ? -0.1e-3 * mm : -0.05e-3 + 0.2 * (u - 0.5e-3);
+    c.shear_displacement.push_back(u);
+    c.shear_stress.push_back(tau + (k ? tau_n(random) : 0.0));
+    c.vertical_displacement.push_back(v + (k ? v_n(random) : 0.0));
+  }
+  return c;
+}
+
+double feature(const FeatureValues& f, const std::string& name) { return f[feature_index(name)]; }
+
+fs::path write(const fs::path& path, const std::string& text)
+{
+  fs::create_directories(path.parent_path());
+  std::ofstream(path) << text;
+  return path;
+}
+
+std::string lab_csv(double sigma_kpa, double u_factor = 1.0, double tau_factor = 1.0)
+{
+  std::string text = "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
+  for (int k = 0; k <= 50; ++k)
+    text += std::to_string(0.1 * k * u_factor) + "," + std::to_string(tau_factor * 0.8 * sigma_kpa * std::min(1.0, k / 10.0)) +
+            "," + std::to_string(0.02 * k * u_factor) + "," + std::to_string(sigma_kpa * tau_factor) + "\n";
+  return text;
+}
+
+std::string read_error(const fs::path& lab)
+{
+  try
+  {
+    (void)read_lab_dataset(lab);
+  }
+  catch (const ConfigError& e)
+  {
+    return e.what();
+  }
+  return "(no error)";
+}
+} // namespace
+
+TEST(GapFeatures, AKnownCurveGivesItsFeatures)
+{
+  const FeatureValues f = curve_features(known_curve(0.0, 0.0, 1));
+  // The smoothing window (0.2 mm, a local linear fit) is exact on straight stretches and rounds a
+  // kink off within it: the peak's level and place, the bottom of the contraction.
+  EXPECT_NEAR(feature(f, "peak_stress_ratio"), 1.0, 0.02);
+  EXPECT_NEAR(feature(f, "peak_displacement"), 1.0, 0.1);
+  EXPECT_NEAR(feature(f, "residual_stress_ratio"), 0.8, 1e-6);
+  EXPECT_NEAR(feature(f, "softening"), 0.2, 0.02);
+  EXPECT_NEAR(feature(f, "initial_stiffness"), 100.0, 3.0); // kPa/mm
+  EXPECT_NEAR(feature(f, "max_contraction"), 0.05, 0.01);
+  EXPECT_NEAR(feature(f, "dilation_rate"), 0.2, 1e-9);
+  EXPECT_NEAR(feature(f, "final_vertical_displacement"), -0.05 + 0.2 * 4.5, 1e-9);
+}
+
+TEST(GapFeatures, ReadingNoiseMovesTheFeaturesLessThanTheirResolution)
+{
+  const FeatureValues clean = curve_features(known_curve(0.0, 0.0, 1));
+  for (unsigned seed = 1; seed <= 5; ++seed)
+  {
+    const FeatureValues noisy = curve_features(known_curve(1e3, 5e-6, seed)); // 1 kPa, 5 um
+    EXPECT_NEAR(feature(noisy, "peak_stress_ratio"), feature(clean, "peak_stress_ratio"), 0.01);
+    EXPECT_NEAR(feature(noisy, "residual_stress_ratio"), feature(clean, "residual_stress_ratio"), 0.005);
+    EXPECT_NEAR(feature(noisy, "peak_displacement"), feature(clean, "peak_displacement"), 0.1);
+    EXPECT_NEAR(feature(noisy, "dilation_rate"), feature(clean, "dilation_rate"), 0.01);
+    EXPECT_NEAR(feature(noisy, "max_contraction"), feature(clean, "max_contraction"), 0.005);
+  }
+}
+
+TEST(GapFeatures, AComparedRangeShorterThanTheCurveCutsIt)
+{
+  const FeatureValues f = curve_features(known_curve(0.0, 0.0, 1), 1.5e-3);
+  EXPECT_NEAR(feature(f, "final_vertical_displacement"), -0.05 + 0.2 * 1.0, 0.01);
+  EXPECT_NEAR(feature(f, "residual_stress_ratio"), 0.93, 0.01) << "the mean over 1.2-1.5 mm";
+}
+
+TEST(GapFeatures, AnEnvelopePointGivesOnlyItsRatios)
+{
+  const FeatureValues f = envelope_point_features(40e3, 36e3, -1.0);
+  EXPECT_DOUBLE_EQ(feature(f, "peak_stress_ratio"), 0.9);
+  EXPECT_TRUE(std::isnan(feature(f, "residual_stress_ratio")));
+  EXPECT_TRUE(std::isnan(feature(f, "dilation_rate")));
+}
+
+namespace
+{
+/// An axis whose probes change feature 1 by `slope` per unit at stress 0 and by `slope / 2` at
+/// stress 1, feature 6 by `dilation` per unit; nothing else.
+SignatureAxis linear_axis(const std::string& name, double slope, double dilation)
+{
+  SignatureAxis a;
+  a.candidate = name;
+  a.key = "material." + name;
+  a.off = 0.0;
+  a.lower = 0.0;
+  a.upper = 2.0;
+  for (double v : {0.0, 0.5, 1.0})
+  {
+    a.values.push_back(v);
+    std::vector<FeatureValues> change(2, FeatureValues(feature_specs().size(), 0.0));
+    change[0][1] = slope * v;
+    change[1][1] = 0.5 * slope * v;
+    change[0][6] = change[1][6] = dilation * v;
+    a.change.push_back(change);
+  }
+  return a;
+}
+
+std::vector<Observation> observed(const SignatureAxis& a, double theta)
+{
+  std::vector<Observation> o;
+  for (std::size_t s = 0; s < 2; ++s)
+    for (std::size_t k : {std::size_t(1), std::size_t(6)})
+      o.push_back({s, k, 1.0 + a.at(theta, s)[k], 1.0, 0.01});
+  return o;
+}
+} // namespace
+
+TEST(GapFit, RecoversTheParameterThatMadeTheGap)
+{
+  const SignatureAxis a = linear_axis("a", 0.2, 0.1);
+  for (double truth : {0.3, 0.8, 1.4}) // inside, at the probes' end, extrapolated beyond it
+  {
+    const CandidateFit fit = fit_candidate("a", {"a"}, {&a}, observed(a, truth));
+    EXPECT_NEAR(fit.values[0], truth, 1e-3);
+    EXPECT_LT(fit.chi2, 1e-6);
+    EXPECT_NEAR(fit.sd[0], 0.01 / std::sqrt(0.04 + 0.01 + 0.02), 0.002) << "sd from the chi2 curvature";
+  }
+}
+
+TEST(GapFit, TwoAxesAddTheirChangesAndBothAreRecovered)
+{
+  const SignatureAxis a = linear_axis("a", 0.2, 0.0), b = linear_axis("b", 0.0, 0.1);
+  std::vector<Observation> o;
+  for (std::size_t s = 0; s < 2; ++s)
+    for (std::size_t k : {std::size_t(1), std::size_t(6)})
+      o.push_back({s, k, 1.0 + a.at(0.6, s)[k] + b.at(1.2, s)[k], 1.0, 0.01});
+  const CandidateFit fit = fit_candidate("a+b", {"a", "b"}, {&a, &b}, o);
+  EXPECT_NEAR(fit.values[0], 0.6, 2e-3);
+  EXPECT_NEAR(fit.values[1], 1.2, 2e-3);
+}
+
+TEST(GapFit, TheInformationCriterionChargesForTheExtraParameter)
+{
+  const SignatureAxis a = linear_axis("a", 0.2, 0.1), b = linear_axis("b", 0.0, 0.1);
+  const auto o = observed(a, 0.5);
+  const CandidateFit one = fit_candidate("a", {"a"}, {&a}, o);
+  const CandidateFit two = fit_candidate("a+b", {"a", "b"}, {&a, &b}, o);
+  EXPECT_LE(two.chi2, one.chi2 + 1e-9);
+  EXPECT_NEAR(two.bic - one.bic, std::log(double(o.size())), 1e-6) << "the pair gains nothing but pays ln n";
+}
+
+TEST(GapFit, AWrongCandidateLeavesTheGap)
+{
+  const SignatureAxis a = linear_axis("a", 0.2, 0.1), b = linear_axis("b", 0.0, -0.1);
+  const auto o = observed(a, 1.0);
+  const CandidateFit wrong = fit_candidate("b", {"b"}, {&b}, o);
+  const double none = gap_chi2({}, {}, o);
+  EXPECT_DOUBLE_EQ(wrong.values[0], 0.0) << "b can only make the dilation gap larger";
+  EXPECT_NEAR(wrong.chi2, none, 1e-9);
+}
+
+TEST(GapLab, ReadsAFolderOfTestsAndItsDatasetFile)
+{
+  const TempDir dir;
+  write(dir / "lab/a.csv", lab_csv(40));
+  write(dir / "lab/b.csv", lab_csv(80));
+  write(dir / "lab/c.csv", lab_csv(80.5));
+  write(dir / "lab/dataset.toml", "[specimen]\ndiameter_min = 1.0e-3\ndiameter_max = 2.0e-3\n[uncertainty]\nshear_stress_kPa = 2.0\n");
+  write(dir / "lab/answer_key.toml", "this is not for the diagnosis");
+  const LabDataset lab = read_lab_dataset(dir / "lab");
+  ASSERT_EQ(lab.tests.size(), 3u);
+  EXPECT_EQ(lab_normal_stresses(lab).size(), 2u) << "80 and 80.5 kPa are replicates";
+  EXPECT_DOUBLE_EQ(lab.tests[0].normal_stress, 40e3);
+  EXPECT_DOUBLE_EQ(lab.tests[0].shear_displacement.back(), 5e-3);
+  EXPECT_DOUBLE_EQ(lab.uncertainty.shear_stress, 2e3);
+  ASSERT_EQ(lab.known.size(), 2u);
+  for (const fs::path& f : lab.files_read)
+    EXPECT_EQ(f.filename().string().find("answer"), std::string::npos) << f << " was read";
+}
+
+TEST(GapLab, ReadsAnEnvelopeFile)
+{
+  const LabDataset lab = read_lab_dataset(fs::path(SHEARBOX_SOURCE_DIR) / "resources/reference/lab_envelope.csv");
+  EXPECT_TRUE(lab.envelope_only);
+  ASSERT_EQ(lab.tests.size(), 3u);
+  EXPECT_DOUBLE_EQ(lab.tests[2].peak_shear_stress, 120e3);
+}
+
+TEST(GapLab, NamesEveryProblemOfABadFolder)
+{
+  const TempDir dir;
+  write(dir / "bad/metres.csv", lab_csv(40, 1e-3));
+  write(dir / "bad/pascals.csv", lab_csv(80, 1.0, 1e3));
+  write(dir / "bad/nocolumn.csv", "shear_displacement_mm,shear_stress_kPa\n0,1\n");
+  std::string back = lab_csv(160);
+  back += "1.0,5,0.1,160\n";
+  write(dir / "bad/back.csv", back);
+  write(dir / "bad/dataset.toml", "[material]\nfriction = 0.5\n");
+  const std::string e = read_error(dir / "bad");
+  EXPECT_TRUE(mentions(e, {"metres.csv", "looks like metres"})) << e;
+  EXPECT_TRUE(mentions(e, {"pascals.csv", "looks like pascals"})) << e;
+  EXPECT_TRUE(mentions(e, {"nocolumn.csv", "vertical_displacement_mm", "normal_stress_kPa"})) << e;
+  EXPECT_TRUE(mentions(e, {"back.csv:53", "goes back"})) << e;
+  EXPECT_TRUE(mentions(e, {"material.friction", "not something the diagnosis takes"})) << e;
+
+  write(dir / "one/a.csv", lab_csv(40));
+  EXPECT_TRUE(mentions(read_error(dir / "one"), {"one normal stress only"}));
+  fs::create_directories(dir / "empty");
+  EXPECT_TRUE(mentions(read_error(dir / "empty"), {"holds no .csv"}));
+  EXPECT_TRUE(mentions(read_error(dir / "missing"), {"does not exist"}));
+}
+
+TEST(GapCandidates, TheShippedFileHasTheNullCandidateAndKnownEffects)
+{
+  const auto candidates = load_candidates(default_candidates_path());
+  ASSERT_FALSE(candidates.empty());
+  EXPECT_EQ(candidates.front().name, "recalibration") << "the null candidate comes first";
+  for (const Candidate& c : candidates)
+    for (const CandidateParameter& p : c.parameters)
+      EXPECT_EQ(p.probes.size(), 2u) << c.name;
+}
+
+TEST(GapCandidates, AFileWithoutTheNullCandidateIsRefused)
+{
+  const TempDir dir;
+  write(dir / "c.toml", "[[candidate]]\nname = \"cohesion\"\n[[candidate.parameter]]\nkey = \"material.surface_tension\"\n"
+                        "off = 0.0\nprobes = [1.0, 2.0]\nlower = 0.0\nupper = 3.0\n");
+  try
+  {
+    (void)load_candidates(dir / "c.toml");
+    FAIL() << "accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_TRUE(mentions(e.what(), {"recalibration"})) << e.what();
+  }
+  write(dir / "d.toml", "[[candidate]]\nname = \"magic\"\n");
+  EXPECT_THROW((void)load_candidates(dir / "d.toml"), ConfigError);
+}
+
+TEST(GapBlindBenchmark, NoSourceOfShearboxNamesTheAnswerKey)
+{
+  // The diagnosis must not be able to read what made the blind data sets.
+  const fs::path root = SHEARBOX_SOURCE_DIR;
+  ASSERT_TRUE(fs::exists(root / "bench/gap_blind/truth/sets.toml"));
+  const std::regex key("gap_blind|truth/|answers\\.csv");
+  for (const char* dir : {"core", "app", "ui", "resources"})
+    for (const auto& entry : fs::recursive_directory_iterator(root / dir))
+      if (entry.is_regular_file())
+      {
+        std::ifstream in(entry.path());
+        const std::string text((std::istreambuf_iterator<char>(in)), {});
+        EXPECT_FALSE(std::regex_search(text, key)) << entry.path() << " names the answer key";
+      }
+}
