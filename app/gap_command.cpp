@@ -38,7 +38,7 @@ struct GapCommandOptions
   double scale = 0.0;
   double max_shear_mm = 8.0;
   int jobs = 0, threads = 0;
-  bool no_rerun = false, overwrite = false, quiet = false;
+  bool no_rerun = false, rerun_held_out = false, prepare = false, overwrite = false, quiet = false;
 };
 
 std::string html(const std::string& text)
@@ -224,6 +224,14 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
        "of what the comparison can resolve (the model's replicate scatter and the lab's reading uncertainty); grey "
        "bars are within two.</p>\n"
     << gap_picture(g) << feature_table(g, g.features);
+  const auto env = [](const Envelope& e) {
+    return std::isfinite(e.cohesion) ? fmt::format("c = {:.1f} kPa, &phi; = {:.1f}&deg;", e.cohesion / 1e3, e.friction_angle)
+                                     : std::string("&ndash;");
+  };
+  p << fmt::format("<table><tr><th>envelope</th><th>lab</th><th>model</th></tr><tr><td class=l>peak</td><td>{}</td><td>{}</td></tr>"
+                   "<tr><td class=l>residual</td><td>{}</td><td>{}</td></tr></table>\n",
+                   env(g.envelopes.lab_peak), env(g.envelopes.model_peak), env(g.envelopes.lab_residual),
+                   env(g.envelopes.model_residual));
   p << "<h2>Which effect</h2>\n<p>Each candidate's parameters fitted to the fitted stresses' features through its "
        "signature; ranked by BIC = &chi;&sup2; + k ln n (k parameters, n observations). An effect is diagnosed only "
        "when its BIC is at least 6 below that of <code>recalibration</code> (re-fitting the model's own parameters) "
@@ -272,7 +280,7 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
 int gap(const GapCommandOptions& c)
 {
   const fs::path out = c.out;
-  if (fs::exists(out / "gap.json") && !c.overwrite)
+  if (fs::exists(out / "gap.json") && !c.overwrite && !c.prepare)
   {
     fmt::print(stderr, "error: {} already holds a diagnosis (gap.json); give --overwrite to replace it (its runs are kept "
                        "and reused)\n", out.string());
@@ -288,6 +296,8 @@ int gap(const GapCommandOptions& c)
   o.scale = c.scale;
   o.max_shear = 1e-3 * c.max_shear_mm;
   o.rerun = !c.no_rerun;
+  o.rerun_held_out_only = c.rerun_held_out;
+  o.prepare_only = c.prepare;
   const int cores = std::max(1, int(std::thread::hardware_concurrency()));
   o.jobs = c.jobs > 0 ? c.jobs : cores;
   o.threads = c.threads > 0 ? c.threads : std::max(1, cores / o.jobs);
@@ -349,6 +359,14 @@ int gap(const GapCommandOptions& c)
   }
   if (line_open)
     fmt::print(stderr, "\n");
+  if (c.prepare)
+  {
+    fmt::print("{}\n", g.signature_dir.string());
+    fmt::print(stderr, "signature study written; run it with\n  shearbox study {} --out {}\n(or one case per batch task "
+                       "with --case K), then run this command again without --prepare\n",
+               (g.signature_dir / "study.toml").string(), g.signature_dir.string());
+    return ok;
+  }
   std::vector<std::string> problems;
   const std::vector<Figure> figures = stress_figures(g, out, problems);
   try
@@ -395,6 +413,8 @@ void add_gap_command(CLI::App& app, int& exit_code)
   cmd->add_option("-j,--jobs", o->jobs, "Simulations at once (default: the cores)");
   cmd->add_option("--threads", o->threads, "Solver threads per simulation (default: cores / jobs)");
   cmd->add_flag("--no-rerun", o->no_rerun, "Do not re-run the model with the verdict (the held-out gap is then not re-measured)");
+  cmd->add_flag("--rerun-held-out-only", o->rerun_held_out, "Re-run only at the held-out stresses (what the judgement needs)");
+  cmd->add_flag("--prepare", o->prepare, "Write the signature study, print its folder and stop (to run its cases elsewhere)");
   cmd->add_flag("--overwrite", o->overwrite, "Replace the diagnosis in --out (its runs are reused)");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress lines");
   cmd->footer("Interrupted (Ctrl-C), it continues where it stopped when run again. See docs/gap.md.");

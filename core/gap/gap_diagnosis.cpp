@@ -101,6 +101,25 @@ std::string value_text(double v)
   return t.find_first_of(".eEn") == std::string::npos ? t + ".0" : t;
 }
 
+Envelope fit_envelope(const std::vector<double>& sigma, const std::vector<double>& ratio)
+{
+  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t i = 0; i < sigma.size(); ++i)
+    if (std::isfinite(ratio[i]))
+    {
+      const double tau = ratio[i] * sigma[i];
+      n += 1;
+      sx += sigma[i];
+      sy += tau;
+      sxx += sigma[i] * sigma[i];
+      sxy += sigma[i] * tau;
+    }
+  if (n < 2 || n * sxx - sx * sx <= 0)
+    return {nan, nan};
+  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  return {(sy - slope * sx) / n, std::atan(slope) * 180.0 / M_PI};
+}
+
 struct RerunCase
 {
   std::string name;
@@ -109,9 +128,13 @@ struct RerunCase
 
 /// Writes and runs the study of the verdict at its fitted values; returns the curves per stress.
 std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& signature_dir,
-                                           const RerunCase& c, const std::vector<double>& stresses,
-                                           std::int64_t seed)
+                                           const RerunCase& c, const std::vector<double>& all_stresses,
+                                           const std::vector<bool>& held_out, std::int64_t seed)
 {
+  std::vector<double> stresses;
+  for (std::size_t i = 0; i < all_stresses.size(); ++i)
+    if (!o.rerun_held_out_only || held_out[i])
+      stresses.push_back(all_stresses[i]);
   const fs::path dir = o.out / "rerun";
   fs::create_directories(dir);
   fs::copy_file(signature_dir / "model.toml", dir / "model.toml", fs::copy_options::overwrite_existing);
@@ -136,11 +159,15 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
   run.stop = o.stop;
   run.on_progress = o.on_progress;
   (void)run_study(cases, run);
-  std::vector<std::vector<CurvePoint>> curves(stresses.size());
+  std::vector<std::vector<CurvePoint>> curves(all_stresses.size());
   for (const CaseResult& r : load_study_results(dir))
-    for (std::size_t i = 0; i < stresses.size(); ++i)
-      if (r.complete() && r.name == cases[i].name)
-        curves[i] = r.curve;
+    for (std::size_t i = 0, j = 0; i < all_stresses.size(); ++i)
+      if (!o.rerun_held_out_only || held_out[i])
+      {
+        if (r.complete() && r.name == cases[j].name)
+          curves[i] = r.curve;
+        ++j;
+      }
   return curves;
 }
 } // namespace
@@ -247,6 +274,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   g.seeds = o.seeds.size();
   say(o, fmt::format("signature: {} in {}", g.lab.envelope_only ? "envelope points" : "curves", g.signature_dir.string()));
   const std::vector<StudyCase> cases = prepare_signature_study(request, g.signature_dir);
+  if (o.prepare_only)
+    return g;
   {
     StudyRunOptions run;
     run.out = g.signature_dir;
@@ -278,7 +307,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     {
       if (t->has_curve)
       {
-        range[i] = std::min(g.shear_distance, t->shear_displacement.back() - t->shear_displacement.front());
+        range[i] = std::min(range[i], t->shear_displacement.back() - t->shear_displacement.front());
         ShearCurve c{t->shear_displacement, t->shear_stress, t->vertical_displacement, t->normal_stress};
         rows.push_back(curve_features(c, range[i]));
         g.curves[i].lab.push_back(std::move(c));
@@ -354,6 +383,19 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         observations.push_back({i, k, f.lab, f.sim, f.sigma});
     }
 
+  {
+    std::vector<double> lp, mp, lr, mr;
+    for (std::size_t i = 0; i < ns; ++i)
+    {
+      lp.push_back(lab_features[i][feature_index("peak_stress_ratio")]);
+      mp.push_back(model_mean[i][feature_index("peak_stress_ratio")]);
+      lr.push_back(lab_features[i][feature_index("residual_stress_ratio")]);
+      mr.push_back(model_mean[i][feature_index("residual_stress_ratio")]);
+    }
+    g.envelopes = {fit_envelope(g.stresses, lp), fit_envelope(g.stresses, mp), fit_envelope(g.stresses, lr),
+                   fit_envelope(g.stresses, mr)};
+  }
+
   // One axis per candidate parameter, from its probes.
   std::map<std::string, std::vector<SignatureAxis>> axes;
   double baseline_porosity = 0.0;
@@ -410,6 +452,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       }
       axis.lower = std::min(axis.lower, points.front().first);
       axis.upper = std::max(axis.upper, points.back().first);
+      // The model's own packing is the densest its preparation gives: a porosity is fitted above it.
+      if (p.off == OffValue::InitialPorosity)
+        axis.lower = axis.off;
       for (auto& [v, change] : points)
       {
         axis.values.push_back(v);
@@ -563,13 +608,13 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     for (std::size_t a = 0; a < verdict_effect.fit.keys.size(); ++a)
       c.overrides.emplace_back(verdict_effect.fit.keys[a], verdict_effect.fit.values[a]);
     say(o, fmt::format("re-running the model with {} at its fitted values", g.verdict));
-    const auto after = rerun(o, g.signature_dir, c, g.stresses, o.seeds.front());
+    const auto after = rerun(o, g.signature_dir, c, g.stresses, g.held_out, o.seeds.front());
     if (o.stop && o.stop->load())
       throw GapInterrupted("interrupted while the re-run ran; run the same command again to continue");
     for (std::size_t i = 0; i < ns; ++i)
     {
       g.curves[i].after = after[i];
-      if (after[i].empty())
+      if (after[i].empty() && (!o.rerun_held_out_only || g.held_out[i]))
         g.notes.push_back(fmt::format("The re-run at {} kPa did not complete (see {}).", g.stresses[i] / 1e3,
                                       (o.out / "rerun").string()));
     }

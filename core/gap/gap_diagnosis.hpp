@@ -37,6 +37,10 @@ struct GapOptions
   double scale = 0.0;               ///< grain up-scaling of the model; 0: the model's own
   double max_shear = 0.008;         ///< m, the longest shear the model runs
   bool rerun = true;                ///< re-run the best candidate (false: the linearised answer only)
+  bool rerun_held_out_only = false; ///< re-run at the held-out stresses only (no "after" figure elsewhere)
+  /// Write the signature study and stop (GapDiagnosis::signature_dir says where), so that its
+  /// cases can run elsewhere, e.g. as a cluster's batch array.
+  bool prepare_only = false;
   int jobs = 1, threads = 1;
   const std::atomic<bool>* stop = nullptr;
   std::function<void(const std::string&)> on_message;      ///< a stage begins, a note
@@ -62,6 +66,19 @@ struct RankedEffect
   double explained_stress = 0.0, explained_dilation = 0.0; ///< the same on each curve (NaN: no gap there)
 };
 
+/// tau = c + sigma_n tan(phi), least squares through the per-stress means (NaN with fewer than two).
+struct Envelope
+{
+  double cohesion = 0.0; ///< Pa
+  double friction_angle = 0.0; ///< degrees
+};
+
+/// Lab and model envelopes of the peak and of the residual.
+struct GapEnvelopes
+{
+  Envelope lab_peak, model_peak, lab_residual, model_residual;
+};
+
 struct StressCurves
 {
   double normal_stress = 0.0;
@@ -80,6 +97,7 @@ struct GapDiagnosis
   std::vector<bool> held_out;     ///< per stress
   std::size_t seeds = 0;
   std::vector<FeatureGap> features;       ///< lab against the model as it is (mean over the seeds)
+  GapEnvelopes envelopes;
   std::vector<RankedEffect> effects;      ///< best first: the verdict, then by BIC
   std::string verdict;                    ///< an effect, a pair "a+b", "recalibration" or "none"
   std::string verdict_text;               ///< the verdict in a sentence

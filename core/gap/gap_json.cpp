@@ -54,6 +54,14 @@ toml::array per_stress(const GapDiagnosis& g, const std::vector<FeatureGap>& fea
 }
 } // namespace
 
+toml::table envelope(const Envelope& e)
+{
+  toml::table t;
+  put(t, "c_kPa", e.cohesion / 1e3);
+  put(t, "phi_deg", e.friction_angle);
+  return t;
+}
+
 std::string gap_json(const GapDiagnosis& g)
 {
   toml::array effects;
@@ -98,6 +106,10 @@ std::string gap_json(const GapDiagnosis& g)
     {"criterion", "BIC = chi2 + k ln n over the fitted features at the fitted stresses; an effect is diagnosed "
                   "when its BIC is at least 6 below that of recalibration and it fits neither curve worse"},
     {"features", per_stress(g, g.features, false)},
+    {"envelopes", toml::table{{"lab_peak", envelope(g.envelopes.lab_peak)},
+                              {"model_peak", envelope(g.envelopes.model_peak)},
+                              {"lab_residual", envelope(g.envelopes.lab_residual)},
+                              {"model_residual", envelope(g.envelopes.model_residual)}}},
     {"effects", std::move(effects)},
     {"verdict", g.verdict},
     {"verdict_text", g.verdict_text},

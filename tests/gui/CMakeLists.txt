@@ -16,7 +16,7 @@ foreach(test_function
     controllerPauseStepResumeStop controllerResetAndRestartAtAnyMoment
     controllerRunsToCompletionAndReplays windowContinuesARunFromItsCheckpoint
     formRefusesInvalidParameter formShowsAndTakesTheUnitsPeopleThinkIn windowShowsLiveRun
-    draggingTheViewDrawsChainsAsLinesAndCylindersWhenItStops lessonRunsItsCasesOneAfterAnotherAndShowsEach
+    draggingTheViewDrawsChainsAsLinesAndCylindersWhenItStops lessonRunsItsCasesOneAfterAnotherAndShowsEach windowShowsAGapDiagnosis
     executableRunsDemoAndTakesScreenshot)
   if(XVFB_RUN)
     add_test(NAME gui.${test_function}

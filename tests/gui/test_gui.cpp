@@ -3,6 +3,7 @@
 // real window under Xvfb (pixels of the 3D view and the plots). Run under xvfb-run (see
 // CMakeLists.txt): the VTK widgets need a real GLX context.
 #include "gui/curve_view.hpp"
+#include "gui/gap_panel.hpp"
 #include "gui/lesson_panel.hpp"
 #include "gui/main_window.hpp"
 #include "gui/parameter_form.hpp"
@@ -13,6 +14,7 @@
 
 #include <QLineEdit>
 
+#include "gap/gap_json.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
 #include "io/results_file.hpp"
@@ -463,6 +465,57 @@ private slots:
     window.curve_view().render_now();
     QVERIFY(window.grab_window_image().save(screenshot_path("lesson_window.png")));
     qunsetenv("SHEARBOX_LESSONS_DIR");
+  }
+
+  void windowShowsAGapDiagnosis()
+  {
+    // A diagnosis as shearbox gap writes it (its own writer), with a figure beside it.
+    GapDiagnosis g;
+    g.lab.source = "lab";
+    g.stresses = {40e3, 80e3};
+    g.held_out = {false, true};
+    g.seeds = 3;
+    g.features = {{40e3, "peak_stress_ratio", 0.9, 1.06, 0.03, true, true}, {40e3, "dilation_rate", 0.30, 0.33, 0.04, true, false},
+                  {80e3, "peak_stress_ratio", 0.8, 1.02, 0.03, false, true}};
+    RankedEffect cohesion, recal;
+    cohesion.fit = {"cohesion", {"cohesion"}, {"material.surface_tension"}, {12.5}, {2.0}, 3.0, 2.0, 1.0, 5.0, 4};
+    cohesion.delta_bic = -9.0;
+    cohesion.explained_fraction = 0.8;
+    recal.fit = {"recalibration", {"recalibration"}, {"material.friction", "material.rolling_friction"}, {0.2, 0.3}, {0.01, 0.02}, 12.0, 8.0, 4.0, 14.0, 4};
+    g.effects = {cohesion, recal};
+    g.verdict = "cohesion";
+    g.verdict_text = "The gap is attributed to cohesion.";
+    g.gap_before = 4.0;
+    g.gap_after = 1.2;
+    g.reran = true;
+    QTemporaryDir dir;
+    const std::filesystem::path json = dir.filePath("gap.json").toStdString();
+    std::ofstream(json) << gap_json(g);
+    QImage picture(600, 220, QImage::Format_RGB32);
+    picture.fill(Qt::white);
+    QVERIFY(picture.save(dir.filePath("gap_40kPa.png")));
+
+    gui::MainWindow window;
+    window.resize(1500, 950);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    const QString error = window.open_file(json, true);
+    QVERIFY2(error.isEmpty(), qPrintable(error));
+    gui::GapPanel& panel = window.gap_panel();
+    QVERIFY(panel.isVisible());
+    QVERIFY(panel.verdict().contains("cohesion"));
+    QCOMPARE(panel.effect_count(), 2);
+    QCOMPARE(panel.significant_count(), 2);
+    QCOMPARE(panel.figure_count(), 1);
+    QVERIFY(window.grab_window_image().save(screenshot_path("gap_window.png")));
+
+    // Not a diagnosis: said, and the panel keeps what it showed.
+    const std::filesystem::path other = dir.filePath("other.json").toStdString();
+    std::ofstream(other) << "{\"claims\": []}";
+    QVERIFY(window.open_file(other, true).contains("not a gap diagnosis"));
+    std::ofstream(dir.filePath("broken.json").toStdString()) << "{ not json";
+    QVERIFY(window.open_file(dir.filePath("broken.json").toStdString(), true).contains("not JSON"));
+    QCOMPARE(panel.effect_count(), 2);
   }
 
   void executableRunsDemoAndTakesScreenshot()

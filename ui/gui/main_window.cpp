@@ -3,6 +3,7 @@
 #include "io/checkpoint_file.hpp"
 
 #include "gui/curve_view.hpp"
+#include "gui/gap_panel.hpp"
 #include "gui/lesson_panel.hpp"
 #include "gui/parameter_form.hpp"
 #include "gui/presets.hpp"
@@ -47,6 +48,7 @@ MainWindow::MainWindow(QWidget* parent)
   form_ = new ParameterForm;
   replay_ = new ReplayPanel;
   lesson_ = new LessonPanel;
+  gap_ = new GapPanel;
   log_ = new QPlainTextEdit;
   log_->setReadOnly(true);
   log_->setMaximumBlockCount(2000);
@@ -55,6 +57,7 @@ MainWindow::MainWindow(QWidget* parent)
   side_->addTab(form_, "Parameters");
   side_->addTab(replay_, "Replay");
   side_->addTab(lesson_, "Lesson");
+  side_->addTab(gap_, "Gap");
   side_->addTab(log_, "Messages");
   side_->setMinimumWidth(400);
 
@@ -110,7 +113,7 @@ MainWindow::~MainWindow() = default;
 void MainWindow::build_actions()
 {
   QMenu* file = menuBar()->addMenu("&File");
-  file->addAction("&Open config, results or checkpoint...", this, &MainWindow::choose_and_open, QKeySequence(QKeySequence::Open));
+  file->addAction("&Open config, results, checkpoint or gap diagnosis...", this, &MainWindow::choose_and_open, QKeySequence(QKeySequence::Open));
   save_ = file->addAction("&Save results...", this, &MainWindow::choose_and_save, QKeySequence(QKeySequence::Save));
   file->addAction("Load &lab curve (CSV)...", this, &MainWindow::choose_lab_curve);
   file->addAction("&Export view and plots (PNG)...", this, &MainWindow::choose_and_export);
@@ -174,6 +177,13 @@ QString MainWindow::open_file(const std::filesystem::path& path, bool quiet)
   QString error;
   try
   {
+    if (path.extension() == ".json")
+    {
+      gap_->open(path); // a diagnosis of `shearbox gap`: shown in its tab, the run is not touched
+      side_->setCurrentWidget(gap_);
+      log(QString("gap diagnosis %1").arg(QString::fromStdString(path.string())));
+      return error;
+    }
     if (path.extension() == ".h5")
     {
       if (controller_->state() == RunState::Running || controller_->state() == RunState::Paused)
@@ -491,7 +501,7 @@ void MainWindow::save_results(const std::filesystem::path& path, bool overwrite)
 void MainWindow::choose_and_open()
 {
   const QString file = QFileDialog::getOpenFileName(this, "Open", QString::fromStdString(presets_directory().string()),
-                                                    "Configs, results and checkpoints (*.toml *.h5);;All files (*)");
+                                                    "Configs, results, checkpoints and gap diagnoses (*.toml *.h5 *.json);;All files (*)");
   if (!file.isEmpty())
     open_file(file.toStdString());
 }

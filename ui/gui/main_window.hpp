@@ -22,6 +22,7 @@ namespace shearbox::gui
 class CurveView;
 class LessonPanel;
 struct LessonRun;
+class GapPanel;
 class ParameterForm;
 class ReplayPanel;
 class SpecimenView;
@@ -53,6 +54,7 @@ public:
   [[nodiscard]] ParameterForm& parameter_form() { return *form_; }
   [[nodiscard]] ReplayPanel& replay_panel() { return *replay_; }
   [[nodiscard]] LessonPanel& lesson_panel() { return *lesson_; }
+  [[nodiscard]] GapPanel& gap_panel() { return *gap_; }
   /// Runs the chosen lesson's cases one after the other; false (with the reason in the status
   /// bar) if a run is in progress or the lesson cannot be read.
   bool start_lesson();
@@ -91,6 +93,7 @@ private:
   ParameterForm* form_ = nullptr;
   ReplayPanel* replay_ = nullptr;
   LessonPanel* lesson_ = nullptr;
+  GapPanel* gap_ = nullptr;
   std::vector<LessonRun> lesson_queue_; ///< the lesson's runs still to start
   QString lesson_run_;                  ///< label of the lesson run in progress, "" if none
   int lesson_total_ = 0;
