@@ -250,6 +250,40 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
                      html(e.fit.name), values, pct(e.explained_fraction), pct(e.explained_stress), pct(e.explained_dilation),
                      e.fit.chi2, e.fit.bic, e.delta_bic);
   }
+  p << "</table>\n";
+  // The evidence behind the fits: what each probe did to the features, in units of the scatter.
+  p << "<h3>The measured signature</h3>\n<p>Each probe's change of the fitted features from the model's own run on "
+       "the same packing seed, divided by the replicate scatter s of the feature (|change/s| &gt; 2 in bold).</p>\n"
+       "<table><tr><th class=l>candidate</th><th class=l>parameter</th><th>value (model's)</th><th>&sigma;n (kPa)</th>";
+  const auto& specs = feature_specs();
+  for (const auto& f : specs)
+    if (f.fitted)
+      p << "<th>" << html(f.name) << "</th>";
+  p << "</tr>\n";
+  for (const SignatureAxis& a : g.signature)
+    for (std::size_t v = 0; v < a.values.size(); ++v)
+    {
+      if (a.values[v] == a.off)
+        continue;
+      for (std::size_t i = 0; i < g.stresses.size(); ++i)
+      {
+        p << fmt::format("<tr><td class=l>{}</td><td class=l>{}</td><td>{} ({})</td><td>{:g}</td>", html(a.candidate),
+                         html(a.key), number(a.values[v]), number(a.off), g.stresses[i] / 1e3);
+        for (std::size_t k = 0; k < specs.size(); ++k)
+        {
+          if (!specs[k].fitted)
+            continue;
+          const double z = g.scatter.size() > k && g.scatter[k] > 0 ? a.change[v][i][k] / g.scatter[k] : std::nan("");
+          if (!std::isfinite(z))
+            p << "<td>&ndash;</td>";
+          else if (std::abs(z) > 2)
+            p << fmt::format("<td><b>{:+.1f}</b></td>", z);
+          else
+            p << fmt::format("<td>{:+.1f}</td>", z);
+        }
+        p << "</tr>\n";
+      }
+    }
   p << "</table>\n<h3>What no candidate explains</h3>\n";
   if (g.unexplained.empty())
     p << "<p>Nothing: after the verdict's fit every feature of the fitted stresses is within two standard deviations.</p>\n";

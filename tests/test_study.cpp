@@ -145,6 +145,21 @@ TEST(StudyCli, ListAndOneCaseOfABatchArray)
   EXPECT_TRUE(mentions(beyond.err, {"--case 3", "cases 0 to 2"}));
 }
 
+TEST(StudyCli, AnEditedStudyDoesNotTakeTheFinishedCasesOfItsOldConfiguration)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\n"));
+  const Outcome first = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  ASSERT_EQ(first.exit_code, 0) << shown(first);
+  const std::string curve = read_file(dir / "out/cases/s/a/curves.csv");
+  // Same case name, another value: the finished case is not this one.
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\nmaterial.rolling_friction = 0.5\n"));
+  const Outcome edited = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
+  EXPECT_EQ(edited.exit_code, 2) << shown(edited);
+  EXPECT_TRUE(mentions(edited.err, {"s/a: FAILED", "another configuration", "material.rolling_friction"})) << shown(edited);
+  EXPECT_EQ(read_file(dir / "out/cases/s/a/curves.csv"), curve) << "the old case is left as it was";
+}
+
 TEST(StudyCli, AFailingCaseIsReportedAndTheOthersRun)
 {
   const TempDir dir;

@@ -12,16 +12,17 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 out=$(mkdir -p "$1" && cd "$1" && pwd)
 shearbox=${SHEARBOX:-$root/build/app/shearbox}
-"$shearbox" study "$here/truth/sets.toml" --out "$out/runs" --jobs "${JOBS:-2}" --threads 1
+# EXPORT_ONLY=1: export the sets whose tests are complete, without running anything.
+[[ "${EXPORT_ONLY:-0}" == 1 ]] || "$shearbox" study "$here/truth/sets.toml" --out "$out/runs" --jobs "${JOBS:-2}" --threads 1
 
-noise_seed=7
 for case in "$out"/runs/cases/blind/*/; do
+  grep -q "status = 'complete'" "$case/status.toml" 2>/dev/null || continue
   name=$(basename "$case")            # setNN_normal_stress=40000_seed=101
   set=${name%%_*}
   stress=$(echo "$name" | sed -E 's/.*normal_stress=([0-9]+).*/\1/')
   lab="$out/labs/$set"
   mkdir -p "$lab"
-  noise_seed=$((noise_seed + 1))
+  noise_seed=$((10#${set#set} * 1000 + stress / 1000))   # fixed per set and stress
   # curves.csv: shear_displacement_mm,shear_stress_kPa,normal_stress_kPa,vertical_displacement_mm,...
   awk -F, -v seed="$noise_seed" '
     function gauss() { return sqrt(-2 * log(1 - rand())) * cos(6.283185307179586 * rand()) }

@@ -89,10 +89,19 @@ FeatureValues mean_of(const std::vector<FeatureValues>& rows)
   return m;
 }
 
-std::string sanitized(std::string name)
+/// The re-run's case name: the verdict and a digest of its values, so that a later fit with other
+/// values gets a case of its own instead of meeting this one.
+std::string rerun_case_name(std::string name, const Overrides& overrides)
 {
   std::replace(name.begin(), name.end(), '+', '_');
-  return name;
+  std::uint64_t h = 1469598103934665603ull;
+  for (const auto& [key, value] : overrides)
+    for (unsigned char ch : key + "=" + format_case_value(value) + ";")
+    {
+      h ^= ch;
+      h *= 1099511628211ull;
+    }
+  return fmt::format("{}-{:08x}", name, h & 0xffffffffu);
 }
 
 std::string value_text(double v)
@@ -144,7 +153,7 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
   std::string text = fmt::format("# The model re-run with the diagnosed effect at its fitted values (shearbox gap).\n"
                                  "[study]\nname = \"rerun\"\nbase = \"model.toml\"\nseeds = [{}]\nkeep = [\"curves\"]\n"
                                  "[grid]\ntest.normal_stress = [{}]\n\n[[case]]\nname = \"{}\"\n",
-                                 seed, fmt::join(s, ", "), sanitized(c.name));
+                                 seed, fmt::join(s, ", "), rerun_case_name(c.name, c.overrides));
   for (const auto& [key, value] : c.overrides)
     text += fmt::format("{} = {}\n", key,
                         std::holds_alternative<std::string>(value) ? fmt::format("\"{}\"", std::get<std::string>(value))
@@ -220,6 +229,14 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       g.notes.push_back(fmt::format("The lab's porosity ({}) is known: the model is prepared at it and "
                                     "`density` is not a candidate.", format_case_value(value)));
     }
+    if (key == "box.gap")
+    {
+      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
+                                      [](const Candidate& c) { return c.name == "box_gap"; }),
+                       candidates.end());
+      g.notes.push_back(fmt::format("The lab's box gap ({} m) is known: the model runs with it and `box_gap` is "
+                                    "not a candidate.", format_case_value(value)));
+    }
     lab_diameters = lab_diameters || key == "specimen.diameter_min" || key == "specimen.diameter_max";
     model.set(key, value);
   }
@@ -228,7 +245,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   if (lab_diameters && o.scale <= 0.0)
   {
     const double base = 0.5 * (model.real("specimen.diameter_min") + model.real("specimen.diameter_max"));
-    model.set("specimen.scale", std::max(lab_scale, default_grain / base));
+    // Rounded to 1e-6 so that 3 * d / d is 3 and the same model is the same signature.
+    model.set("specimen.scale", std::round(1e6 * std::max(lab_scale, default_grain / base)) / 1e6);
   }
   if (o.scale > 0.0)
     model.set("specimen.scale", o.scale);
@@ -465,6 +483,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     if (!usable)
       axes.erase(c.name);
   }
+  for (const auto& [name, list] : axes)
+    g.signature.insert(g.signature.end(), list.begin(), list.end());
+  g.scatter = scatter;
   if (!axes.count("recalibration"))
     throw SimulationError("no probe of the null candidate `recalibration` completed; the diagnosis cannot weigh "
                           "an effect against a re-fit");

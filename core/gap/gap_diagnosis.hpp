@@ -99,6 +99,8 @@ struct GapDiagnosis
   std::vector<FeatureGap> features;       ///< lab against the model as it is (mean over the seeds)
   GapEnvelopes envelopes;
   std::vector<RankedEffect> effects;      ///< best first: the verdict, then by BIC
+  std::vector<SignatureAxis> signature;   ///< each candidate parameter's measured changes
+  FeatureValues scatter;                  ///< the model's replicate scatter of each feature (pooled)
   std::string verdict;                    ///< an effect, a pair "a+b", "recalibration" or "none"
   std::string verdict_text;               ///< the verdict in a sentence
   std::vector<std::string> unexplained;   ///< features still significant after the best fit

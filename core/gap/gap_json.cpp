@@ -85,6 +85,27 @@ std::string gap_json(const GapDiagnosis& g)
     put(t, "explained_dilation", e.explained_dilation);
     effects.push_back(std::move(t));
   }
+  // The measured signature: each probe's change of every feature at each stress.
+  toml::array signature;
+  for (const SignatureAxis& a : g.signature)
+    for (std::size_t v = 0; v < a.values.size(); ++v)
+    {
+      if (a.values[v] == a.off)
+        continue;
+      toml::array per_stress_changes;
+      for (std::size_t i = 0; i < g.stresses.size(); ++i)
+      {
+        toml::table change;
+        for (std::size_t k = 0; k < feature_specs().size(); ++k)
+          put(change, feature_specs()[k].name, a.change[v][i][k]);
+        per_stress_changes.push_back(toml::table{{"normal_stress_kPa", g.stresses[i] / 1e3}, {"change", std::move(change)}});
+      }
+      signature.push_back(toml::table{{"candidate", a.candidate}, {"key", a.key}, {"value", a.values[v]},
+                                      {"off", a.off}, {"stresses", std::move(per_stress_changes)}});
+    }
+  toml::table scatter;
+  for (std::size_t k = 0; k < g.scatter.size(); ++k)
+    put(scatter, feature_specs()[k].name, g.scatter[k]);
   toml::array unexplained, notes;
   for (const auto& u : g.unexplained)
     unexplained.push_back(u);
@@ -111,6 +132,8 @@ std::string gap_json(const GapDiagnosis& g)
                               {"lab_residual", envelope(g.envelopes.lab_residual)},
                               {"model_residual", envelope(g.envelopes.model_residual)}}},
     {"effects", std::move(effects)},
+    {"signature", std::move(signature)},
+    {"replicate_scatter", std::move(scatter)},
     {"verdict", g.verdict},
     {"verdict_text", g.verdict_text},
     {"unexplained", std::move(unexplained)},

@@ -2,6 +2,8 @@
 
 #include "study/case_runner.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint_file.hpp"
+#include "io/config.hpp"
 #include "util/error.hpp"
 
 #include <fmt/format.h>
@@ -74,7 +76,30 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   {
     const CaseFiles files(case_directory(o.out, cases.at(k)));
     CaseOutcome outcome{k, {}, false};
-    const auto record = read_case_record(files.record);
+    auto record = read_case_record(files.record);
+    // A finished case of another configuration (the study file was edited) is not this case:
+    // refused, never taken for it and never overwritten.
+    if (record && record->status == "complete")
+    {
+      std::vector<std::string> differ;
+      try
+      {
+        differ = differing_parameters(load_config(files.config), case_parameters(cases.at(k)));
+      }
+      catch (const ConfigError& e)
+      {
+        differ = {fmt::format("its config.toml cannot be read: {}", e.what())};
+      }
+      if (!differ.empty())
+      {
+        record->status = "failed";
+        record->error = fmt::format("{} holds a finished case of another configuration ({}); give the study another "
+                                    "--out directory, or remove that case's directory to run it again",
+                                    files.dir.string(), fmt::join(differ, "; "));
+        if (o.on_case_end)
+          o.on_case_end(cases.at(k), *record);
+      }
+    }
     if (record && (record->status == "complete" || (record->status == "failed" && !o.retry_failed)))
     {
       if (!fs::exists(files.description)) // a case of a study run before case.toml existed
