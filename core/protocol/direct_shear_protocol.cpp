@@ -712,9 +712,13 @@ bool DirectShearProtocol::run_stage(const RunLimit& limit)
   while (!stage_done())
   {
     run_chunk();
-    if (stopped_)
+    // Neither a stop nor a checkpoint falls on a stage's last chunk: the stage change that follows
+    // records points from the last step's contact forces, which a checkpoint does not hold, so a
+    // run continued from there would record zeros (coordination number, unbalanced ratio).
+    const bool last_chunk = stage_done();
+    if (stopped_ && !last_chunk)
       return false;
-    if (chunk_callback_)
+    if (chunk_callback_ && !last_chunk)
       chunk_callback_(*this);
     if (limit.at_step && simulation_->step_count() >= *limit.at_step)
       return false;
