@@ -2,6 +2,7 @@
 // DIR/index.html with a picture of the gap and, with the UI built, one figure per normal stress
 // (lab, the model as it is, the model with the diagnosed effect).
 #include "commands.hpp"
+#include "html_text.hpp"
 #include "study_progress_line.hpp"
 
 #include "gap/gap_diagnosis.hpp"
@@ -40,14 +41,6 @@ struct GapCommandOptions
   int jobs = 0, threads = 0;
   bool no_rerun = false, rerun_held_out = false, prepare = false, overwrite = false, quiet = false;
 };
-
-std::string html(const std::string& text)
-{
-  std::string out;
-  for (char c : text)
-    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return out;
-}
 
 std::string number(double v, int digits = 3)
 {

@@ -2,6 +2,7 @@
 // (DIR/report/), the claim verdicts in DIR/claims.json, and a table of every case. See
 // docs/studies.md.
 #include "commands.hpp"
+#include "html_text.hpp"
 
 #include "figure/figure_renderer.hpp"
 #include "io/atomic_file.hpp"
@@ -31,14 +32,6 @@ struct ReportOptions
   std::string dir;
   std::string lab;
 };
-
-std::string html(const std::string& text)
-{
-  std::string out;
-  for (char c : text)
-    out += c == '<' ? "&lt;" : c == '>' ? "&gt;" : c == '&' ? "&amp;" : c == '"' ? "&quot;" : std::string(1, c);
-  return out;
-}
 
 double number(const ParameterValue& v)
 {

@@ -5,6 +5,7 @@
 #include "io/atomic_file.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
+#include "util/stable_digest.hpp"
 
 #include <fmt/format.h>
 
@@ -94,20 +95,22 @@ FeatureValues mean_of(const std::vector<FeatureValues>& rows)
 std::string rerun_case_name(std::string name, const Overrides& overrides)
 {
   std::replace(name.begin(), name.end(), '+', '_');
-  std::uint64_t h = 1469598103934665603ull;
+  std::string values;
   for (const auto& [key, value] : overrides)
-    for (unsigned char ch : key + "=" + format_case_value(value) + ";")
-    {
-      h ^= ch;
-      h *= 1099511628211ull;
-    }
-  return fmt::format("{}-{:08x}", name, h & 0xffffffffu);
+    values += key + "=" + format_case_value(value) + ";";
+  return fmt::format("{}-{:08x}", name, fnv1a(values) & 0xffffffffu);
 }
 
-std::string value_text(double v)
+/// Runs (or finds done) the cases of a study the diagnosis wrote into `dir`.
+void run_cases(const GapOptions& o, const fs::path& dir, const std::vector<StudyCase>& cases)
 {
-  const std::string t = fmt::format("{}", v);
-  return t.find_first_of(".eEn") == std::string::npos ? t + ".0" : t;
+  StudyRunOptions run;
+  run.out = dir;
+  run.jobs = o.jobs;
+  run.threads_per_case = o.threads;
+  run.stop = o.stop;
+  run.on_progress = o.on_progress;
+  (void)run_study(cases, run);
 }
 
 Envelope fit_envelope(const std::vector<double>& sigma, const std::vector<double>& ratio)
@@ -149,25 +152,16 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
   fs::copy_file(signature_dir / "model.toml", dir / "model.toml", fs::copy_options::overwrite_existing);
   std::vector<std::string> s;
   for (double x : stresses)
-    s.push_back(value_text(x));
+    s.push_back(study_value_text(x));
   std::string text = fmt::format("# The model re-run with the diagnosed effect at its fitted values (shearbox gap).\n"
                                  "[study]\nname = \"rerun\"\nbase = \"model.toml\"\nseeds = [{}]\nkeep = [\"curves\"]\n"
                                  "[grid]\ntest.normal_stress = [{}]\n\n[[case]]\nname = \"{}\"\n",
                                  seed, fmt::join(s, ", "), rerun_case_name(c.name, c.overrides));
   for (const auto& [key, value] : c.overrides)
-    text += fmt::format("{} = {}\n", key,
-                        std::holds_alternative<std::string>(value) ? fmt::format("\"{}\"", std::get<std::string>(value))
-                        : std::holds_alternative<double>(value)    ? value_text(std::get<double>(value))
-                                                                   : format_case_value(value));
+    text += fmt::format("{} = {}\n", key, study_value_text(value));
   write_atomically(dir / "rerun.toml", true, [&](const fs::path& t) { write_text_file(t, text); });
   const auto cases = expand_cases(load_study(dir / "rerun.toml"));
-  StudyRunOptions run;
-  run.out = dir;
-  run.jobs = o.jobs;
-  run.threads_per_case = o.threads;
-  run.stop = o.stop;
-  run.on_progress = o.on_progress;
-  (void)run_study(cases, run);
+  run_cases(o, dir, cases);
   std::vector<std::vector<CurvePoint>> curves(all_stresses.size());
   for (const CaseResult& r : load_study_results(dir))
     for (std::size_t i = 0, j = 0; i < all_stresses.size(); ++i)
@@ -209,6 +203,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   const double default_grain = mean_grain(model);
   // The model takes what the lab knows of its test; a known porosity is prepared, not diagnosed.
+  const auto drop_candidate = [&](const std::string& name) {
+    candidates.erase(std::remove_if(candidates.begin(), candidates.end(), [&](const Candidate& c) { return c.name == name; }),
+                     candidates.end());
+  };
   double lab_scale = 1.0;
   bool lab_diameters = false;
   for (const auto& [key, value] : g.lab.known)
@@ -223,17 +221,13 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       model.set("specimen.porosity_control", std::string("friction"));
       model.set("specimen.generation_friction", 0.3);
       model.set("specimen.generation_rolling_friction", 0.25);
-      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                      [](const Candidate& c) { return c.name == "density"; }),
-                       candidates.end());
+      drop_candidate("density");
       g.notes.push_back(fmt::format("The lab's porosity ({}) is known: the model is prepared at it and "
                                     "`density` is not a candidate.", format_case_value(value)));
     }
     if (key == "box.gap")
     {
-      candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                      [](const Candidate& c) { return c.name == "box_gap"; }),
-                       candidates.end());
+      drop_candidate("box_gap");
       g.notes.push_back(fmt::format("The lab's box gap ({} m) is known: the model runs with it and `box_gap` is "
                                     "not a candidate.", format_case_value(value)));
     }
@@ -294,15 +288,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const std::vector<StudyCase> cases = prepare_signature_study(request, g.signature_dir);
   if (o.prepare_only)
     return g;
-  {
-    StudyRunOptions run;
-    run.out = g.signature_dir;
-    run.jobs = o.jobs;
-    run.threads_per_case = o.threads;
-    run.stop = o.stop;
-    run.on_progress = o.on_progress;
-    (void)run_study(cases, run);
-  }
+  run_cases(o, g.signature_dir, cases);
   if (o.stop && o.stop->load())
     throw GapInterrupted("interrupted while the signature ran; run the same command again to continue");
   const SignatureRuns runs = read_signature_runs(request, g.signature_dir);
@@ -499,12 +485,15 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     if (axes.count(c.name))
       names.push_back(c.name);
   std::vector<CandidateFit> fits;
-  const auto fit_of = [&](const std::vector<std::string>& members) {
+  const auto axes_of = [&](const std::vector<std::string>& members) {
     std::vector<const SignatureAxis*> a;
     for (const auto& m : members)
       for (const SignatureAxis& x : axes.at(m))
         a.push_back(&x);
-    return fit_candidate(fmt::format("{}", fmt::join(members, "+")), members, a, observations);
+    return a;
+  };
+  const auto fit_of = [&](const std::vector<std::string>& members) {
+    return fit_candidate(fmt::format("{}", fmt::join(members, "+")), members, axes_of(members), observations);
   };
   say(o, fmt::format("fitting {} candidates and their pairs to {} observations", names.size(), observations.size()));
   for (std::size_t a = 0; a < names.size(); ++a)
@@ -579,10 +568,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   // What the verdict leaves unexplained on the fitted stresses.
   {
-    std::vector<const SignatureAxis*> a;
-    for (const auto& m : verdict_effect.fit.members)
-      for (const SignatureAxis& x : axes.at(m))
-        a.push_back(&x);
+    const std::vector<const SignatureAxis*> a = axes_of(verdict_effect.fit.members);
     for (const Observation& ob : observations)
     {
       const double chi = gap_chi2(a, verdict_effect.fit.values, {ob});

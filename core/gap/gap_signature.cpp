@@ -4,6 +4,7 @@
 #include "io/config.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
+#include "util/stable_digest.hpp"
 
 #include <fmt/format.h>
 
@@ -14,10 +15,7 @@ namespace shearbox
 {
 namespace fs = std::filesystem;
 
-namespace
-{
-/// A TOML value as study files hold it (numbers written to round-trip exactly).
-std::string toml_text(const ParameterValue& v)
+std::string study_value_text(const ParameterValue& v)
 {
   struct Writer
   {
@@ -40,11 +38,14 @@ std::string toml_text(const ParameterValue& v)
   return std::visit(Writer{}, v);
 }
 
+namespace
+{
+
 std::string stresses_text(const std::vector<double>& stresses)
 {
   std::vector<std::string> items;
   for (double s : stresses)
-    items.push_back(toml_text(s));
+    items.push_back(study_value_text(s));
   return fmt::format("[{}]", fmt::join(items, ", "));
 }
 
@@ -79,22 +80,10 @@ std::string probes_study(const SignatureRequest& r)
       {
         text += fmt::format("\n[[case]]\nname = \"{}\"\n", probe_case_name(c, p, i));
         for (const auto& [key, value] : c.set)
-          text += fmt::format("{} = {}\n", key, toml_text(value));
-        text += fmt::format("{} = {}\n", p.key, toml_text(p.probes[i]));
+          text += fmt::format("{} = {}\n", key, study_value_text(value));
+        text += fmt::format("{} = {}\n", p.key, study_value_text(p.probes[i]));
       }
   return text;
-}
-
-/// FNV-1a, 64 bits: stable across runs and machines, unlike std::hash.
-std::uint64_t fnv1a(const std::string& text)
-{
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char ch : text)
-  {
-    h ^= ch;
-    h *= 1099511628211ull;
-  }
-  return h;
 }
 
 void write_study_file(const fs::path& path, const std::string& text)

@@ -24,6 +24,9 @@ struct SignatureRequest
   std::vector<Candidate> candidates;
 };
 
+/// A value as the study files shearbox writes hold it: TOML, numbers that read back exactly.
+std::string study_value_text(const ParameterValue& value);
+
 /// A short digest of everything the signature depends on (the cache folder's name).
 std::string signature_key(const SignatureRequest& request);
 
