@@ -42,6 +42,13 @@ int print_info(const std::string& path, bool all_parameters, bool json)
   fmt::print("  time step         {:.4g} s ({:.2f} x critical {:.4g} s), {} steps, {:.1f} s wall, {} threads\n",
              i.time_step, i.critical_time_step > 0 ? i.time_step / i.critical_time_step : 0.0,
              i.critical_time_step, i.steps, i.wall_seconds, i.threads);
+  if (i.preparation_steps > 0)
+    fmt::print("  wall time         preparation {:.1f} s ({} steps), shear {:.1f} s ({} steps, {:.0f} steps/s)\n",
+               i.preparation_seconds, i.preparation_steps, i.wall_seconds - i.preparation_seconds,
+               i.steps - i.preparation_steps,
+               i.wall_seconds > i.preparation_seconds
+                 ? double(i.steps - i.preparation_steps) / (i.wall_seconds - i.preparation_seconds)
+                 : 0.0);
   if (i.density_scale != 1.0)
     fmt::print("  DENSITY SCALING   x{:g}\n", i.density_scale);
   fmt::print("  test              sigma_n target {:.4g} kPa, shear {:.4g} mm at {:.4g} m/s\n",

@@ -76,6 +76,7 @@ void expect_same_run(const RunResult& a, const RunResult& b)
     EXPECT_EQ(a.snapshots[k].bridge_force, b.snapshots[k].bridge_force);
   }
   EXPECT_EQ(a.info.steps, b.info.steps);
+  EXPECT_EQ(a.info.preparation_steps, b.info.preparation_steps);
   EXPECT_EQ(a.info.status, b.info.status);
 }
 } // namespace
@@ -98,6 +99,12 @@ TEST_F(CheckpointTest, ARunContinuedFromAFileAtAnyStageEqualsOneThatNeverStopped
       }
     ASSERT_GT(last, first) << stage_name(s);
     stops.push_back((first + last) / 2);
+    if (s == Stage::Shear) // the run's clock and step count when shear began
+    {
+      EXPECT_EQ(reference.info.preparation_steps, first);
+      EXPECT_GT(reference.info.preparation_seconds, 0.0);
+      EXPECT_LT(reference.info.preparation_seconds, reference.info.wall_seconds);
+    }
   }
   for (std::int64_t stop : stops)
   {

@@ -186,7 +186,7 @@ RunResult make_result()
   result.parameters = changed_parameters();
   result.info = {
     "0.1.0-test", "complete", "2024-05-01T12:00:00Z", 5, 1.5e-7, 5e-7, 1.0, 2, 12.5, 4321,
-    0.0241,       3.3e-5
+    0.0241,       3.3e-5,          4.25,    1234
   };
   for (int i = 0; i < 8; ++i)
     result.curve.push_back(make_point(100 * i, std::min(i / 2, 3)));
@@ -211,6 +211,8 @@ void expect_same(const RunInfo& a, const RunInfo& b)
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_EQ(a.specimen_height, b.specimen_height);
   EXPECT_EQ(a.solid_volume, b.solid_volume);
+  EXPECT_EQ(a.preparation_seconds, b.preparation_seconds);
+  EXPECT_EQ(a.preparation_steps, b.preparation_steps);
 }
 
 void expect_same(const Snapshot& a, const Snapshot& b)
@@ -455,6 +457,29 @@ TEST_F(ResultsFileTest, AColumnAddedLaterReadsAsZeroWhereAnOriginalOneIsRequired
   }
   const std::string message = error_message([&] { read_results(path); });
   EXPECT_NE(message.find("porosity"), std::string::npos) << message;
+}
+
+TEST_F(ResultsFileTest, AFileFromBeforeThePreparationTimeReadsItAsZero)
+{
+  const fs::path path = file("results.h5");
+  const RunResult written = make_result();
+  write_results(path, written, false);
+  ASSERT_EQ(read_results(path).info.preparation_steps, 1234);
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    h5.openGroup("run").removeAttr("preparation_seconds");
+    h5.openGroup("run").removeAttr("preparation_steps");
+  }
+  const RunResult read = read_results(path);
+  EXPECT_EQ(read.info.preparation_seconds, 0.0);
+  EXPECT_EQ(read.info.preparation_steps, 0);
+  EXPECT_EQ(read.info.steps, written.info.steps);
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    h5.openGroup("run").removeAttr("steps"); // an original attribute stays required
+  }
+  const std::string message = error_message([&] { read_results(path); });
+  EXPECT_NE(message.find("steps"), std::string::npos) << message;
 }
 
 TEST_F(ResultsFileTest, ASnapshotWithoutBridgeForcesReadsAsDryContacts)

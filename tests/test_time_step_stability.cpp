@@ -3,10 +3,10 @@
 // (estimate_time_step), but a grain in a packing has several contacts, so the real limit of a
 // packing is found by trying: shake a consolidated specimen (random velocities and spins worth a
 // tenth of its elastic energy), hold the walls still and watch the kinetic energy. A stable step
-// lets friction and damping drain it (a survey gave 0.2-1.8 % left after 20 000 steps for factors
-// 0.3 to 1.2); an unstable one keeps the grains rattling (12-17 % left at 1.5-2.0) or throws the
-// packing apart (2.0-3.0; from 2.5 on within 2 000 steps). The survey is in
-// docs/time_step.md.
+// lets friction and damping drain it (the survey below: 0.1-0.8 % left after 20 000 steps for
+// factors 0.8 to 1.5, three shakes each, with and without local damping); an unstable one keeps
+// the grains rattling (8-22 % left at 1.7-2.0) or throws the packing apart (2.0 with damping,
+// 3.0). The survey's table is in docs/time_step.md.
 #include "io/parameters.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 using namespace shearbox;
 
@@ -27,8 +28,9 @@ struct Outcome
 };
 
 /// A consolidated 12 x 12 x 12 mm specimen of real-size grains (about 400) at 160 kPa, shaken,
-/// then `steps` steps at `factor` times the critical estimate with local damping `alpha`.
-Outcome shake_at(double factor, double alpha, std::int64_t steps)
+/// then `steps` steps at `factor` times the critical estimate with local damping `alpha`;
+/// `shake_seed` draws the random velocities and spins.
+Outcome shake_at(double factor, double alpha, std::int64_t steps, std::uint64_t shake_seed = 7)
 {
   Parameters p;
   p.set("box.length", 0.012);
@@ -51,7 +53,7 @@ Outcome shake_at(double factor, double alpha, std::int64_t steps)
 
   Bodies& particles = sim.bodies();
   const double elastic_start = sim.energy().elastic;
-  SeededRandom random(7);
+  SeededRandom random(shake_seed);
   auto random_vector = [&] { return Vec3(random.uniform(-1, 1), random.uniform(-1, 1), random.uniform(-1, 1)); };
   for (std::size_t i = 0; i < particles.size(); ++i)
   {
@@ -100,4 +102,21 @@ TEST(TimeStepStability, ThreeTimesTheEstimateThrowsThePackingApart)
   EXPECT_FALSE(stable(o)) << "kinetic energy left " << o.kinetic_left << ", lowest elastic energy "
                           << o.elastic_lowest;
   EXPECT_LT(o.elastic_lowest, 0.5);
+}
+
+// The survey behind docs/time_step.md's table (minutes; run it by hand after a change to the
+// contact law or the integrator):
+//   build/tests/shearbox_tests --gtest_also_run_disabled_tests --gtest_filter='*Survey*'
+TEST(TimeStepStability, DISABLED_Survey)
+{
+  std::printf("factor alpha shake_seed kinetic_left elastic_lowest stable\n");
+  for (double factor : {0.8, 1.0, 1.1, 1.2, 1.3, 1.4, 1.5, 1.7, 2.0})
+    for (double alpha : {0.0, 0.5})
+      for (std::uint64_t seed : {7u, 8u, 9u})
+      {
+        const Outcome o = shake_at(factor, alpha, 20000, seed);
+        std::printf("%.2f %.1f %llu %.4f %.4f %s\n", factor, alpha, (unsigned long long)seed,
+                    o.kinetic_left, o.elastic_lowest, stable(o) ? "yes" : "NO");
+        std::fflush(stdout);
+      }
 }

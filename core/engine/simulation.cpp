@@ -220,8 +220,11 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
       if (deferred_begin_[thread] < deferred_begin_[thread + 1])
       {
         for (unsigned t = 0; t < thread; ++t)
-          while (!sweep_done_[t].flag.load(std::memory_order_acquire))
-            std::this_thread::yield();
+          for (int spin = 0; !sweep_done_[t].flag.load(std::memory_order_acquire); ++spin)
+            if (spin < 4000)
+              ThreadPool::relax_cpu(); // the earlier sweep ends within microseconds
+            else
+              std::this_thread::yield(); // or its thread lost its core: let it have ours
         for (std::size_t q = deferred_begin_[thread]; q < deferred_begin_[thread + 1]; ++q)
           move_particle(deferred_list_[q], wall_law, max_move2);
       }

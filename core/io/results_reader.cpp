@@ -74,6 +74,8 @@ RunInfo read_run_info(const H5::Group& root)
   RunInfo info;
   for (const results_schema::RunAttribute& attribute : results_schema::run_attributes())
   {
+    if (attribute.absent_reads_as_zero && !run.attrExists(attribute.name))
+      continue;
     std::visit(
       [&](auto member)
       {

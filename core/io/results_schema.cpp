@@ -83,9 +83,9 @@ std::string curve_problem(const std::vector<CurvePoint>& curve)
   return {};
 }
 
-const std::array<RunAttribute, 12>& run_attributes()
+const std::array<RunAttribute, 14>& run_attributes()
 {
-  static const std::array<RunAttribute, 12> attributes = { {
+  static const std::array<RunAttribute, 14> attributes = { {
     { "shearbox_version", "-", &RunInfo::shearbox_version },
     { "status", "-", &RunInfo::status },
     { "created", "-", &RunInfo::created },
@@ -98,6 +98,8 @@ const std::array<RunAttribute, 12>& run_attributes()
     { "steps", "-", &RunInfo::steps },
     { "specimen_height", "m", &RunInfo::specimen_height },
     { "solid_volume", "m^3", &RunInfo::solid_volume },
+    { "preparation_seconds", "s", &RunInfo::preparation_seconds, true },
+    { "preparation_steps", "-", &RunInfo::preparation_steps, true },
   } };
   return attributes;
 }

@@ -42,6 +42,8 @@ std::string summary_json(const RunResult& result)
     {"particles", i.particle_count},
     {"steps", i.steps},
     {"wall_seconds", i.wall_seconds},
+    {"preparation_seconds", i.preparation_seconds},
+    {"preparation_steps", i.preparation_steps},
     {"threads", i.threads},
     {"time_step_s", i.time_step},
     {"specimen_height_m", i.specimen_height},

@@ -56,13 +56,20 @@ void ThreadPool::keep_first_failure(std::exception_ptr failure)
 
 void ThreadPool::wait_for_workers()
 {
-  // Spin briefly (steps are short), then sleep until the last worker is done.
-  for (int spin = 0; spin < 4096; ++spin)
+  // Spin for some 0.1 ms (a step's threads finish within microseconds of each other: sleeping and
+  // waking costs more than that), then sleep until the last worker is done. Not longer: with more
+  // threads than free cores the worker may be waiting for this very core.
+  for (int spin = 0; spin < 4000; ++spin)
+  {
     if (pending_.load(std::memory_order_acquire) == 0)
       return;
-  for (unsigned left = pending_.load(std::memory_order_acquire); left != 0;
-       left = pending_.load(std::memory_order_acquire))
-    pending_.wait(left, std::memory_order_acquire);
+    relax_cpu();
+  }
+  caller_sleeping_.store(true, std::memory_order_seq_cst);
+  for (unsigned left = pending_.load(std::memory_order_seq_cst); left != 0;
+       left = pending_.load(std::memory_order_seq_cst))
+    pending_.wait(left, std::memory_order_seq_cst);
+  caller_sleeping_.store(false, std::memory_order_relaxed);
 }
 
 void ThreadPool::worker_loop(unsigned index)
@@ -71,9 +78,12 @@ void ThreadPool::worker_loop(unsigned index)
   for (;;)
   {
     std::uint64_t now = generation_.load(std::memory_order_acquire);
-    // Spin for a while (the next step's loop follows within microseconds), then sleep.
-    for (int spin = 0; now == seen && spin < 200000; ++spin)
+    // Spin for some 0.5 ms (the next step's loop follows within microseconds), then sleep.
+    for (int spin = 0; now == seen && spin < 10000; ++spin)
+    {
+      relax_cpu();
       now = generation_.load(std::memory_order_acquire);
+    }
     while (now == seen)
     {
       sleeping_.fetch_add(1, std::memory_order_seq_cst);
@@ -92,7 +102,9 @@ void ThreadPool::worker_loop(unsigned index)
     {
       keep_first_failure(std::current_exception());
     }
-    if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1)
+    // Waking the caller is a system call: only made when it has gone to sleep.
+    if (pending_.fetch_sub(1, std::memory_order_seq_cst) == 1 &&
+        caller_sleeping_.load(std::memory_order_seq_cst))
       pending_.notify_one();
   }
 }

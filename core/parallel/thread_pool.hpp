@@ -75,6 +75,15 @@ public:
     return bounds;
   }
 
+  /// Tells the core a spin-wait is going on (x86 `pause`, some 10-50 ns: lets the other
+  /// hyper-thread run and saves power); a no-op elsewhere.
+  static void relax_cpu()
+  {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+
   /// Below this many items the hand-off costs more than it saves. Measured (2026-12-17, 2 cores,
   /// nothing else running): the teaching demo's 1 536 grains run in 34.9 s on 2 threads against
   /// 63.4 s on 1, the x3 test's 729 in 116 s against 165 s; bit-identical curves.
@@ -94,6 +103,7 @@ private:
   std::atomic<std::uint64_t> generation_{0};
   std::atomic<unsigned> pending_{0};
   std::atomic<unsigned> sleeping_{0}; ///< workers blocked in wait(): only then is a wake-up needed
+  std::atomic<bool> caller_sleeping_{false}; ///< the caller blocked in wait_for_workers()
   std::atomic<bool> stopping_{false};
   std::mutex failure_mutex_;
   std::exception_ptr failure_; ///< the first exception of the current task

@@ -433,6 +433,8 @@ void DirectShearProtocol::start_shearing()
   for (std::size_t s = 0; s < sim.spheres().size(); ++s)
     progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.bodies().position[sim.spheres().body[s]];
   result_.info.specimen_height = progress_.cap_height_at_shear;
+  result_.info.preparation_seconds = wall_seconds();
+  result_.info.preparation_steps = sim.step_count();
   progress_.upper_box_lift = parameters_.real("box.gap");
   progress_.upper_box_velocity = 0.0;
   ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::LowerBox,

@@ -27,6 +27,10 @@ struct RunInfo
   std::int64_t steps = 0;
   double specimen_height = 0.0; ///< m, cap height at the start of shear (h0)
   double solid_volume = 0.0;    ///< m^3
+  /// Wall time and steps of generation, equilibration and consolidation: the run's clock and step
+  /// count when shear began (0 until then, and in files written before they were kept).
+  double preparation_seconds = 0.0;
+  std::int64_t preparation_steps = 0;
 };
 
 struct RunResult
