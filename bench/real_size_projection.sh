@@ -49,7 +49,9 @@ fi
 mkdir -p "$work"
 printf '*\n' > "$work/.gitignore"
 
-# The full test's shear displacement and velocity, read before the run shortens it.
+# The full test's shear displacement: the configuration's, else shearbox's default (the run
+# below shortens it).
+"$shearbox" params --format toml > "$work/defaults.toml"
 "$shearbox" run "$config" --out "$work/run" --overwrite -j "$threads" -q \
   --set "test.shear_displacement=${shear_mm}mm" --set 'test.snapshot_displacements=[0]'
 "$shearbox" info --json "$work/run/results.h5" > "$work/run/info.json"
@@ -58,10 +60,11 @@ python3 - "$work" "$config" <<'EOF'
 import json, sys, tomllib
 work, config = sys.argv[1], sys.argv[2]
 info = json.load(open(f"{work}/run/info.json"))
-with open(config, "rb") as f:
-    test = tomllib.load(f)["test"]
-full_shear_m = test["shear_displacement"]
-velocity = test["shear_velocity"]
+def shear_displacement(path):
+    with open(path, "rb") as f:
+        return tomllib.load(f).get("test", {}).get("shear_displacement")
+full_shear_m = shear_displacement(config) or shear_displacement(f"{work}/defaults.toml")
+velocity = info["parameters"]["test.shear_velocity"]
 dt = info["time_step_s"]
 particles = info["particles"]
 prep_s, prep_steps = info["preparation_seconds"], info["preparation_steps"]

@@ -3,6 +3,7 @@
 #include "gap/gap_signature.hpp"
 #include "io/config.hpp"
 #include "io/atomic_file.hpp"
+#include "study/claims.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
 #include "util/stable_digest.hpp"
@@ -113,23 +114,23 @@ void run_cases(const GapOptions& o, const fs::path& dir, const std::vector<Study
   (void)run_study(cases, run);
 }
 
-Envelope fit_envelope(const std::vector<double>& sigma, const std::vector<double>& ratio)
+/// The envelope through the per-stress values of a stress-ratio feature, by the report's own
+/// Mohr-Coulomb fit; NaN without two stresses where the feature is known.
+Envelope envelope_of(const std::vector<double>& stresses, const std::vector<FeatureValues>& table,
+                     const std::string& feature)
 {
-  double n = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (std::size_t i = 0; i < sigma.size(); ++i)
-    if (std::isfinite(ratio[i]))
-    {
-      const double tau = ratio[i] * sigma[i];
-      n += 1;
-      sx += sigma[i];
-      sy += tau;
-      sxx += sigma[i] * sigma[i];
-      sxy += sigma[i] * tau;
-    }
-  if (n < 2 || n * sxx - sx * sx <= 0)
+  const std::size_t k = feature_index(feature);
+  std::vector<std::pair<double, double>> points;
+  for (std::size_t i = 0; i < stresses.size(); ++i)
+    if (std::isfinite(table[i][k]))
+      points.emplace_back(stresses[i], table[i][k] * stresses[i]);
+  if (points.size() < 2)
     return {nan, nan};
-  const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  return {(sy - slope * sx) / n, std::atan(slope) * 180.0 / M_PI};
+  const auto [lowest, highest] = std::minmax_element(points.begin(), points.end());
+  if (lowest->first == highest->first) // one stress only: no line
+    return {nan, nan};
+  const EnvelopeFit fit = fit_envelope(points);
+  return {fit.cohesion, fit.friction_angle};
 }
 
 struct RerunCase
@@ -143,10 +144,14 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
                                            const RerunCase& c, const std::vector<double>& all_stresses,
                                            const std::vector<bool>& held_out, std::int64_t seed)
 {
+  std::vector<std::size_t> rerun_stress; // the re-run's stresses, as indices of all_stresses
   std::vector<double> stresses;
   for (std::size_t i = 0; i < all_stresses.size(); ++i)
     if (!o.rerun_held_out_only || held_out[i])
+    {
+      rerun_stress.push_back(i);
       stresses.push_back(all_stresses[i]);
+    }
   const fs::path dir = o.out / "rerun";
   fs::create_directories(dir);
   fs::copy_file(signature_dir / "model.toml", dir / "model.toml", fs::copy_options::overwrite_existing);
@@ -164,13 +169,9 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
   run_cases(o, dir, cases);
   std::vector<std::vector<CurvePoint>> curves(all_stresses.size());
   for (const CaseResult& r : load_study_results(dir))
-    for (std::size_t i = 0, j = 0; i < all_stresses.size(); ++i)
-      if (!o.rerun_held_out_only || held_out[i])
-      {
-        if (r.complete() && r.name == cases[j].name)
-          curves[i] = r.curve;
-        ++j;
-      }
+    for (std::size_t j = 0; j < rerun_stress.size(); ++j)
+      if (r.complete() && r.name == cases[j].name)
+        curves[rerun_stress[j]] = r.curve;
   return curves;
 }
 } // namespace
@@ -387,18 +388,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         observations.push_back({i, k, f.lab, f.sim, f.sigma});
     }
 
-  {
-    std::vector<double> lp, mp, lr, mr;
-    for (std::size_t i = 0; i < ns; ++i)
-    {
-      lp.push_back(lab_features[i][feature_index("peak_stress_ratio")]);
-      mp.push_back(model_mean[i][feature_index("peak_stress_ratio")]);
-      lr.push_back(lab_features[i][feature_index("residual_stress_ratio")]);
-      mr.push_back(model_mean[i][feature_index("residual_stress_ratio")]);
-    }
-    g.envelopes = {fit_envelope(g.stresses, lp), fit_envelope(g.stresses, mp), fit_envelope(g.stresses, lr),
-                   fit_envelope(g.stresses, mr)};
-  }
+  g.envelopes = {envelope_of(g.stresses, lab_features, "peak_stress_ratio"),
+                 envelope_of(g.stresses, model_mean, "peak_stress_ratio"),
+                 envelope_of(g.stresses, lab_features, "residual_stress_ratio"),
+                 envelope_of(g.stresses, model_mean, "residual_stress_ratio")};
 
   // One axis per candidate parameter, from its probes.
   std::map<std::string, std::vector<SignatureAxis>> axes;

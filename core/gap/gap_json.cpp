@@ -52,7 +52,6 @@ toml::array per_stress(const GapDiagnosis& g, const std::vector<FeatureGap>& fea
                                 {"features", feature_list(features, g.stresses[i])}});
   return out;
 }
-} // namespace
 
 toml::table envelope(const Envelope& e)
 {
@@ -61,6 +60,7 @@ toml::table envelope(const Envelope& e)
   put(t, "phi_deg", e.friction_angle);
   return t;
 }
+} // namespace
 
 std::string gap_json(const GapDiagnosis& g)
 {
