@@ -277,6 +277,23 @@ TEST(GapCandidates, AFileWithoutTheNullCandidateIsRefused)
   EXPECT_THROW((void)load_candidates(dir / "d.toml"), ConfigError);
 }
 
+TEST(GapCandidates, AnUnknownParameterInACandidatesSetIsRefusedWithItsLine)
+{
+  const TempDir dir;
+  write(dir / "c.toml", "[[candidate]]\nname = \"recalibration\"\n"
+                        "set = { \"material.fricton\" = 0.3 }\n[[candidate.parameter]]\n"
+                        "key = \"material.friction\"\noff = \"model\"\nprobes = [0.2, 0.45]\nlower = 0.05\nupper = 0.8\n");
+  try
+  {
+    (void)load_candidates(dir / "c.toml");
+    FAIL() << "accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_TRUE(mentions(e.what(), {"c.toml:3", "material.fricton"})) << e.what();
+  }
+}
+
 TEST(GapBlindBenchmark, NoSourceOfShearboxNamesTheAnswerKey)
 {
   // The diagnosis must not be able to read what made the blind data sets.

@@ -17,30 +17,6 @@ namespace
   throw ConfigError(fmt::format("{}:{}: {}", file.string(), at.source().begin.line, what));
 }
 
-void flatten(const std::filesystem::path& file, const toml::table& table, const std::string& prefix, Overrides& out)
-{
-  for (const auto& [name, node] : table)
-  {
-    const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
-    if (const toml::table* sub = node.as_table())
-    {
-      flatten(file, *sub, key, out);
-      continue;
-    }
-    try
-    {
-      const ParameterValue v = toml_to_value(node, key);
-      Parameters scratch;
-      scratch.set(key, v);
-      out.emplace_back(key, scratch.value(key));
-    }
-    catch (const ConfigError& e)
-    {
-      fail(file, node, e.what());
-    }
-  }
-}
-
 double number(const std::filesystem::path& file, const toml::table& t, const char* key)
 {
   const toml::node* node = t.get(key);
@@ -149,7 +125,7 @@ std::vector<Candidate> load_candidates(const std::filesystem::path& file)
       fail(file, *t, fmt::format("candidate '{}' appears twice", c.name));
     c.description = (*t)["description"].value_or(std::string());
     if (const toml::table* set = (*t)["set"].as_table())
-      flatten(file, *set, "", c.set);
+      flatten_parameters(file.string(), *set, "", c.set);
     const toml::array* parameters = (*t)["parameter"].as_array();
     if (!parameters || parameters->empty())
       fail(file, *t, fmt::format("candidate '{}' has no [[candidate.parameter]]", c.name));

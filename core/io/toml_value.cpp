@@ -8,6 +8,39 @@
 
 namespace shearbox
 {
+ParameterValue checked_parameter(const std::string& origin, const toml::node& node, const std::string& key)
+{
+  try
+  {
+    const ParameterValue v = toml_to_value(node, key);
+    Parameters scratch;
+    scratch.set(key, v);
+    return scratch.value(key);
+  }
+  catch (const ConfigError& e)
+  {
+    throw ConfigError(fmt::format("{}:{}: {}", origin, node.source().begin.line, e.what()));
+  }
+}
+
+void flatten_parameters(const std::string& origin, const toml::table& table, const std::string& prefix,
+                        std::vector<std::pair<std::string, ParameterValue>>& out,
+                        const std::set<std::string>& skip)
+{
+  for (const auto& [name, node] : table)
+  {
+    const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
+    if (skip.count(key) != 0)
+      continue;
+    if (const toml::table* sub = node.as_table())
+    {
+      flatten_parameters(origin, *sub, key, out);
+      continue;
+    }
+    out.emplace_back(key, checked_parameter(origin, node, key));
+  }
+}
+
 ParameterValue toml_to_value(const toml::node& node, const std::string& key)
 {
   if (auto v = node.as_floating_point())

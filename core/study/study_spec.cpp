@@ -24,38 +24,16 @@ struct Reader
     throw ConfigError(fmt::format("{}:{}: {}", origin, at.source().begin.line, what));
   }
 
-  /// Parameter values of a table, nested tables flattened into dotted keys; each one is set on
-  /// scratch parameters so that an unknown key or a value of the wrong kind is named here.
+  /// Parameter values of a table, nested tables flattened into dotted keys, each one checked.
   void overrides(const toml::table& table, const std::string& prefix, Overrides& out,
                  const std::set<std::string>& skip = {}) const
   {
-    for (const auto& [name, node] : table)
-    {
-      const std::string key = prefix.empty() ? std::string(name.str()) : prefix + "." + std::string(name.str());
-      if (skip.count(key) != 0)
-        continue;
-      if (const toml::table* sub = node.as_table())
-      {
-        overrides(*sub, key, out);
-        continue;
-      }
-      out.emplace_back(key, checked(node, key));
-    }
+    flatten_parameters(origin, table, prefix, out, skip);
   }
 
   ParameterValue checked(const toml::node& node, const std::string& key) const
   {
-    try
-    {
-      ParameterValue v = toml_to_value(node, key);
-      Parameters scratch;
-      scratch.set(key, v);
-      return scratch.value(key);
-    }
-    catch (const ConfigError& e)
-    {
-      fail(node, e.what());
-    }
+    return checked_parameter(origin, node, key);
   }
 
   void grid(const toml::table& table, const std::string& prefix,
