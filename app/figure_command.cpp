@@ -182,7 +182,7 @@ void add_figure_command(CLI::App& app, int& exit_code)
                 "force-chains: flat lines, 1-6 px wide by force, instead of cylinders (faster)");
   cmd->add_option("--colour", options->colour,
                   "particles: radius | displacement | vertical-displacement | velocity | spin | "
-                  "box-half | contact-count")
+                  "box-half | contact-count | grain")
     ->capture_default_str();
   cmd->add_option("--lab", options->lab,
                   "curves: lab curve CSV (shear_displacement_mm, shear_stress_kPa[, "

@@ -63,6 +63,10 @@ int print_info(const std::string& path, bool all_parameters, bool json)
              p.real("specimen.porosity"), p.real("specimen.diameter_min") * 1e3,
              p.real("specimen.diameter_max") * 1e3, p.real("specimen.scale"),
              p.text("specimen.size_distribution"), p.integer("specimen.seed"));
+  if (p.text("specimen.grain_shape") == "clump")
+    fmt::print("  grain shape       clumps of {} spheres in a row, aspect ratio {:.3g} (D: the sphere of "
+               "the same volume)\n",
+               p.integer("specimen.clump_spheres"), p.real("specimen.clump_aspect_ratio"));
   const double inertial = inertial_number(p, i.specimen_height);
   fmt::print("  inertial number   I = {:.2g} ({})\n", inertial,
              inertial < quasi_static_inertial_number ? "quasi-static: below 1e-3"

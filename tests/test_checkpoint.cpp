@@ -160,6 +160,69 @@ TEST_F(CheckpointTest, ARunWithAFloatingUpperBoxContinuesBitForBit)
   EXPECT_EQ(continued->progress().upper_box_lift, whole.progress().upper_box_lift);
 }
 
+TEST_F(CheckpointTest, AClumpRunContinuedFromAFileEqualsOneThatNeverStopped)
+{
+  // Clumps carry an orientation and an angular momentum that lone spheres do not need: a run
+  // stopped while they grow and one stopped while shearing both continue bit for bit.
+  Parameters p = short_demo();
+  p.set("specimen.grain_shape", std::string("clump"));
+  DirectShearProtocol whole(p);
+  const RunResult reference = whole.run();
+  ASSERT_EQ(reference.info.status, "complete");
+  ASSERT_TRUE(whole.simulation().has_clumps());
+  std::int64_t growing = -1, shearing = -1;
+  for (const CurvePoint& c : reference.curve)
+  {
+    if (c.stage == int(Stage::Generation) && c.step > 1000 && growing < 0)
+      growing = c.step + 3;
+    if (c.stage == int(Stage::Shear) && c.shear_displacement > 0.0007 && shearing < 0)
+      shearing = c.step + 11;
+  }
+  for (std::int64_t stop : {growing, shearing})
+  {
+    DirectShearProtocol first(p);
+    first.run(RunLimit{std::nullopt, stop});
+    const auto continued = through_file(first);
+    EXPECT_EQ(continued->simulation().bodies().angular_momentum, first.simulation().bodies().angular_momentum);
+    EXPECT_EQ(continued->simulation().bodies().orientation.size(), first.simulation().bodies().size());
+    expect_same_run(reference, continued->run());
+    EXPECT_EQ(continued->simulation().bodies().orientation[7].coeffs(),
+              whole.simulation().bodies().orientation[7].coeffs());
+  }
+  // A checkpoint of clumps does not continue as a run of spheres.
+  DirectShearProtocol first(p);
+  first.run(RunLimit{std::nullopt, growing});
+  RunCheckpoint c = first.checkpoint();
+  c.parameters.set("specimen.grain_shape", std::string("sphere"));
+  try
+  {
+    DirectShearProtocol wrong(std::move(c));
+    FAIL() << "a checkpoint of clumps continued as spheres";
+  }
+  catch (const ResultsFileError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("several spheres"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(CheckpointTest, AStateFromBeforeClumpsReadsItsAngularMomentumAsZero)
+{
+  DirectShearProtocol test(short_demo());
+  test.run(RunLimit{std::nullopt, 5000});
+  const fs::path file = dir_ / "c.h5";
+  write_checkpoint(file, test.checkpoint());
+  {
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    f.unlink("/state/bodies/angular_momentum");
+  }
+  const RunCheckpoint c = read_checkpoint(file);
+  ASSERT_EQ(c.state.bodies.angular_momentum.size(), c.state.bodies.size());
+  for (const Vec3& l : c.state.bodies.angular_momentum)
+    EXPECT_EQ(l, Vec3::Zero());
+  EXPECT_EQ(c.state.bodies.spin, test.simulation().bodies().spin);
+}
+
 TEST_F(CheckpointTest, ARunPausesAfterANamedStage)
 {
   DirectShearProtocol test(short_demo());

@@ -119,6 +119,32 @@ TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)
   EXPECT_NE(one, other_seed);
 }
 
+TEST(DirectShearProtocol, AClumpSpecimenIsTheSameForAnyThreadCount)
+{
+  // The clumps' passes (members' own pairs, their partner and wall contacts, the bodies) are
+  // split evenly over the threads; every sum keeps its order.
+  auto state_after = [](unsigned threads)
+  {
+    Parameters p = small_box(threads);
+    p.set("specimen.grain_shape", std::string("clump"));
+    p.set("specimen.clump_spheres", std::int64_t(3));
+    p.set("specimen.clump_aspect_ratio", 1.8);
+    DirectShearProtocol test(p);
+    test.generate();
+    test.advance(1000, true);
+    const Simulation& sim = test.simulation();
+    EXPECT_TRUE(sim.has_clumps());
+    EXPECT_EQ(sim.spheres().size(), 3 * sim.bodies().size());
+    return std::make_pair(sim.sphere_positions(), sim.bodies().angular_momentum);
+  };
+  const auto one = state_after(1);
+  const auto two = state_after(2);
+  const auto three = state_after(3);
+  ASSERT_GT(one.first.size(), 2 * ThreadPool::min_parallel);
+  EXPECT_EQ(one, two);
+  EXPECT_EQ(one, three);
+}
+
 TEST(DirectShearProtocol, ASmallSpecimenSplitsItsSweepAndStaysBitIdentical)
 {
   // The x3 calibration box (about 730 grains) is above the thread pool's serial threshold: its

@@ -146,6 +146,8 @@ Snapshot make_snapshot(const std::string& stage, std::int64_t step, std::size_t 
     s.spin.push_back(vec(i, -i, 0.5));
     s.displacement.push_back(vec(1e-7 * i, 0.0, -1e-6));
   }
+  if (contacts > 0) // grains of two spheres (clumps) in one snapshot, lone spheres in the other
+    s.grain = {100, 100, 102, 102, 104};
   const std::array<std::int32_t, 2> pairs[3] = { { 0, 1 }, { 1, 2 }, { 3, 4 } };
   for (std::size_t c = 0; c < contacts; ++c)
   {
@@ -227,6 +229,7 @@ void expect_same(const Snapshot& a, const Snapshot& b)
   EXPECT_TRUE(a.velocity == b.velocity);
   EXPECT_TRUE(a.spin == b.spin);
   EXPECT_TRUE(a.displacement == b.displacement);
+  EXPECT_EQ(a.grain, b.grain);
   EXPECT_EQ(a.contact_pair, b.contact_pair);
   EXPECT_TRUE(a.contact_point == b.contact_point);
   EXPECT_TRUE(a.contact_normal == b.contact_normal);

@@ -1,6 +1,7 @@
 #include "engine/simulation.hpp"
 
 #include "engine/wall_seams.hpp"
+#include "integrate/rigid_rotation.hpp"
 
 #include "util/error.hpp"
 
@@ -40,23 +41,92 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
   , settings_(settings)
   , pool_(std::make_unique<ThreadPool>(settings.threads))
 {
-  require_lone_spheres();
+  thread_max_displacement2_.assign(pool_->size(), 0.0);
+  adopt_bodies();
   if (state_.walls.size() > std::size_t(max_wall_touches))
     throw std::invalid_argument(fmt::format("{} walls: the engine takes at most {}",
                                             state_.walls.size(), max_wall_touches));
   for (const Wall& w : state_.walls)
     wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
-  thread_max_displacement2_.assign(pool_->size(), 0.0);
   sweep_done_ = std::make_unique<SweepDone[]>(pool_->size());
   update_neighbours(); // so measurements are valid before the first step
 }
 
-void Simulation::require_lone_spheres() const
+void Simulation::adopt_bodies()
 {
-  if (!state_.lone_spheres_only())
-    throw std::invalid_argument(
-      "the engine integrates lone spheres only: bodies made of several spheres (clumps) have no "
-      "integrator yet");
+  clumps_ = !state_.lone_spheres_only();
+  if (!clumps_)
+  {
+    for (auto* a : {&sphere_position_, &sphere_velocity_, &sphere_spin_, &sphere_force_, &sphere_torque_})
+      a->clear();
+    sphere_inv_mass_.clear();
+    sphere_rolling_inertia_.clear();
+    body_first_.clear();
+    return;
+  }
+  body_first_ = state_.first_sphere_of_body();
+  const std::size_t n = state_.spheres.size();
+  for (auto* a : {&sphere_position_, &sphere_velocity_, &sphere_spin_, &sphere_force_, &sphere_torque_})
+    a->assign(n, Vec3::Zero());
+  sphere_inv_mass_.assign(n, 0.0);
+  sphere_rolling_inertia_.assign(n, 0.0);
+  derive_member_kinematics(false);
+}
+
+void Simulation::derive_member_kinematics(bool track_motion)
+{
+  const Bodies& b = state_.bodies;
+  const Spheres& spheres = state_.spheres;
+  const bool track = track_motion && neighbours_.valid();
+  pool_->parallel_for(
+    b.size(),
+    [&](std::size_t begin, std::size_t end, unsigned thread)
+    {
+      double max_move2 = 0.0;
+      for (std::size_t body = begin; body < end; ++body)
+      {
+        const Eigen::Matrix3d rotation = b.orientation[body].toRotationMatrix();
+        const double smallest_moment = 1.0 / b.inv_inertial_moment[body].maxCoeff();
+        for (std::uint32_t s = body_first_[body]; s < body_first_[body + 1]; ++s)
+        {
+          const Vec3 arm = rotation * spheres.offset[s];
+          sphere_position_[s] = b.position[body] + arm;
+          sphere_velocity_[s] = b.velocity[body] + b.spin[body].cross(arm);
+          sphere_spin_[s] = b.spin[body];
+          sphere_inv_mass_[s] = b.inv_inertial_mass[body];
+          const double r = spheres.radius[s];
+          sphere_rolling_inertia_[s] = smallest_moment + r * r / b.inv_inertial_mass[body];
+          if (track)
+            max_move2 = std::max(max_move2, (sphere_position_[s] - neighbours_.position_at_build(s)).squaredNorm());
+        }
+      }
+      thread_max_displacement2_[thread] = max_move2;
+    });
+  double m = 0.0;
+  for (double& d : thread_max_displacement2_)
+    m = std::max(m, std::exchange(d, 0.0));
+  if (track)
+    max_displacement_ = std::sqrt(m);
+}
+
+Simulation::SphereView Simulation::sphere_view()
+{
+  Bodies& b = state_.bodies;
+  if (!clumps_)
+    return {b.position.data(), b.velocity.data(), b.spin.data(), b.inv_inertial_mass.data(),
+            b.force.data(), b.torque.data()};
+  return {sphere_position_.data(), sphere_velocity_.data(), sphere_spin_.data(),
+          sphere_inv_mass_.data(), sphere_force_.data(), sphere_torque_.data()};
+}
+
+void Simulation::scale_bodies(const std::vector<double>& factor)
+{
+  state_.scale_bodies(factor);
+  if (neighbours_.valid())
+    for (std::size_t s = 0; s < state_.spheres.size(); ++s)
+      radius_growth_ = std::max(radius_growth_, state_.spheres.radius[s] - neighbours_.radius_at_build(s));
+  if (clumps_)
+    derive_member_kinematics(false);
 }
 
 void Simulation::set_sphere_radius(std::size_t sphere, double radius, double density,
@@ -74,13 +144,18 @@ void Simulation::calm()
     v.setZero();
   for (Vec3& w : state_.bodies.spin)
     w.setZero();
+  for (Vec3& l : state_.bodies.angular_momentum)
+    l.setZero();
+  if (clumps_)
+    derive_member_kinematics(false);
 }
 
 void Simulation::reorder(const std::vector<std::uint32_t>& order)
 {
   state_.reorder(order);
-  require_lone_spheres();
   neighbours_.invalidate();
+  thread_max_displacement2_.assign(pool_->size(), 0.0);
+  adopt_bodies();
   update_neighbours();
 }
 
@@ -92,6 +167,8 @@ void Simulation::run(std::int64_t n)
 
 void Simulation::step()
 {
+  if (clumps_)
+    derive_member_kinematics(true); // a protocol may have moved or grown bodies since
   update_neighbours();
   // The wall law normally differs from the particles' only in its coefficients and its lack of
   // cohesion (walls are dry): one loop per particle law then serves both; any other pair of laws
@@ -103,7 +180,11 @@ void Simulation::step()
       const auto wall_law =
         wall_law_.resolved_as<typename P::NormalLaw, typename P::DampingLaw,
                               typename P::TangentialLaw, typename P::RollingLaw, NoCohesion>();
-      if (wall_law)
+      if (clumps_ && wall_law)
+        compute_and_move_clumps(pair_law, *wall_law);
+      else if (clumps_)
+        compute_and_move_clumps(pair_law, RuntimeLaw{wall_law_});
+      else if (wall_law)
         compute_and_move(pair_law, *wall_law);
       else
         compute_and_move(pair_law, RuntimeLaw{wall_law_});
@@ -120,13 +201,15 @@ void Simulation::update_neighbours()
   const bool scheduled = interval > 0 && state_.step - last_build_step_ >= interval;
   if (!scheduled && !neighbours_.needs_rebuild(max_displacement_ + radius_growth_, state_.walls))
     return;
-  neighbours_.build(state_.bodies.position, state_.spheres.radius, state_.walls, settings_.skin,
-                    particle_law_.interaction_range(), *pool_, state_.contacts);
+  neighbours_.build(sphere_positions(), state_.spheres.radius, state_.walls, settings_.skin,
+                    particle_law_.interaction_range(), *pool_, state_.contacts,
+                    clumps_ ? &state_.spheres.body : nullptr);
   // The partner's side of each pair and the wall results are recomputed at every step before they
   // are read; laid out anew for the new tables here.
   pair_results_.assign(state_.contacts.pairs.size(), PairResult{});
   wall_results_.assign(state_.contacts.walls.size(), WallResult{});
-  split_work();
+  if (!clumps_) // the clumps' path splits its passes evenly
+    split_work();
   max_displacement_ = 0.0;
   radius_growth_ = 0.0;
   last_build_step_ = state_.step;
@@ -203,6 +286,7 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   // moves it once the earlier sweeps have ended. Nothing in the sweep may throw: a later thread
   // would wait for this one's flag forever.
   const unsigned threads = pool_->size();
+  const SphereView sv = sphere_view();
   for (unsigned t = 0; t < threads; ++t)
     sweep_done_[t].flag.store(false, std::memory_order_relaxed);
   pool_->parallel_for_split(
@@ -212,9 +296,9 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
       double max_move2 = 0.0;
       for (std::size_t i = begin; i < end; ++i)
       {
-        sum_own_pairs(i, pair_law);
+        sum_own_pairs(i, pair_law, sv);
         if (!deferred_[i])
-          move_particle(i, wall_law, max_move2);
+          move_particle(i, wall_law, sv, max_move2);
       }
       sweep_done_[thread].flag.store(true, std::memory_order_release);
       if (deferred_begin_[thread] < deferred_begin_[thread + 1])
@@ -226,7 +310,7 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
             else
               std::this_thread::yield(); // or its thread lost its core: let it have ours
         for (std::size_t q = deferred_begin_[thread]; q < deferred_begin_[thread + 1]; ++q)
-          move_particle(deferred_list_[q], wall_law, max_move2);
+          move_particle(deferred_list_[q], wall_law, sv, max_move2);
       }
       thread_max_displacement2_[thread] = max_move2;
     });
@@ -241,14 +325,13 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
 // the tangential spring alone then cost 16 % of the instructions as a call (callgrind, bench
 // --scale 4: 14.3 G instructions without, 12.5 G with; curves bit-identical).
 template <class PairLaw>
-[[gnu::flatten]] void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law)
+[[gnu::flatten]] void Simulation::sum_own_pairs(std::size_t i, const PairLaw& law,
+                                                const SphereView& sv)
 {
-  // Lone spheres: sphere i is body i.
-  Bodies& bodies = state_.bodies;
   ContactTable& pairs = state_.contacts.pairs;
-  const auto& x = bodies.position;
-  const auto& v = bodies.velocity;
-  const auto& w = bodies.spin;
+  const Vec3* x = sv.position;
+  const Vec3* v = sv.velocity;
+  const Vec3* w = sv.spin;
   const auto& radius = state_.spheres.radius;
   const ContactStiffness& stiffness = settings_.stiffness;
   const Vec3 xi = x[i];
@@ -290,7 +373,7 @@ template <class PairLaw>
     const double inv_rsum = 1.0 / rsum; // shared by R_eff and k_n = pi r^2 E* / (R1 + R2)
     g.effective_radius = ri * radius[j] * inv_rsum;
     if constexpr (PairLaw::needs_effective_mass)
-      g.effective_mass = 1.0 / (bodies.inv_inertial_mass[i] + bodies.inv_inertial_mass[j]);
+      g.effective_mass = 1.0 / (sv.inv_mass[i] + sv.inv_mass[j]);
     else
       g.effective_mass = 0.0;
     if constexpr (PairLaw::needs_rolling_inertia)
@@ -310,25 +393,25 @@ template <class PairLaw>
     out.torque_j = arm_j.cross(-c.force) - c.moment;
     out.normal_force = c.normal_force;
   }
-  bodies.force[i] = force_i;
-  bodies.torque[i] = torque_i;
+  sv.force[i] = force_i;
+  sv.torque[i] = torque_i;
 }
 
 template <class WallLaw>
-[[gnu::flatten]] void Simulation::move_particle(std::size_t i, const WallLaw& law, double& max_move2)
+[[gnu::flatten]] void Simulation::sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law,
+                                                                const SphereView& sv, Vec3& force,
+                                                                Vec3& torque)
 {
-  Bodies& bodies = state_.bodies;
   ContactTable& wall_table = state_.contacts.walls;
-  auto& x = bodies.position;
-  auto& v = bodies.velocity;
-  auto& w = bodies.spin;
+  const Vec3* x = sv.position;
+  const Vec3* v = sv.velocity;
+  const Vec3* w = sv.spin;
   const double dt = settings_.time_step;
-  const double alpha = settings_.local_damping;
   const NeighbourList& nl = neighbours_;
   // sum_own_pairs left the sums over i's own pairs; add the pairs in which i is the partner
   // (zero results for pairs apart: no branch to mispredict).
-  Vec3 f = bodies.force[i];
-  Vec3 t = bodies.torque[i];
+  Vec3 f = sv.force[i];
+  Vec3 t = sv.torque[i];
   for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
   {
     const PairResult& r = pair_results_[nl.incoming_pair[q]];
@@ -380,7 +463,7 @@ template <class WallLaw>
     g.twist_spin = 0.5 * w[i].dot(g.normal);
     g.effective_radius = ri;
     if constexpr (WallLaw::needs_effective_mass)
-      g.effective_mass = 1.0 / bodies.inv_inertial_mass[i];
+      g.effective_mass = 1.0 / sv.inv_mass[i];
     else
       g.effective_mass = 0.0;
     if constexpr (WallLaw::needs_rolling_inertia)
@@ -393,6 +476,23 @@ template <class WallLaw>
     f += c.force;
     t += arm.cross(c.force) + c.moment;
   }
+  force = f;
+  torque = t;
+}
+
+template <class WallLaw>
+[[gnu::flatten]] void Simulation::move_particle(std::size_t i, const WallLaw& law,
+                                                const SphereView& sv, double& max_move2)
+{
+  // A lone sphere: sphere i is body i.
+  Bodies& bodies = state_.bodies;
+  auto& x = bodies.position;
+  auto& v = bodies.velocity;
+  auto& w = bodies.spin;
+  const double dt = settings_.time_step;
+  const double alpha = settings_.local_damping;
+  Vec3 f, t;
+  sum_partner_and_wall_contacts(i, law, sv, f, t);
   f += bodies.mass[i] * settings_.gravity;
   bodies.force[i] = f;
   bodies.torque[i] = t;
@@ -401,7 +501,63 @@ template <class WallLaw>
   v[i] += damped(f, v[i], alpha) * (bodies.inv_inertial_mass[i] * dt);
   w[i] += damped(t, w[i], alpha) * (bodies.inv_inertial_moment[i].x() * dt);
   x[i] += v[i] * dt;
-  max_move2 = std::max(max_move2, (x[i] - nl.position_at_build(i)).squaredNorm());
+  max_move2 = std::max(max_move2, (x[i] - neighbours_.position_at_build(i)).squaredNorm());
+}
+
+template <class PairLaw, class WallLaw>
+void Simulation::compute_and_move_clumps(const PairLaw& pair_law, const WallLaw& wall_law)
+{
+  // Three passes, each over its own items, so every sum keeps a fixed order for any thread count:
+  // members' own pairs, members' partner and wall contacts (the partner's side of every pair is
+  // written by the first pass), then the bodies.
+  const SphereView sv = sphere_view();
+  const std::size_t n = state_.spheres.size();
+  pool_->parallel_for(n,
+                      [&](std::size_t begin, std::size_t end, unsigned)
+                      {
+                        for (std::size_t i = begin; i < end; ++i)
+                          sum_own_pairs(i, pair_law, sv);
+                      });
+  pool_->parallel_for(n,
+                      [&](std::size_t begin, std::size_t end, unsigned)
+                      {
+                        for (std::size_t i = begin; i < end; ++i)
+                          sum_partner_and_wall_contacts(i, wall_law, sv, sphere_force_[i], sphere_torque_[i]);
+                      });
+  pool_->parallel_for(state_.bodies.size(),
+                      [&](std::size_t begin, std::size_t end, unsigned)
+                      {
+                        for (std::size_t b = begin; b < end; ++b)
+                          move_clump(b);
+                      });
+  derive_member_kinematics(false); // for what is read between steps (snapshots, measurements)
+}
+
+void Simulation::move_clump(std::size_t b)
+{
+  Bodies& bodies = state_.bodies;
+  const double dt = settings_.time_step;
+  const double alpha = settings_.local_damping;
+  Vec3 f = Vec3::Zero();
+  Vec3 t = Vec3::Zero();
+  for (std::uint32_t s = body_first_[b]; s < body_first_[b + 1]; ++s)
+  {
+    f += sphere_force_[s];
+    t += sphere_torque_[s] + (sphere_position_[s] - bodies.position[b]).cross(sphere_force_[s]);
+  }
+  f += bodies.mass[b] * settings_.gravity;
+  bodies.force[b] = f;
+  bodies.torque[b] = t;
+  // Translation as a sphere's; rotation with the angular momentum at the half steps. PFC's local
+  // damping acts on each component of the force and of the torque against the motion.
+  bodies.velocity[b] += damped(f, bodies.velocity[b], alpha) * (bodies.inv_inertial_mass[b] * dt);
+  const RotationStep turn =
+    rotate_rigid_body(bodies.orientation[b], bodies.angular_momentum[b],
+                      damped(t, bodies.spin[b], alpha), bodies.inv_inertial_moment[b], dt);
+  bodies.orientation[b] = turn.orientation;
+  bodies.angular_momentum[b] = turn.angular_momentum;
+  bodies.spin[b] = turn.spin;
+  bodies.position[b] += bodies.velocity[b] * dt;
 }
 
 void Simulation::clear_wall_contact(std::uint32_t entry)
@@ -428,6 +584,8 @@ double Simulation::bridge_pull(std::size_t i, std::size_t j, double overlap,
 double Simulation::rolling_inertia(std::size_t i) const
 {
   // I + m r^2 of a lone sphere, with the inertial (density-scaled) mass and moment.
+  if (clumps_)
+    return sphere_rolling_inertia_[i];
   const Bodies& b = state_.bodies;
   const double r = state_.spheres.radius[i];
   return 1.0 / b.inv_inertial_moment[i].x() + r * r / b.inv_inertial_mass[i];
@@ -496,8 +654,11 @@ EnergyBudget Simulation::energy() const
   const Bodies& b = state_.bodies;
   for (std::size_t i = 0; i < b.size(); ++i)
   {
-    e.kinetic += 0.5 * b.mass[i] * b.velocity[i].squaredNorm() +
-                 0.5 * b.inertia[i].x() * b.spin[i].squaredNorm();
+    // A clump turns about its principal axes: (1/2) sum I_k w_k^2 in the body frame.
+    const double rotational =
+      clumps_ ? (b.orientation[i].conjugate() * b.spin[i]).cwiseAbs2().dot(b.inertia[i])
+              : b.inertia[i].x() * b.spin[i].squaredNorm();
+    e.kinetic += 0.5 * b.mass[i] * b.velocity[i].squaredNorm() + 0.5 * rotational;
     e.gravitational -= b.mass[i] * settings_.gravity.dot(b.position[i]);
   }
   // Spring energies: F_n^2 / 2k_n + |F_s|^2 / 2k_s + |M_r|^2 / 2k_r.
@@ -541,6 +702,9 @@ std::size_t Simulation::memory_bytes() const
   state_.spheres.for_each_field([&](const char*, const char*, const auto& a) { total += bytes(a); });
   for (const ContactTable* t : {&state_.contacts.pairs, &state_.contacts.walls})
     total += bytes(t->begin) + bytes(t->other) + bytes(t->history) + bytes(t->touching);
+  for (const auto* a : {&sphere_position_, &sphere_velocity_, &sphere_spin_, &sphere_force_, &sphere_torque_})
+    total += bytes(*a);
+  total += bytes(sphere_inv_mass_) + bytes(sphere_rolling_inertia_) + bytes(body_first_);
   return total + neighbours_.memory_bytes() + bytes(pair_results_) + bytes(wall_results_) +
          bytes(deferred_) + bytes(deferred_list_);
 }
@@ -557,11 +721,13 @@ void Simulation::check_health(const Vec3& lower, const Vec3& upper) const
 {
   const Bodies& b = state_.bodies;
   const Spheres& spheres = state_.spheres;
-  for (std::size_t i = 0; i < b.size(); ++i)
+  const std::vector<Vec3>& position = sphere_positions();
+  for (std::size_t i = 0; i < spheres.size(); ++i)
   {
-    const Vec3& x = b.position[i];
+    const Vec3& x = position[i];
     const double r = spheres.radius[i];
-    if (!x.allFinite() || !b.velocity[i].allFinite() || !b.spin[i].allFinite())
+    const std::uint32_t body = spheres.body[i];
+    if (!x.allFinite() || !b.velocity[body].allFinite() || !b.spin[body].allFinite())
       throw SimulationError(fmt::format(
         "the simulation diverged at step {} (t = {:.6g} s): particle {} has a non-finite position "
         "or velocity. The time step {:.3g} s is probably too large for the contact stiffness "
@@ -582,22 +748,26 @@ void Simulation::check_health(const Vec3& lower, const Vec3& upper) const
 
 void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference_by_id) const
 {
-  const Bodies& b = state_.bodies;
   const Spheres& spheres = state_.spheres;
+  const std::vector<Vec3>& position = sphere_positions();
   const std::size_t n = spheres.size();
   s.step = state_.step;
   s.time = state_.time;
   s.id.assign(spheres.id.begin(), spheres.id.end());
-  s.position = b.position;
+  s.position = position;
   s.radius = spheres.radius;
-  s.velocity = b.velocity;
-  s.spin = b.spin;
+  s.velocity = clumps_ ? sphere_velocity_ : state_.bodies.velocity;
+  s.spin = clumps_ ? sphere_spin_ : state_.bodies.spin;
+  s.grain.clear();
+  if (clumps_)
+    for (std::size_t i = 0; i < n; ++i)
+      s.grain.push_back(spheres.id[body_first_[spheres.body[i]]]);
   s.displacement.resize(n);
   for (std::size_t i = 0; i < n; ++i)
   {
     const SphereId id = spheres.id[i];
     s.displacement[i] =
-      id < reference_by_id.size() ? Vec3(b.position[i] - reference_by_id[id]) : Vec3::Zero();
+      id < reference_by_id.size() ? Vec3(position[i] - reference_by_id[id]) : Vec3::Zero();
   }
 
   const ContactTable& pairs = state_.contacts.pairs;
@@ -615,13 +785,13 @@ void Simulation::fill_snapshot(Snapshot& s, const std::vector<Vec3>& reference_b
         continue;
       const PairResult& r = pair_results_[q];
       const std::uint32_t j = pairs.other[q];
-      const Vec3 d = b.position[i] - b.position[j];
+      const Vec3 d = position[i] - position[j];
       const double dist = d.norm();
       const Vec3 normal = d / dist;
       const double overlap = spheres.radius[i] + spheres.radius[j] - dist;
       s.contact_pair.push_back({std::int32_t(i), std::int32_t(j)});
       s.contact_normal.push_back(normal);
-      s.contact_point.push_back(b.position[j] + (spheres.radius[j] - 0.5 * overlap) * normal);
+      s.contact_point.push_back(position[j] + (spheres.radius[j] - 0.5 * overlap) * normal);
       s.normal_force.push_back(r.normal_force);
       s.shear_force.push_back(pairs.history[q].shear_force);
       s.rolling_moment.push_back(pairs.history[q].rolling_moment);

@@ -4,6 +4,10 @@
 //   update neighbour lists if due -> per sphere, in index order: contact forces with its
 //   listed partners, then sum forces, wall contacts, gravity, local damping, central-difference
 //   update -> sum wall forces -> move walls.
+// Bodies of several spheres (clumps) take a second path with the same contact code: the members'
+// positions and velocities are derived from their body's, each member's contacts are summed, and
+// then each body moves under its members' forces and torques (translation as a sphere's, rotation
+// by integrate/rigid_rotation.hpp). Members of one clump do not touch each other.
 // Everything it computes for a sphere depends only on that sphere's inputs at the start of the
 // step, and every sum is taken in a fixed order, so results are identical for any thread count
 // and for any neighbour-list schedule.
@@ -59,8 +63,7 @@ struct EnergyBudget
 class Simulation
 {
 public:
-  /// Takes the state (bodies, spheres, walls, contact store, clock) to advance. Every body must be
-  /// a lone sphere: bodies of several spheres (clumps) have no integrator yet.
+  /// Takes the state (bodies, spheres, walls, contact store, clock) to advance.
   Simulation(SimulationState state, ContactLaw particle_law, ContactLaw wall_law,
              SimulationSettings settings);
 
@@ -91,6 +94,15 @@ public:
   /// Changes the radius of a lone sphere (and its mass and inertia); radius growth counts like
   /// motion towards the neighbours when the lists decide whether to rebuild.
   void set_sphere_radius(std::size_t sphere, double radius, double density, double density_scale);
+  /// Scales every body by its factor (SimulationState::scale_bodies): how clumps grow.
+  void scale_bodies(const std::vector<double>& factor);
+  /// Whether some body is made of several spheres.
+  [[nodiscard]] bool has_clumps() const { return clumps_; }
+  /// World position of each sphere (for a lone sphere, its body's), as of the last step.
+  [[nodiscard]] const std::vector<Vec3>& sphere_positions() const
+  {
+    return clumps_ ? sphere_position_ : state_.bodies.position;
+  }
   /// Sets every velocity and spin to zero (PFC's "calm"): removes the kinetic energy that
   /// growing particles pump into the packing.
   void calm();
@@ -137,8 +149,25 @@ private:
     double normal_stiffness = 0.0; ///< 0 when not in contact
   };
 
+  /// What the contact code reads and writes per sphere: a lone sphere's body arrays, or the
+  /// members' arrays derived from their clumps.
+  struct SphereView
+  {
+    const Vec3* position;
+    const Vec3* velocity;
+    const Vec3* spin;
+    const double* inv_mass; ///< of the sphere's body, inertial
+    Vec3* force;            ///< contact sums, about the sphere's centre
+    Vec3* torque;
+  };
+  [[nodiscard]] SphereView sphere_view();
+
   void update_neighbours();
-  void require_lone_spheres() const;
+  /// Reads which bodies are clumps and sizes the members' arrays (after construction, reorder).
+  void adopt_bodies();
+  /// Members' positions, velocities and spins from their bodies; with `track_motion`, also the
+  /// largest member displacement since the last neighbour build.
+  void derive_member_kinematics(bool track_motion);
   /// Per-thread particle ranges of about equal work, and the particles that must wait for a
   /// pair another thread computes (see compute_and_move); set at each neighbour rebuild.
   void split_work();
@@ -148,13 +177,23 @@ private:
   /// Contacts of particle i with its listed partners j > i: i's side summed into force[i] and
   /// torque[i], j's side stored in pair_results_.
   template <class PairLaw>
-  void sum_own_pairs(std::size_t i, const PairLaw& law);
-  /// Adds the pairs in which i is the partner and i's wall contacts, then moves i.
+  void sum_own_pairs(std::size_t i, const PairLaw& law, const SphereView& sv);
+  /// Adds to sphere i's own sums the pairs in which i is the partner and i's wall contacts.
   template <class WallLaw>
-  void move_particle(std::size_t i, const WallLaw& law, double& max_move2);
+  void sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv,
+                                     Vec3& force, Vec3& torque);
+  /// Completes lone sphere i's forces, then moves it.
+  template <class WallLaw>
+  void move_particle(std::size_t i, const WallLaw& law, const SphereView& sv, double& max_move2);
+  /// The clumps' path: every member's contacts, then every body's motion.
+  template <class PairLaw, class WallLaw>
+  void compute_and_move_clumps(const PairLaw& pair_law, const WallLaw& wall_law);
+  /// Sums clump b's members' forces and torques onto it and moves it.
+  void move_clump(std::size_t b);
   /// A wall candidate apart (or a seam): no history, no force.
   void clear_wall_contact(std::uint32_t entry);
-  /// I + m r^2 of sphere i about a contact point on its surface, for the rolling dashpot.
+  /// I + m r^2 of sphere i about a contact point on its surface, for the rolling dashpot (a clump
+  /// member: the clump's smallest moment plus its mass at the member's radius).
   [[nodiscard]] double rolling_inertia(std::size_t i) const;
   /// The cohesion slot's pull (N) on the listed pair (i, j) at `overlap` (< 0: a gap).
   [[nodiscard]] double bridge_pull(std::size_t i, std::size_t j, double overlap,
@@ -182,6 +221,16 @@ private:
     std::atomic<bool> flag{false};
   };
   std::unique_ptr<SweepDone[]> sweep_done_;
+  // Clumps only: per sphere, derived from its body at the start and end of each step.
+  bool clumps_ = false;
+  std::vector<std::uint32_t> body_first_; ///< members of body b: [body_first_[b], [b + 1])
+  std::vector<Vec3> sphere_position_;
+  std::vector<Vec3> sphere_velocity_;
+  std::vector<Vec3> sphere_spin_;
+  std::vector<double> sphere_inv_mass_;
+  std::vector<double> sphere_rolling_inertia_;
+  std::vector<Vec3> sphere_force_;
+  std::vector<Vec3> sphere_torque_;
   double max_displacement_ = 0.0; ///< since the last neighbour build, from the last step
   double radius_growth_ = 0.0;    ///< largest radius increase since the last neighbour build
   std::int64_t last_build_step_ = 0;

@@ -269,8 +269,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   model.set("test.snapshot_displacements", std::vector<double>{0.0, g.shear_distance});
   model.validate();
   if (std::none_of(candidates.begin(), candidates.end(), [](const Candidate& c) { return c.name == "shape"; }))
-    g.notes.push_back("`shape` (grains that are not spheres) is not weighed: the engine has no clumps yet "
-                      "(docs/effects.md); rolling resistance, re-fitted by `recalibration`, stands in for it.");
+    g.notes.push_back("`shape` (grains that are not spheres) is not weighed: the candidates file leaves it "
+                      "out; rolling resistance, re-fitted by `recalibration`, stands in for it.");
 
   for (double s : lab_normal_stresses(g.lab))
     g.stresses.push_back(100.0 * std::round(s / 100.0));

@@ -19,7 +19,10 @@ TimeStepEstimate estimate_time_step(const SimulationState& state, const ContactS
     const double m = 1.0 / bodies.inv_inertial_mass[b];
     const double inertia = 1.0 / bodies.inv_inertial_moment[b].maxCoeff(); // smallest moment
     const double translation = std::sqrt(m / std::max(kn, ks));
-    const double rotation = std::sqrt(inertia / (2.0 * ks * r * r));
+    // A sphere turns under its shear springs only; a clump's member also turns its body by the
+    // normal spring at the member's offset from the centre.
+    const double arm2 = state.spheres.offset[i].squaredNorm();
+    const double rotation = std::sqrt(inertia / (2.0 * (ks * r * r + kn * arm2)));
     const double dt = std::min(translation, rotation);
     if (dt < best.critical)
       best = {dt, kn, m};

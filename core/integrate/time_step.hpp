@@ -1,7 +1,8 @@
 #pragma once
 // Stable time step of the explicit central-difference scheme. For each particle the stiffest
 // single contact it can have is a wall contact (k_n = pi R E*); its rotation sees the shear spring
-// (k_s R^2) and the rolling spring (k_r = k_s R^2) of that contact. The critical step is the
+// (k_s R^2) and the rolling spring (k_r = k_s R^2) of that contact, and for a clump's member the
+// normal spring at the member's offset too (k_n d^2). The critical step is the
 // smallest sqrt(inertia / stiffness) over all particles and both motions; the automatic step is a
 // safety factor times that.
 #include "contact/stiffness.hpp"

@@ -116,6 +116,17 @@ std::vector<ParameterSpec> make_table()
   t.push_back(text("specimen.size_distribution", "number",
                    "Diameters uniform by number, or uniform by mass (number density ~ D^-3)",
                    {"number", "mass"}));
+  t.push_back(text("specimen.grain_shape", "sphere",
+                   "Grain shape: 'sphere', or 'clump' = a rigid row of specimen.clump_spheres equal "
+                   "overlapping spheres, specimen.clump_aspect_ratio long per wide, whose volume is "
+                   "that of the sphere of the sampled diameter (docs/effects.md, shape)",
+                   {"sphere", "clump"}));
+  t.push_back(integer("specimen.clump_spheres", 2,
+                      "Member spheres of a clump, in a row (specimen.grain_shape = 'clump')", 2, 8));
+  t.push_back(real("specimen.clump_aspect_ratio", 1.5, "-",
+                   "Length over width of a clump (above 1, below specimen.clump_spheres so that "
+                   "neighbouring members overlap)",
+                   1.01, 8.0, 1.1, 2.0));
   t.push_back(real("specimen.scale", 1.0, "-",
                    "Parallel-gradation scale factor applied to both diameters (x2, x3 up-scaling)",
                    0.1, 20.0, 1.0, 5.0));
@@ -536,6 +547,13 @@ void Parameters::validate() const
     throw ConfigError(fmt::format("specimen.generation_porosity = {} must be larger than "
                                   "specimen.porosity = {}: the spheres grow in a looser cloud",
                                   real("specimen.generation_porosity"), real("specimen.porosity")));
+  if (text("specimen.grain_shape") == "clump" &&
+      real("specimen.clump_aspect_ratio") > 0.95 * double(integer("specimen.clump_spheres")))
+    throw ConfigError(fmt::format(
+      "specimen.clump_aspect_ratio = {} is too long for specimen.clump_spheres = {}: neighbouring "
+      "members must overlap (ratio at most 0.95 x the member count, {})",
+      real("specimen.clump_aspect_ratio"), integer("specimen.clump_spheres"),
+      0.95 * double(integer("specimen.clump_spheres"))));
   for (double d : real_list("test.snapshot_displacements"))
     if (d > shear + 1e-12)
       throw ConfigError(fmt::format("test.snapshot_displacements contains {} m, beyond "

@@ -184,6 +184,8 @@ Snapshot read_snapshot(const H5::Group& group, std::int64_t version)
   snapshot.velocity = read_vec3_array(particles, "velocity");
   snapshot.spin = read_vec3_array(particles, "spin");
   snapshot.displacement = read_vec3_array(particles, "displacement");
+  if (particles.nameExists("grain")) // written for clumps only
+    snapshot.grain = read_rows<std::int64_t>(particles, "grain", 0, H5::PredType::NATIVE_INT64);
 
   const H5::Group contacts = open_group(group, "contacts");
   snapshot.contact_pair = read_pair_array(contacts, "pair");

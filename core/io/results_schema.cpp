@@ -35,6 +35,7 @@ std::string snapshot_problem(const Snapshot& snapshot)
          rows("particles/velocity", snapshot.velocity.size(), radius, particles),
          rows("particles/spin", snapshot.spin.size(), radius, particles),
          rows("particles/displacement", snapshot.displacement.size(), radius, particles),
+         snapshot.grain.empty() ? std::string() : rows("particles/grain", snapshot.grain.size(), radius, particles),
          rows("contacts/point", snapshot.contact_point.size(), pair, contacts),
          rows("contacts/normal", snapshot.contact_normal.size(), pair, contacts),
          rows("contacts/normal_force", snapshot.normal_force.size(), pair, contacts),

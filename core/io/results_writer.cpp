@@ -118,6 +118,8 @@ void write_snapshot(H5::Group& parent, const std::string& name, const Snapshot& 
   write_vec3_array(particles, "velocity", snapshot.velocity, "m/s");
   write_vec3_array(particles, "spin", snapshot.spin, "rad/s");
   write_vec3_array(particles, "displacement", snapshot.displacement, "m");
+  if (!snapshot.grain.empty())
+    write_int_array(particles, "grain", snapshot.grain, "-");
 
   H5::Group contacts = group.createGroup("contacts");
   write_pair_array(contacts, "pair", snapshot.contact_pair);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace shearbox
@@ -90,6 +91,13 @@ void read_part(const H5::Group& g, Part& part, std::size_t rows)
     [&](const char* name, const char*, auto& array)
     {
       using T = typename std::decay_t<decltype(array)>::value_type;
+      // A file from before clumps holds lone spheres only, whose angular momentum stays zero.
+      if constexpr (std::is_same_v<T, Vec3>)
+        if (std::string_view(name) == "angular_momentum" && !g.nameExists(name))
+        {
+          array.assign(rows, Vec3::Zero());
+          return;
+        }
       array = read_field<T>(g, name);
       if (array.size() != rows)
         throw FileProblem(fmt::format("{}/{} has {} rows, expected {}", g.getObjName(), name,

@@ -25,6 +25,9 @@ struct Snapshot
   std::vector<Vec3> velocity;     ///< m/s
   std::vector<Vec3> spin;         ///< rad/s
   std::vector<Vec3> displacement; ///< m, from the particle's position at the start of shear
+  /// The grain each row belongs to, as the id of the grain's first sphere: rows of one clump share
+  /// it. Empty when every sphere is a grain of its own.
+  std::vector<std::int64_t> grain;
 
   // Particle-particle contacts in touch.
   std::vector<std::array<std::int32_t, 2>> contact_pair; ///< particle ids (i, j)

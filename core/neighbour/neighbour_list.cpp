@@ -155,7 +155,8 @@ std::size_t relayout(std::size_t n, ThreadPool& pool, Candidates&& candidates, C
 
 void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>& r,
                           const std::vector<Wall>& walls, double skin, double pair_range,
-                          ThreadPool& pool, ContactStore& store)
+                          ThreadPool& pool, ContactStore& store,
+                          const std::vector<std::uint32_t>* body)
 {
   skin_ = skin;
   const std::size_t n = x.size();
@@ -165,7 +166,8 @@ void NeighbourList::build(const std::vector<Vec3>& x, const std::vector<double>&
   auto near = [&](std::uint32_t i, std::uint32_t j)
   {
     const double reach = r[i] + r[j] + pair_range + skin_;
-    return j > i && (x[i] - x[j]).squaredNorm() < reach * reach;
+    return j > i && (x[i] - x[j]).squaredNorm() < reach * reach &&
+           (!body || (*body)[i] != (*body)[j]);
   };
   dropped_with_state_ = relayout(
     n, pool,

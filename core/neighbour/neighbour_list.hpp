@@ -24,10 +24,11 @@ public:
 
   /// Lists the sphere pairs closer than r_i + r_j + pair_range + skin (pair_range: how far beyond
   /// touching the contact law still acts) and the walls closer than r + skin, and re-lays the
-  /// store's tables onto them.
+  /// store's tables onto them. With `body` (the body of each sphere), members of one body
+  /// (a clump's) are never paired.
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius,
              const std::vector<Wall>& walls, double skin, double pair_range, ThreadPool& pool,
-             ContactStore& store);
+             ContactStore& store, const std::vector<std::uint32_t>* body = nullptr);
 
   /// Whether the lists may miss a contact, given the largest sphere displacement since build.
   [[nodiscard]] bool needs_rebuild(double max_sphere_displacement,

@@ -69,6 +69,11 @@ SpecimenSpec specimen_spec(const Parameters& p, const ShearBoxGeometry& box)
   // The cloud's volume sets the particle count; use the nominal box for it.
   spec.porosity = 1.0 - (1.0 - p.real("specimen.porosity")) * box.height / spec.upper.z();
   spec.avoid_overlap = !distributed(p);
+  if (p.text("specimen.grain_shape") == "clump")
+  {
+    spec.clump_spheres = int(p.integer("specimen.clump_spheres"));
+    spec.clump_aspect_ratio = p.real("specimen.clump_aspect_ratio");
+  }
   return spec;
 }
 
@@ -104,8 +109,10 @@ std::string checkpoint_problem(const RunCheckpoint& c, const ShearBox& box)
   const ProtocolProgress& progress = c.progress;
   if (s.spheres.size() == 0)
     return "it holds no spheres";
-  if (!s.lone_spheres_only())
-    return "it holds bodies of several spheres, which this protocol does not make";
+  const bool clumps = c.parameters.text("specimen.grain_shape") == "clump";
+  if (s.lone_spheres_only() == clumps)
+    return clumps ? "its parameters make clumps but it holds lone spheres"
+                  : "it holds bodies of several spheres, which its parameters do not make";
   if (s.walls.size() != box.walls.size())
     return fmt::format("it holds {} walls, the box of its parameters {}", s.walls.size(), box.walls.size());
   for (std::size_t w = 0; w < s.walls.size(); ++w)
@@ -173,8 +180,11 @@ DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserv
   {
     const double full = state.spheres.radius[s] / fraction;
     progress_.full_radius_by_id[state.spheres.id[s]] = full;
-    full_size.set_sphere_radius(s, full, density, density_scale);
+    if (state.lone_spheres_only())
+      full_size.set_sphere_radius(s, full, density, density_scale);
   }
+  if (!state.lone_spheres_only())
+    full_size.scale_bodies(std::vector<double>(state.bodies.size(), 1.0 / fraction));
 
   SimulationSettings settings = engine_settings(p);
   const TimeStepEstimate estimate = estimate_time_step(full_size, settings.stiffness);
@@ -257,9 +267,23 @@ void DirectShearProtocol::announce() const
 
 double DirectShearProtocol::solid_volume() const
 {
+  const Spheres& spheres = simulation_->spheres();
   double v = 0.0;
-  for (SphereId id : simulation_->spheres().id)
-    v += sphere_volume(progress_.full_radius_by_id[id]);
+  if (!simulation_->has_clumps())
+  {
+    for (SphereId id : spheres.id)
+      v += sphere_volume(progress_.full_radius_by_id[id]);
+    return v;
+  }
+  // A clump's members overlap: its volume is its mass's, grown to full size.
+  const Bodies& bodies = simulation_->bodies();
+  const std::vector<std::uint32_t> first = simulation_->state().first_sphere_of_body();
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+  {
+    const std::uint32_t s = first[b];
+    const double growth = progress_.full_radius_by_id[spheres.id[s]] / spheres.radius[s];
+    v += bodies.mass[b] / parameters_.real("material.density") * growth * growth * growth;
+  }
   return v;
 }
 
@@ -431,7 +455,7 @@ void DirectShearProtocol::start_shearing()
   progress_.cap_height_at_shear = sim.walls()[box_.cap].origin.z();
   progress_.shear_reference_by_id.assign(sim.state().next_sphere_id, Vec3::Zero());
   for (std::size_t s = 0; s < sim.spheres().size(); ++s)
-    progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.bodies().position[sim.spheres().body[s]];
+    progress_.shear_reference_by_id[sim.spheres().id[s]] = sim.sphere_positions()[s];
   result_.info.specimen_height = progress_.cap_height_at_shear;
   result_.info.preparation_seconds = wall_seconds();
   result_.info.preparation_steps = sim.step_count();
@@ -456,17 +480,27 @@ void DirectShearProtocol::remove_escaped_grains()
   const double x_min = std::min(0.0, shift), x_max = std::max(g.length, g.length + shift);
   const Bodies& bodies = sim.bodies();
   const Spheres& spheres = sim.spheres();
+  const std::vector<Vec3>& position = sim.sphere_positions();
+  const std::vector<std::uint32_t> first = sim.state().first_sphere_of_body();
   std::vector<std::uint32_t> kept;
   kept.reserve(bodies.size());
   double volume = 0.0;
-  for (std::size_t s = 0; s < spheres.size(); ++s)
+  for (std::uint32_t b = 0; b < bodies.size(); ++b)
   {
-    const Vec3& x = bodies.position[spheres.body[s]];
-    const double r = spheres.radius[s];
-    if (x.x() < x_min - r || x.x() > x_max + r || x.y() < -r || x.y() > g.width + r)
-      volume += sphere_volume(r);
+    // A clump is out once all its members are.
+    bool out = true;
+    for (std::uint32_t s = first[b]; s < first[b + 1] && out; ++s)
+    {
+      const Vec3& x = position[s];
+      const double r = spheres.radius[s];
+      out = x.x() < x_min - r || x.x() > x_max + r || x.y() < -r || x.y() > g.width + r;
+    }
+    if (!out)
+      kept.push_back(b);
+    else if (sim.has_clumps())
+      volume += bodies.mass[b] / parameters_.real("material.density");
     else
-      kept.push_back(std::uint32_t(spheres.body[s]));
+      volume += sphere_volume(spheres.radius[first[b]]);
   }
   const std::size_t escaped = bodies.size() - kept.size();
   if (escaped == 0)
@@ -602,9 +636,20 @@ void DirectShearProtocol::run_chunk()
       const double f = std::min(1.0, expansion_start + (1.0 - expansion_start) *
                                                          double(progress_.stage_steps + growth_interval) /
                                                          double(steps));
-      for (std::size_t s = 0; s < sim.spheres().size(); ++s)
-        sim.set_sphere_radius(s, f * progress_.full_radius_by_id[sim.spheres().id[s]], density,
-                              density_scale);
+      if (sim.has_clumps())
+      {
+        // A clump grows as one body, by the ratio its (equal) members grow by.
+        const Spheres& spheres = sim.spheres();
+        const std::vector<std::uint32_t> first = sim.state().first_sphere_of_body();
+        std::vector<double> factor(sim.bodies().size());
+        for (std::size_t b = 0; b < factor.size(); ++b)
+          factor[b] = f * progress_.full_radius_by_id[spheres.id[first[b]]] / spheres.radius[first[b]];
+        sim.scale_bodies(factor);
+      }
+      else
+        for (std::size_t s = 0; s < sim.spheres().size(); ++s)
+          sim.set_sphere_radius(s, f * progress_.full_radius_by_id[sim.spheres().id[s]], density,
+                                density_scale);
       advance(growth_interval, false);
       break;
     }

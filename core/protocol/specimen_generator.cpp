@@ -1,5 +1,7 @@
 #include "protocol/specimen_generator.hpp"
 
+#include "model/clump_shape.hpp"
+
 #include <algorithm>
 #include <array>
 #include <functional>
@@ -42,15 +44,53 @@ std::vector<double> sample_diameters(const SpecimenSpec& spec, SeededRandom& ran
   return d;
 }
 
+ClumpTemplate clump_template(const SpecimenSpec& spec)
+{
+  const int n = spec.clump_spheres;
+  std::vector<Vec3> centres;
+  const std::vector<double> radii(std::size_t(n), 1.0);
+  // Members of radius 1 in a row along x, the outer surfaces 2 x aspect ratio apart.
+  const double spacing = 2.0 * (spec.clump_aspect_ratio - 1.0) / double(n - 1);
+  for (int k = 0; k < n; ++k)
+    centres.emplace_back((double(k) - 0.5 * double(n - 1)) * spacing, 0.0, 0.0);
+  const ClumpMassProperties unit = clump_mass_properties(centres, radii);
+  // Scaled to the volume of the unit sphere: lengths by s, volume by s^3, moments by s^5.
+  const double s = std::cbrt(sphere_volume(1.0) / unit.volume);
+  ClumpTemplate t;
+  t.member_radius = s;
+  for (const Vec3& o : unit.member_offsets)
+    t.offsets.push_back(s * o);
+  t.volume = unit.volume * s * s * s;
+  t.moments = unit.principal_moments * std::pow(s, 5);
+  t.enclosing_radius = 0.0;
+  for (const Vec3& o : t.offsets)
+    t.enclosing_radius = std::max(t.enclosing_radius, o.norm() + t.member_radius);
+  return t;
+}
+
+namespace
+{
+/// A rotation drawn uniformly (Shoemake 1992, "Uniform random rotations", Graphics Gems III).
+Quat random_orientation(SeededRandom& random)
+{
+  const double u1 = random.uniform(), u2 = 2.0 * std::numbers::pi * random.uniform(),
+               u3 = 2.0 * std::numbers::pi * random.uniform();
+  const double a = std::sqrt(1.0 - u1), b = std::sqrt(u1);
+  return Quat(a * std::sin(u2), a * std::cos(u2), b * std::sin(u3), b * std::cos(u3));
+}
+} // namespace
+
 SimulationState generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
                             double initial_fraction)
 {
   SeededRandom random(spec.seed);
   std::vector<double> diameters = sample_diameters(spec, random);
+  const bool clumps = spec.clump_spheres > 1;
+  const ClumpTemplate clump = clumps ? clump_template(spec) : ClumpTemplate{};
   // Largest first: big spheres are the hardest to fit.
   std::sort(diameters.begin(), diameters.end(), std::greater<>());
   const Vec3 size = spec.upper - spec.lower;
-  const double cell = std::max(initial_fraction * spec.diameter_max, 1e-12);
+  const double cell = std::max(initial_fraction * spec.diameter_max * clump.enclosing_radius, 1e-12);
   const auto nx = std::size_t(size.x() / cell) + 1, ny = std::size_t(size.y() / cell) + 1,
              nz = std::size_t(size.z() / cell) + 1;
   auto cell_of = [&](const Vec3& x)
@@ -63,20 +103,45 @@ SimulationState generate_specimen(const SpecimenSpec& spec, double density, doub
   struct Placed
   {
     Vec3 x;
-    double r;
+    double r; ///< of the enclosing sphere
+    Quat orientation;
   };
   std::vector<Placed> placed;
   placed.reserve(diameters.size());
   const int tries = spec.avoid_overlap ? 200 : 1;
+  // Whether grains (x, r, q) and p, shrunk to the initial fraction, overlap: sphere to sphere, or
+  // member to member for clumps (their enclosing spheres overlap far more often than they do).
+  auto overlap = [&](const Vec3& x, double r, const Quat& q, const Placed& p)
+  {
+    const double reach = initial_fraction * (r + p.r);
+    if ((p.x - x).squaredNorm() >= reach * reach)
+      return false;
+    if (!clumps)
+      return true;
+    const double member_reach = 2.0 * initial_fraction * clump.member_radius;
+    const double s = r / clump.enclosing_radius, sp = p.r / clump.enclosing_radius;
+    for (const Vec3& a : clump.offsets)
+      for (const Vec3& b : clump.offsets)
+      {
+        const Vec3 gap = (x + initial_fraction * s * (q * a)) - (p.x + initial_fraction * sp * (p.orientation * b));
+        const double together = 0.5 * member_reach * (s + sp);
+        if (gap.squaredNorm() < together * together)
+          return true;
+      }
+    return false;
+  };
   for (double d : diameters)
   {
-    const double r = 0.5 * d;
+    const double r = 0.5 * d * clump.enclosing_radius;
     Vec3 x;
+    Quat q = Quat::Identity();
     for (int t = 0; t < tries; ++t)
     {
       x = Vec3(random.uniform(spec.lower.x() + r, spec.upper.x() - r),
                random.uniform(spec.lower.y() + r, spec.upper.y() - r),
                random.uniform(spec.lower.z() + r, spec.upper.z() - r));
+      if (clumps)
+        q = random_orientation(random);
       if (!spec.avoid_overlap)
         break;
       const auto c = cell_of(x);
@@ -85,20 +150,17 @@ SimulationState generate_specimen(const SpecimenSpec& spec, double density, doub
         for (std::size_t iy = c[1] ? c[1] - 1 : 0; iy <= std::min(c[1] + 1, ny - 1) && !clash; ++iy)
           for (std::size_t ix = c[0] ? c[0] - 1 : 0; ix <= std::min(c[0] + 1, nx - 1) && !clash; ++ix)
             for (std::uint32_t j : grid[(iz * ny + iy) * nx + ix])
-            {
-              const double reach = initial_fraction * (r + placed[j].r);
-              if ((placed[j].x - x).squaredNorm() < reach * reach)
+              if (overlap(x, r, q, placed[j]))
               {
                 clash = true;
                 break;
               }
-            }
       if (!clash)
         break;
     }
     const auto c = cell_of(x);
     grid[(c[2] * ny + c[1]) * nx + c[0]].push_back(std::uint32_t(placed.size()));
-    placed.push_back({x, r});
+    placed.push_back({x, r, q});
   }
   // Order by (z, y, x) cell of the full-size spheres so that neighbours are near in memory.
   const double sort_cell = spec.diameter_max;
@@ -112,7 +174,20 @@ SimulationState generate_specimen(const SpecimenSpec& spec, double density, doub
                    [&](const Placed& p, const Placed& q) { return key(p) < key(q); });
   SimulationState state;
   for (const Placed& p : placed)
-    state.add_sphere(p.x, initial_fraction * p.r, density, density_scale);
+  {
+    if (!clumps)
+    {
+      state.add_sphere(p.x, initial_fraction * p.r, density, density_scale);
+      continue;
+    }
+    const double s = initial_fraction * p.r / clump.enclosing_radius; // the grain's size, shrunk
+    std::vector<Vec3> offsets;
+    for (const Vec3& o : clump.offsets)
+      offsets.push_back(s * o);
+    state.add_clump(p.x, p.orientation, offsets,
+                    std::vector<double>(offsets.size(), s * clump.member_radius),
+                    clump.volume * s * s * s, clump.moments * std::pow(s, 5), density, density_scale);
+  }
   return state;
 }
 } // namespace shearbox

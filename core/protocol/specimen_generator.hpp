@@ -6,6 +6,8 @@
 // lets the packing relax. For PFC's "ball distribute" they are placed at full size regardless of
 // overlap (avoid_overlap = false); near-coincident pairs then push hard, and the protocol calms the
 // packing every step while the overlaps relax, so that nothing is launched through the walls.
+// A grain may be a clump (a rigid row of equal overlapping spheres): its sampled diameter is that
+// of the sphere of its volume, it is placed by its enclosing sphere and turned at random.
 #include "state/simulation_state.hpp"
 
 #include <cstdint>
@@ -31,7 +33,23 @@ struct SpecimenSpec
   Vec3 upper = Vec3::Zero();
   /// false: centres uniformly at random regardless of overlap, as PFC's "ball distribute" does.
   bool avoid_overlap = true;
+  /// Member spheres per grain: 1 is a sphere; more make a clump of that many equal spheres in a
+  /// row, clump_aspect_ratio long per wide (below clump_spheres, so neighbours overlap).
+  int clump_spheres = 1;
+  double clump_aspect_ratio = 1.0;
 };
+
+/// The clump of a spec at unit volume-equivalent radius (a sphere of radius 1 has its volume):
+/// member radius and offsets (body frame), volume and principal moments per unit density.
+struct ClumpTemplate
+{
+  double member_radius = 1.0;
+  std::vector<Vec3> offsets;
+  double volume = 0.0;
+  Vec3 moments = Vec3::Zero();
+  double enclosing_radius = 1.0; ///< of the sphere about the centre that holds the clump
+};
+ClumpTemplate clump_template(const SpecimenSpec& spec);
 
 /// A deterministic 64-bit generator (splitmix64) so the same seed gives the same specimen on every
 /// platform and library version.
@@ -53,7 +71,7 @@ std::vector<double> sample_diameters(const SpecimenSpec& spec, SeededRandom& ran
 /// Spheres of `initial_fraction` of their sampled size at random centres inside the box (centres
 /// at least a full radius from each wall; with avoid_overlap, shrunk spheres not overlapping where
 /// that can be found in a bounded number of tries), sorted by position so neighbours are close in memory; as a
-/// state of lone spheres with ids 0, 1, ... in that order and no walls.
+/// state of lone spheres (or clumps) with ids 0, 1, ... in that order and no walls.
 SimulationState generate_specimen(const SpecimenSpec& spec, double density, double density_scale,
                             double initial_fraction);
 } // namespace shearbox

@@ -19,6 +19,10 @@ struct Bodies
   std::vector<Quat> orientation; ///< body frame -> world frame
   std::vector<Vec3> velocity;    ///< m/s, at the half step of the central-difference scheme
   std::vector<Vec3> spin;        ///< rad/s, world frame
+  /// kg m^2/s, world frame, at the half step, with the inertial (density-scaled) moments: what a
+  /// clump's rotation integrates (integrate/rigid_rotation.hpp). Lone spheres turn by their spin
+  /// alone and leave it zero.
+  std::vector<Vec3> angular_momentum;
   std::vector<Vec3> force;       ///< N, contact + gravity of the last step (before local damping)
   std::vector<Vec3> torque;      ///< N m, contact moments of the last step
   std::vector<double> mass;      ///< kg, real mass (gravity, energies)
@@ -37,6 +41,7 @@ struct Bodies
     f("orientation", "-", orientation);
     f("velocity", "m/s", velocity);
     f("spin", "rad/s", spin);
+    f("angular_momentum", "kg m^2/s", angular_momentum);
     f("force", "N", force);
     f("torque", "N m", torque);
     f("mass", "kg", mass);

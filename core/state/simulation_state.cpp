@@ -58,6 +58,7 @@ SphereId SimulationState::add_sphere(const Vec3& centre, double radius, double d
   bodies.orientation.push_back(Quat::Identity());
   bodies.velocity.push_back(Vec3::Zero());
   bodies.spin.push_back(Vec3::Zero());
+  bodies.angular_momentum.push_back(Vec3::Zero());
   bodies.force.push_back(Vec3::Zero());
   bodies.torque.push_back(Vec3::Zero());
   bodies.mass.push_back(0.0);
@@ -91,6 +92,71 @@ void SimulationState::set_sphere_radius(std::size_t s, double r, double density,
   bodies.inv_inertial_moment[b] = Vec3::Constant(1.0 / (0.4 * m * r * r * density_scale));
 }
 
+SphereId SimulationState::add_clump(const Vec3& centre, const Quat& orientation,
+                                    const std::vector<Vec3>& offsets, const std::vector<double>& radii,
+                                    double volume, const Vec3& moments_per_density, double density,
+                                    double density_scale)
+{
+  if (offsets.empty() || offsets.size() != radii.size())
+    throw std::invalid_argument(fmt::format("add_clump: {} offsets for {} radii", offsets.size(), radii.size()));
+  const auto b = std::uint32_t(bodies.size());
+  const double m = density * volume;
+  bodies.position.push_back(centre);
+  bodies.orientation.push_back(orientation.normalized());
+  bodies.velocity.push_back(Vec3::Zero());
+  bodies.spin.push_back(Vec3::Zero());
+  bodies.angular_momentum.push_back(Vec3::Zero());
+  bodies.force.push_back(Vec3::Zero());
+  bodies.torque.push_back(Vec3::Zero());
+  bodies.mass.push_back(m);
+  bodies.inv_inertial_mass.push_back(1.0 / (m * density_scale));
+  bodies.inertia.push_back(density * moments_per_density);
+  bodies.inv_inertial_moment.push_back(
+    (density * density_scale * moments_per_density).cwiseInverse());
+  const SphereId first = next_sphere_id;
+  for (std::size_t k = 0; k < offsets.size(); ++k)
+  {
+    spheres.id.push_back(next_sphere_id++);
+    spheres.body.push_back(b);
+    spheres.offset.push_back(offsets[k]);
+    spheres.radius.push_back(radii[k]);
+    for (ContactTable* t : {&contacts.pairs, &contacts.walls})
+      if (!t->begin.empty())
+        t->begin.push_back(t->begin.back());
+  }
+  return first;
+}
+
+void SimulationState::scale_bodies(const std::vector<double>& factor)
+{
+  if (factor.size() != bodies.size())
+    throw std::invalid_argument(fmt::format("scale_bodies: {} factors for {} bodies", factor.size(), bodies.size()));
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+  {
+    const double k3 = factor[b] * factor[b] * factor[b], k5 = k3 * factor[b] * factor[b];
+    bodies.mass[b] *= k3;
+    bodies.inv_inertial_mass[b] /= k3;
+    bodies.inertia[b] *= k5;
+    bodies.inv_inertial_moment[b] /= k5;
+    bodies.angular_momentum[b] *= k5;
+  }
+  for (std::size_t s = 0; s < spheres.size(); ++s)
+  {
+    spheres.radius[s] *= factor[spheres.body[s]];
+    spheres.offset[s] *= factor[spheres.body[s]];
+  }
+}
+
+std::vector<std::uint32_t> SimulationState::first_sphere_of_body() const
+{
+  std::vector<std::uint32_t> first(bodies.size() + 1, 0);
+  for (std::uint32_t b : spheres.body)
+    ++first[b + 1];
+  for (std::size_t b = 0; b < bodies.size(); ++b)
+    first[b + 1] += first[b];
+  return first;
+}
+
 bool SimulationState::lone_spheres_only() const
 {
   if (spheres.size() != bodies.size())
@@ -111,12 +177,7 @@ void SimulationState::reorder(const std::vector<std::uint32_t>& order)
       throw std::invalid_argument(fmt::format("reorder: body {} is out of range or listed twice", b));
     seen[b] = 1;
   }
-  // Members of a body are contiguous: [first[b], first[b + 1]).
-  std::vector<std::uint32_t> first(old_bodies + 1, 0);
-  for (std::uint32_t b : spheres.body)
-    ++first[b + 1];
-  for (std::size_t b = 0; b < old_bodies; ++b)
-    first[b + 1] += first[b];
+  const std::vector<std::uint32_t> first = first_sphere_of_body();
   std::vector<std::uint32_t> sphere_order;
   std::vector<std::uint32_t> new_body;
   for (std::uint32_t k = 0; k < order.size(); ++k)

@@ -30,6 +30,17 @@ struct SimulationState
   SphereId add_sphere(const Vec3& centre, double radius, double density, double density_scale);
   /// Changes the radius of a lone sphere and the mass and inertia that follow from it.
   void set_sphere_radius(std::size_t sphere, double radius, double density, double density_scale);
+  /// Appends a rigid clump at rest: member spheres at `offsets` (m, body frame: principal axes
+  /// through the centre of mass) with `radii`, the union's `volume` (m^3) and principal moments
+  /// per unit density (m^5), turned by `orientation`; returns the first member's id.
+  SphereId add_clump(const Vec3& centre, const Quat& orientation, const std::vector<Vec3>& offsets,
+                     const std::vector<double>& radii, double volume, const Vec3& moments_per_density,
+                     double density, double density_scale);
+  /// Scales each body b by factor[b]: its members' radii and offsets, its mass (factor^3) and
+  /// its moments (factor^5), keeping its velocity and spin, as the radius expansion grows clumps.
+  void scale_bodies(const std::vector<double>& factor);
+  /// Members of body b: spheres [first[b], first[b + 1]).
+  [[nodiscard]] std::vector<std::uint32_t> first_sphere_of_body() const;
   /// Whether every body is one sphere at its centre, with body index = sphere index.
   [[nodiscard]] bool lone_spheres_only() const;
 

@@ -1,5 +1,6 @@
 // `shearbox figure` as a user runs it on a cluster node: DISPLAY unset, no X server. Each kind is
-// rendered from a small fixed results file (tests/data/demo_results.h5, the demo config) and
+// rendered from a small fixed results file (tests/data/demo_results.h5, the demo config; for
+// clumps tests/data/clump_results.h5, the demo's grains as two-sphere clumps in a 12 mm box) and
 // compared with a baseline; a synthetic file checks that chain width is proportional to force;
 // bad requests get a clear message and a non-zero exit.
 #include "cli_process.hpp"
@@ -19,7 +20,10 @@ using namespace shearbox::test_support;
 
 const std::string headless = "env -u DISPLAY -u WAYLAND_DISPLAY";
 
-fs::path fixture() { return fs::path(SHEARBOX_SOURCE_DIR) / "tests" / "data" / "demo_results.h5"; }
+fs::path fixture(const char* name = "demo_results.h5")
+{
+  return fs::path(SHEARBOX_SOURCE_DIR) / "tests" / "data" / name;
+}
 fs::path baseline(const std::string& name)
 {
   return fs::path(SHEARBOX_SOURCE_DIR) / "tests" / "figure" / "baselines" / (name + ".png");
@@ -27,11 +31,11 @@ fs::path baseline(const std::string& name)
 fs::path output_dir() { return fs::path(SHEARBOX_FIGURE_OUTPUT_DIR); }
 
 /// Renders `args` into the build tree (kept for people to look at) and returns its path.
-fs::path render(const std::string& name, std::vector<std::string> args)
+fs::path render(const std::string& name, std::vector<std::string> args, const fs::path& results = fixture())
 {
   const fs::path rendered = output_dir() / "rendered" / (name + ".png");
   fs::create_directories(rendered.parent_path());
-  args.insert(args.begin(), {"figure", fixture().string()});
+  args.insert(args.begin(), {"figure", results.string()});
   for (const char* a : {"--overwrite", "--size", "800x500", "--out"})
     args.emplace_back(a);
   args.push_back(rendered.string());
@@ -42,9 +46,10 @@ fs::path render(const std::string& name, std::vector<std::string> args)
   return rendered;
 }
 
-void expect_matches(const std::string& name, const std::vector<std::string>& args, double min_ink)
+void expect_matches(const std::string& name, const std::vector<std::string>& args, double min_ink,
+                    const fs::path& results = fixture())
 {
-  const fs::path rendered = render(name, args);
+  const fs::path rendered = render(name, args, results);
   const Picture picture = load_png(rendered);
   ASSERT_TRUE(picture.image) << rendered;
   EXPECT_EQ(picture.width, 800);
@@ -68,6 +73,13 @@ TEST(FigureExport, ParticlesMatchBaseline)
 {
   expect_matches("particles", {"--kind", "particles", "--at", "4", "--colour", "displacement",
                                "--view", "iso"}, 0.10);
+}
+
+TEST(FigureExport, ClumpsColouredByGrainMatchBaseline)
+{
+  // The spheres of one clump share a colour, so each clump is seen as one grain.
+  expect_matches("clumps", {"--kind", "particles", "--at", "1", "--colour", "grain", "--view", "iso"},
+                 0.05, fixture("clump_results.h5"));
 }
 
 TEST(FigureExport, CurvesMatchBaseline)

@@ -77,6 +77,14 @@ vtkSmartPointer<vtkPolyData> particles_of(const Snapshot& s)
   data->SetVerts(vertices);
   auto* fields = data->GetPointData();
   fields->AddArray(id);
+  if (s.grain.size() == n) // clumps: the grain each sphere belongs to
+  {
+    auto grain = vtkSmartPointer<vtkIntArray>::New();
+    grain->SetName("grain");
+    for (std::int64_t g : s.grain)
+      grain->InsertNextValue(static_cast<int>(g));
+    fields->AddArray(grain);
+  }
   fields->AddArray(scalar_array("radius", s.radius));
   fields->AddArray(vector_array("velocity", s.velocity, n));
   fields->AddArray(vector_array("spin", s.spin, n));

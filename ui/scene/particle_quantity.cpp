@@ -4,6 +4,7 @@
 #include "scene/specimen_bounds.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace shearbox::scene
@@ -18,6 +19,7 @@ const std::vector<ParticleQuantityInfo>& particle_quantities()
     {ParticleQuantity::Spin, "spin", "spin (rad/s)"},
     {ParticleQuantity::BoxHalf, "box-half", "box half (0 lower, 1 upper)"},
     {ParticleQuantity::ContactCount, "contact-count", "contacts per particle (grains + walls)"},
+    {ParticleQuantity::Grain, "grain", "grain (the spheres of a clump share a colour)"},
   };
   return table;
 }
@@ -102,6 +104,14 @@ std::vector<double> particle_values(const Snapshot& s, ParticleQuantity quantity
       values[i] = counts.total(i);
     break;
   }
+  case ParticleQuantity::Grain:
+    // Golden-ratio steps: consecutive grain ids (neighbours, as generated) land far apart.
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      const double g = double(s.grain.size() == n ? s.grain[i] : s.id[i]);
+      values[i] = g * 0.6180339887498949 - std::floor(g * 0.6180339887498949);
+    }
+    break;
   }
   return values;
 }

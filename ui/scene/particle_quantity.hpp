@@ -16,7 +16,8 @@ enum class ParticleQuantity
   Velocity,
   Spin,
   BoxHalf,
-  ContactCount
+  ContactCount,
+  Grain
 };
 
 struct ParticleQuantityInfo
@@ -35,6 +36,7 @@ ParticleQuantity parse_particle_quantity(const std::string& name);
 double shear_plane_height(const Snapshot& snapshot);
 
 /// One value per particle in the display unit of info(quantity).title (mm, mm/s, rad/s, ...).
-/// BoxHalf is 1 for particles that started the shear above the shear plane, 0 below.
+/// BoxHalf is 1 for particles that started the shear above the shear plane, 0 below. Grain gives
+/// the spheres of one clump one value and neighbouring grains values far apart (0 to 1).
 std::vector<double> particle_values(const Snapshot& snapshot, ParticleQuantity quantity);
 } // namespace shearbox::scene
