@@ -117,6 +117,9 @@ TEST(ClumpEngine, AFreeClumpKeepsItsMomentaAndEnergyAndPrecessesAtLOverI1)
   Snapshot snap;
   sim.fill_snapshot(snap, {});
   EXPECT_LT((snap.velocity[1] - (b.velocity[0] + b.spin[0].cross(r1))).norm(), 1e-12);
+  // The blow-up check reads the fastest member, spin included, not the body's centre.
+  EXPECT_DOUBLE_EQ(sim.max_speed(), std::max(snap.velocity[0].norm(), snap.velocity[1].norm()));
+  EXPECT_GT(sim.max_speed(), b.velocity[0].norm() * 1.2);
 }
 
 TEST(ClumpEngine, DroppedOnAFloorItComesToRestLyingFlatOnBothMembers)

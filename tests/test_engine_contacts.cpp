@@ -252,3 +252,44 @@ TEST(EngineContacts, LocalDampingMakesAFreeSphereAccelerateAtOneMinusAlphaGWhile
   rising.run(1000);
   EXPECT_NEAR(rising.bodies().velocity[0].z(), 1.0 - (1 + alpha) * g * 1000 * dt, 1e-12);
 }
+
+TEST(EngineContacts, RemovingABodyKeepsTheOtherContactsForcesForTheNextMeasurement)
+{
+  // A pair pressed together on a floor and a lone sphere far off. Removing the lone one (escaped
+  // grains are removed this way) or reordering the pair rebuilds the lists; a curve point or a
+  // snapshot taken before the next step must still see the pair's and the floor's forces.
+  auto pressed = []
+  {
+    SimulationState s;
+    s.add_sphere(Vec3(0, 0, r1 - 1e-6), r1, density, 1.0);
+    s.add_sphere(Vec3(0, 0, 3 * r1 - 3e-6), r1, density, 1.0);
+    s.add_sphere(Vec3(0.02, 0, r1 + 5e-3), r1, density, 1.0);
+    s.walls.push_back(floor_wall());
+    Simulation sim(std::move(s), law(0.5, 0.2), law(0.5, 0.0), settings(1e-7, 9.81));
+    sim.run(20);
+    return sim;
+  };
+  for (const std::vector<std::uint32_t>& order : {std::vector<std::uint32_t>{0, 1}, {1, 0}})
+  {
+    Simulation sim = pressed();
+    const ContactStatistics before = sim.contact_statistics();
+    const double elastic = sim.energy().elastic;
+    ASSERT_EQ(before.particle_contacts, 1);
+    ASSERT_EQ(before.wall_contacts, 1);
+    ASSERT_GT(elastic, 0.0);
+    Snapshot a;
+    sim.fill_snapshot(a, {});
+    sim.reorder(order);
+    const ContactStatistics after = sim.contact_statistics();
+    EXPECT_EQ(after.particle_contacts, 1);
+    EXPECT_EQ(after.wall_contacts, 1);
+    EXPECT_EQ(after.bridges_across_gap, 0);
+    EXPECT_DOUBLE_EQ(after.mean_contact_force, before.mean_contact_force);
+    EXPECT_DOUBLE_EQ(sim.energy().elastic, elastic);
+    Snapshot b;
+    sim.fill_snapshot(b, {});
+    ASSERT_EQ(b.normal_force.size(), 1u);
+    EXPECT_EQ(b.normal_force, a.normal_force);
+    EXPECT_EQ(b.wall_normal_force, a.wall_normal_force);
+  }
+}

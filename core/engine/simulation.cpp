@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <cmath>
 #include <thread>
+#include <unordered_map>
 #include <utility>
 
 namespace shearbox
@@ -152,11 +153,46 @@ void Simulation::calm()
 
 void Simulation::reorder(const std::vector<std::uint32_t>& order)
 {
+  // The rebuild lays the contact results out anew (zero); what is measured before the next step
+  // (a curve point, a snapshot) must still see the kept contacts' last forces: carry them by the
+  // spheres' ids. The next step recomputes every result before it reads one.
+  auto key = [](SphereId a, std::uint32_t b) { return (std::uint64_t(a) << 32) | b; };
+  std::unordered_map<std::uint64_t, PairResult> pair_by_ids;
+  std::unordered_map<std::uint64_t, WallResult> wall_by_id;
+  {
+    const auto& id = state_.spheres.id;
+    const ContactTable& pairs = state_.contacts.pairs;
+    const ContactTable& walls = state_.contacts.walls;
+    for (std::uint32_t i = 0; i + 1 < pairs.begin.size(); ++i)
+      for (std::uint32_t p = pairs.begin[i]; p < pairs.begin[i + 1]; ++p)
+        if (pairs.touching[p] && p < pair_results_.size())
+          pair_by_ids[key(id[i], id[pairs.other[p]])] = pair_results_[p];
+    for (std::uint32_t i = 0; i + 1 < walls.begin.size(); ++i)
+      for (std::uint32_t e = walls.begin[i]; e < walls.begin[i + 1]; ++e)
+        if (e < wall_results_.size() && wall_results_[e].normal_stiffness > 0.0)
+          wall_by_id[key(id[i], walls.other[e])] = wall_results_[e];
+  }
   state_.reorder(order);
   neighbours_.invalidate();
   thread_max_displacement2_.assign(pool_->size(), 0.0);
   adopt_bodies();
   update_neighbours();
+  const auto& id = state_.spheres.id;
+  const ContactTable& pairs = state_.contacts.pairs;
+  const ContactTable& walls = state_.contacts.walls;
+  for (std::uint32_t i = 0; i + 1 < pairs.begin.size(); ++i)
+    for (std::uint32_t p = pairs.begin[i]; p < pairs.begin[i + 1]; ++p)
+    {
+      const SphereId j = id[pairs.other[p]];
+      if (auto same = pair_by_ids.find(key(id[i], j)); same != pair_by_ids.end())
+        pair_results_[p] = same->second;
+      else if (auto swapped = pair_by_ids.find(key(j, id[i])); swapped != pair_by_ids.end())
+        pair_results_[p] = PairResult{-swapped->second.force, Vec3::Zero(), swapped->second.normal_force};
+    }
+  for (std::uint32_t i = 0; i + 1 < walls.begin.size(); ++i)
+    for (std::uint32_t e = walls.begin[i]; e < walls.begin[i + 1]; ++e)
+      if (auto found = wall_by_id.find(key(id[i], walls.other[e])); found != wall_by_id.end())
+        wall_results_[e] = found->second;
 }
 
 void Simulation::run(std::int64_t n)
@@ -711,8 +747,9 @@ std::size_t Simulation::memory_bytes() const
 
 double Simulation::max_speed() const
 {
+  // A clump's members also move by its spin: the fastest member is what a blow-up shows in.
   double m = 0.0;
-  for (const Vec3& v : state_.bodies.velocity)
+  for (const Vec3& v : clumps_ ? sphere_velocity_ : state_.bodies.velocity)
     m = std::max(m, v.squaredNorm());
   return std::sqrt(m);
 }

@@ -75,7 +75,8 @@ public:
   [[nodiscard]] const SimulationState& state() const { return state_; }
   [[nodiscard]] const Bodies& bodies() const { return state_.bodies; }
   /// Mutable access for protocols (positions, velocities); call invalidate_neighbours() after
-  /// moving bodies by more than the skin.
+  /// moving bodies by more than the skin. A clump turns by its angular momentum: a spin written
+  /// here alone is replaced at its next move, and its members follow a moved body at the next step.
   Bodies& bodies() { return state_.bodies; }
   [[nodiscard]] const Spheres& spheres() const { return state_.spheres; }
   [[nodiscard]] const std::vector<Wall>& walls() const { return state_.walls; }
@@ -108,7 +109,8 @@ public:
   void calm();
   void invalidate_neighbours() { neighbours_.invalidate(); }
   /// Keeps the bodies listed in `order`, in that order, removing the others with their spheres
-  /// and contacts (SimulationState::reorder); the neighbour lists are rebuilt at the next step.
+  /// and contacts (SimulationState::reorder). The lists are rebuilt at once, and the kept contacts'
+  /// last results carried, so measurements before the next step still see their forces.
   void reorder(const std::vector<std::uint32_t>& order);
 
   [[nodiscard]] double time() const { return state_.time; }
@@ -122,7 +124,7 @@ public:
   [[nodiscard]] EnergyBudget energy() const;
   /// Bytes held by the engine's arrays (state, neighbour lists, contact results).
   [[nodiscard]] std::size_t memory_bytes() const;
-  /// The largest body speed, m/s.
+  /// The largest speed of a body or, for clumps, of a member sphere (its spin included), m/s.
   [[nodiscard]] double max_speed() const;
 
   /// Throws SimulationError with a diagnosis if the state is not finite or bodies left the
