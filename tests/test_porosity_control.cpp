@@ -71,6 +71,22 @@ TEST(PorosityControl, ReachesTheTargetWithinTheToleranceByLoweringTheFriction)
   EXPECT_FALSE(log.said("warning"));
 }
 
+TEST(PorosityControl, AClumpSpecimenReachesItsTargetToo)
+{
+  // Clumps pack denser than spheres (0.40 at the default generation friction in this box): from a
+  // loose start the search comes down to 0.43 with the clumps' union volume behind the porosity.
+  Parameters p = controlled("/tests/data/quick_box.toml", 0.43, 0.3);
+  p.set("specimen.scale", 2.0);
+  p.set("specimen.grain_shape", std::string("clump"));
+  MessageLog log;
+  DirectShearProtocol test(p, &log);
+  ASSERT_TRUE(test.simulation().has_clumps());
+  const double n = consolidated_porosity(test);
+  EXPECT_NEAR(n, 0.43, 0.005);
+  EXPECT_GE(test.progress().porosity_trials, 2);
+  EXPECT_TRUE(log.said("reached at generation friction")) << log.messages.back();
+}
+
 TEST(PorosityControl, AStartAlreadyDenserThanTheTargetIsReported)
 {
   // The quick box packs at about 0.46 at zero friction: 0.52 lies looser than any packing it makes.
