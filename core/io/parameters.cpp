@@ -124,8 +124,8 @@ std::vector<ParameterSpec> make_table()
   t.push_back(integer("specimen.clump_spheres", 2,
                       "Member spheres of a clump, in a row (specimen.grain_shape = 'clump')", 2, 8));
   t.push_back(real("specimen.clump_aspect_ratio", 1.5, "-",
-                   "Length over width of a clump (above 1, below specimen.clump_spheres so that "
-                   "neighbouring members overlap)",
+                   "Length over width of a clump (above 1, at most 0.95 x specimen.clump_spheres "
+                   "so that neighbouring members overlap)",
                    1.01, 8.0, 1.1, 2.0));
   t.push_back(real("specimen.scale", 1.0, "-",
                    "Parallel-gradation scale factor applied to both diameters (x2, x3 up-scaling)",

@@ -7,7 +7,8 @@
 // overlap (avoid_overlap = false); near-coincident pairs then push hard, and the protocol calms the
 // packing every step while the overlaps relax, so that nothing is launched through the walls.
 // A grain may be a clump (a rigid row of equal overlapping spheres): its sampled diameter is that
-// of the sphere of its volume, it is placed by its enclosing sphere and turned at random.
+// of the sphere of its volume, it is turned at random and placed where its members clear the
+// members of the grains placed before it.
 #include "state/simulation_state.hpp"
 
 #include <cstdint>
@@ -34,7 +35,7 @@ struct SpecimenSpec
   /// false: centres uniformly at random regardless of overlap, as PFC's "ball distribute" does.
   bool avoid_overlap = true;
   /// Member spheres per grain: 1 is a sphere; more make a clump of that many equal spheres in a
-  /// row, clump_aspect_ratio long per wide (below clump_spheres, so neighbours overlap).
+  /// row, clump_aspect_ratio long per wide (at most 0.95 clump_spheres, so neighbours overlap).
   int clump_spheres = 1;
   double clump_aspect_ratio = 1.0;
 };
