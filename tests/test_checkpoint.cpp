@@ -55,6 +55,17 @@ protected:
     write_checkpoint(file, paused.checkpoint());
     return std::make_unique<DirectShearProtocol>(read_checkpoint(file));
   }
+  /// `c` written to a file with one dataset removed, as a file of an earlier version (or a
+  /// damaged one) would lack it; returns the file.
+  fs::path written_without(const RunCheckpoint& c, const char* dataset) const
+  {
+    const fs::path file = dir_ / "c.h5";
+    write_checkpoint(file, c);
+    const hdf5::QuietHdf5 quiet;
+    H5::H5File f(file.string(), H5F_ACC_RDWR);
+    f.unlink(dataset);
+    return file;
+  }
   fs::path dir_;
 };
 
@@ -209,14 +220,7 @@ TEST_F(CheckpointTest, AStateFromBeforeClumpsReadsItsAngularMomentumAsZero)
 {
   DirectShearProtocol test(short_demo());
   test.run(RunLimit{std::nullopt, 5000});
-  const fs::path file = dir_ / "c.h5";
-  write_checkpoint(file, test.checkpoint());
-  {
-    const hdf5::QuietHdf5 quiet;
-    H5::H5File f(file.string(), H5F_ACC_RDWR);
-    f.unlink("/state/bodies/angular_momentum");
-  }
-  const RunCheckpoint c = read_checkpoint(file);
+  const RunCheckpoint c = read_checkpoint(written_without(test.checkpoint(), "/state/bodies/angular_momentum"));
   ASSERT_EQ(c.state.bodies.angular_momentum.size(), c.state.bodies.size());
   for (const Vec3& l : c.state.bodies.angular_momentum)
     EXPECT_EQ(l, Vec3::Zero());
@@ -504,16 +508,8 @@ TEST_F(CheckpointTest, AHistoryFieldAddedLaterReadsAsZeroWhereAnOriginalOneIsReq
   DirectShearProtocol test(short_demo());
   test.run(RunLimit{std::nullopt, 60000}); // shearing
   const RunCheckpoint c = test.checkpoint();
-  const fs::path file = dir_ / "c.h5";
-  auto without = [&](const char* dataset)
-  {
-    write_checkpoint(file, c);
-    const hdf5::QuietHdf5 quiet;
-    H5::H5File f(file.string(), H5F_ACC_RDWR);
-    f.unlink(dataset);
-  };
   // A file from before the capillary bridge existed: every pair reads without a bridge.
-  without("/state/contacts/pairs/capillary_bridge");
+  const fs::path file = written_without(c, "/state/contacts/pairs/capillary_bridge");
   const std::vector<ContactEntry> kept = read_checkpoint(file).state.contacts.pairs.entries_with_state();
   const std::vector<ContactEntry> saved = c.state.contacts.pairs.entries_with_state();
   ASSERT_EQ(kept.size(), saved.size());
@@ -524,7 +520,7 @@ TEST_F(CheckpointTest, AHistoryFieldAddedLaterReadsAsZeroWhereAnOriginalOneIsReq
     EXPECT_EQ(kept[k].history.shear_force, saved[k].history.shear_force);
   }
   // A file without the shear springs is damaged.
-  without("/state/contacts/pairs/shear_force");
+  written_without(c, "/state/contacts/pairs/shear_force");
   try
   {
     read_checkpoint(file);

@@ -56,16 +56,15 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
 void Simulation::adopt_bodies()
 {
   clumps_ = !state_.lone_spheres_only();
+  body_first_ = state_.first_sphere_of_body();
   if (!clumps_)
   {
     for (auto* a : {&sphere_position_, &sphere_velocity_, &sphere_spin_, &sphere_force_, &sphere_torque_})
       a->clear();
     sphere_inv_mass_.clear();
     sphere_rolling_inertia_.clear();
-    body_first_.clear();
     return;
   }
-  body_first_ = state_.first_sphere_of_body();
   const std::size_t n = state_.spheres.size();
   for (auto* a : {&sphere_position_, &sphere_velocity_, &sphere_spin_, &sphere_force_, &sphere_torque_})
     a->assign(n, Vec3::Zero());
@@ -126,8 +125,8 @@ void Simulation::scale_bodies(const std::vector<double>& factor)
   if (neighbours_.valid())
     for (std::size_t s = 0; s < state_.spheres.size(); ++s)
       radius_growth_ = std::max(radius_growth_, state_.spheres.radius[s] - neighbours_.radius_at_build(s));
-  if (clumps_)
-    derive_member_kinematics(false);
+  if (clumps_) // the members move out with their offsets: that counts towards the rebuild too
+    derive_member_kinematics(true);
 }
 
 void Simulation::set_sphere_radius(std::size_t sphere, double radius, double density,
@@ -203,8 +202,6 @@ void Simulation::run(std::int64_t n)
 
 void Simulation::step()
 {
-  if (clumps_)
-    derive_member_kinematics(true); // a protocol may have moved or grown bodies since
   update_neighbours();
   // The wall law normally differs from the particles' only in its coefficients and its lack of
   // cohesion (walls are dry): one loop per particle law then serves both; any other pair of laws
@@ -566,7 +563,8 @@ void Simulation::compute_and_move_clumps(const PairLaw& pair_law, const WallLaw&
                         for (std::size_t b = begin; b < end; ++b)
                           move_clump(b);
                       });
-  derive_member_kinematics(false); // for what is read between steps (snapshots, measurements)
+  // For the next step's contacts and its rebuild test, and for what is read between steps.
+  derive_member_kinematics(true);
 }
 
 void Simulation::move_clump(std::size_t b)

@@ -76,7 +76,9 @@ public:
   [[nodiscard]] const Bodies& bodies() const { return state_.bodies; }
   /// Mutable access for protocols (positions, velocities); call invalidate_neighbours() after
   /// moving bodies by more than the skin. A clump turns by its angular momentum: a spin written
-  /// here alone is replaced at its next move, and its members follow a moved body at the next step.
+  /// here alone is replaced at its next move. A clump's members are derived from their body after
+  /// each step and by calm(), scale_bodies() and reorder(); a clump moved here is not seen by its
+  /// members (and its contacts) until then.
   Bodies& bodies() { return state_.bodies; }
   [[nodiscard]] const Spheres& spheres() const { return state_.spheres; }
   [[nodiscard]] const std::vector<Wall>& walls() const { return state_.walls; }
@@ -99,6 +101,8 @@ public:
   void scale_bodies(const std::vector<double>& factor);
   /// Whether some body is made of several spheres.
   [[nodiscard]] bool has_clumps() const { return clumps_; }
+  /// Members of body b: spheres [first[b], first[b + 1]) (SimulationState::first_sphere_of_body).
+  [[nodiscard]] const std::vector<std::uint32_t>& first_sphere_of_body() const { return body_first_; }
   /// World position of each sphere (for a lone sphere, its body's), as of the last step.
   [[nodiscard]] const std::vector<Vec3>& sphere_positions() const
   {
@@ -167,8 +171,9 @@ private:
   void update_neighbours();
   /// Reads which bodies are clumps and sizes the members' arrays (after construction, reorder).
   void adopt_bodies();
-  /// Members' positions, velocities and spins from their bodies; with `track_motion`, also the
-  /// largest member displacement since the last neighbour build.
+  /// Members' positions, velocities and spins from their bodies (after each step and whatever
+  /// moves, grows or stops bodies between steps); with `track_motion`, also the largest member
+  /// displacement since the last neighbour build.
   void derive_member_kinematics(bool track_motion);
   /// Per-thread particle ranges of about equal work, and the particles that must wait for a
   /// pair another thread computes (see compute_and_move); set at each neighbour rebuild.
@@ -223,9 +228,9 @@ private:
     std::atomic<bool> flag{false};
   };
   std::unique_ptr<SweepDone[]> sweep_done_;
-  // Clumps only: per sphere, derived from its body at the start and end of each step.
   bool clumps_ = false;
   std::vector<std::uint32_t> body_first_; ///< members of body b: [body_first_[b], [b + 1])
+  // Clumps only: per sphere, derived from its body (derive_member_kinematics).
   std::vector<Vec3> sphere_position_;
   std::vector<Vec3> sphere_velocity_;
   std::vector<Vec3> sphere_spin_;

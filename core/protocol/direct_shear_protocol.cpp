@@ -277,12 +277,13 @@ double DirectShearProtocol::solid_volume() const
   }
   // A clump's members overlap: its volume is its mass's, grown to full size.
   const Bodies& bodies = simulation_->bodies();
-  const std::vector<std::uint32_t> first = simulation_->state().first_sphere_of_body();
+  const std::vector<std::uint32_t>& first = simulation_->first_sphere_of_body();
+  const double density = parameters_.real("material.density");
   for (std::size_t b = 0; b < bodies.size(); ++b)
   {
     const std::uint32_t s = first[b];
     const double growth = progress_.full_radius_by_id[spheres.id[s]] / spheres.radius[s];
-    v += bodies.mass[b] / parameters_.real("material.density") * growth * growth * growth;
+    v += bodies.mass[b] / density * growth * growth * growth;
   }
   return v;
 }
@@ -481,7 +482,7 @@ void DirectShearProtocol::remove_escaped_grains()
   const Bodies& bodies = sim.bodies();
   const Spheres& spheres = sim.spheres();
   const std::vector<Vec3>& position = sim.sphere_positions();
-  const std::vector<std::uint32_t> first = sim.state().first_sphere_of_body();
+  const std::vector<std::uint32_t>& first = sim.first_sphere_of_body();
   std::vector<std::uint32_t> kept;
   kept.reserve(bodies.size());
   double volume = 0.0;
@@ -640,7 +641,7 @@ void DirectShearProtocol::run_chunk()
       {
         // A clump grows as one body, by the ratio its (equal) members grow by.
         const Spheres& spheres = sim.spheres();
-        const std::vector<std::uint32_t> first = sim.state().first_sphere_of_body();
+        const std::vector<std::uint32_t>& first = sim.first_sphere_of_body();
         std::vector<double> factor(sim.bodies().size());
         for (std::size_t b = 0; b < factor.size(); ++b)
           factor[b] = f * progress_.full_radius_by_id[spheres.id[first[b]]] / spheres.radius[first[b]];
