@@ -413,6 +413,16 @@ TEST(Validate, GapWallAndUpperExtensionMustCoverTheMotion)
   EXPECT_TRUE(mentions(config_error([&] { cap.validate(); }), { "box.upper_extension" }));
 }
 
+TEST(Validate, AClumpTooLongForItsMembersToOverlapIsRefused)
+{
+  const Parameters p = parse("[specimen]\ngrain_shape = \"clump\"\nclump_spheres = 2\nclump_aspect_ratio = 1.95\n");
+  EXPECT_TRUE(mentions(config_error([&] { p.validate(); }),
+                       { "specimen.clump_aspect_ratio", "specimen.clump_spheres", "overlap" }));
+  // The same ratio with three members overlaps, and spheres ignore the ratio.
+  EXPECT_NO_THROW(parse_valid("[specimen]\ngrain_shape = \"clump\"\nclump_spheres = 3\nclump_aspect_ratio = 1.95\n"));
+  EXPECT_NO_THROW(parse_valid("[specimen]\nclump_aspect_ratio = 1.95\n"));
+}
+
 TEST(Validate, SnapshotBeyondTheShearDisplacementIsRefused)
 {
   const Parameters p = parse("[test]\nsnapshot_displacements = [0, 0.004, 0.009]\n");
