@@ -1,5 +1,6 @@
 // shearbox figure RESULTS.h5 --kind KIND ...: the paper's Figures 5-7 as PNG, with no display.
 #include "commands.hpp"
+#include "error_exit_code.hpp"
 
 #include "figure/figure_renderer.hpp"
 #include "util/error.hpp"
@@ -130,15 +131,13 @@ int run_figure(const FigureOptions& options)
     fmt::print(stderr, "error: {}\n", e.what());
     return config_error;
   }
-  catch (const ConfigError& e)
+  catch (const ConfigError&)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return config_error;
+    return error_exit_code();
   }
-  catch (const ResultsFileError& e)
+  catch (const ResultsFileError&)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
+    return error_exit_code();
   }
   catch (const std::runtime_error& e)
   {

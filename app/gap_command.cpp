@@ -2,6 +2,7 @@
 // DIR/index.html with a picture of the gap and, with the UI built, one figure per normal stress
 // (lab, the model as it is, the model with the diagnosed effect).
 #include "commands.hpp"
+#include "error_exit_code.hpp"
 #include "html_text.hpp"
 #include "study_progress_line.hpp"
 
@@ -36,6 +37,7 @@ struct GapCommandOptions
 {
   std::string lab, model, out, candidates, cache;
   std::vector<std::int64_t> seeds{1, 2, 3};
+  std::size_t probe_seeds = 0;
   double scale = 0.0;
   double max_shear_mm = 8.0;
   int jobs = 0, threads = 0;
@@ -197,12 +199,16 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
   row("model", html(g.model_file));
   row("grains", fmt::format("model {:.2f} mm mean, lab {:.2f} mm", 1e3 * g.model_grain, 1e3 * g.lab_grain));
   row("shear compared", fmt::format("{:g} mm", 1e3 * g.shear_distance));
-  row("replicates", fmt::format("{} packing seeds for the model as it is; each probe on the first", g.seeds));
+  row("replicates", fmt::format("{} packing seeds for the model as it is; each probe on the first {}, compared seed by "
+                                "seed{}", g.seeds, g.probe_seeds,
+                                g.signature_noise_measured ? "" : " (the probes' own scatter not measured: taken as two "
+                                                                  "independent packings')"));
   std::string fitted, held;
   for (std::size_t i = 0; i < g.stresses.size(); ++i)
     (g.held_out[i] ? held : fitted) += fmt::format("{}{:g} kPa", (g.held_out[i] ? held : fitted).empty() ? "" : ", ", g.stresses[i] / 1e3);
-  row("fitted at", fitted);
-  row("checked at (held out)", held);
+  row("verdict fitted at", "every normal stress");
+  row("check fitted at", fitted);
+  row("checked at (held out of the check's fit)", held);
   row("signature", html(g.signature_dir.string()));
   row("wall time", duration(g.wall_seconds));
   p << "</table>\n";
@@ -225,7 +231,7 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
                    "<tr><td class=l>residual</td><td>{}</td><td>{}</td></tr></table>\n",
                    env(g.envelopes.lab_peak), env(g.envelopes.model_peak), env(g.envelopes.lab_residual),
                    env(g.envelopes.model_residual));
-  p << "<h2>Which effect</h2>\n<p>Each candidate's parameters fitted to the fitted stresses' features through its "
+  p << "<h2>Which effect</h2>\n<p>Each candidate's parameters fitted to the features at every normal stress through its "
        "signature; ranked by BIC = &chi;&sup2; + k ln n (k parameters, n observations). An effect is diagnosed only "
        "when its BIC is at least 6 below that of <code>recalibration</code> (re-fitting the model's own parameters) "
        "and it fits neither curve worse. The verdict comes first.</p>\n<table><tr><th class=l>candidate</th>"
@@ -245,8 +251,9 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
   }
   p << "</table>\n";
   // The evidence behind the fits: what each probe did to the features, in units of the scatter.
-  p << "<h3>The measured signature</h3>\n<p>Each probe's change of the fitted features from the model's own run on "
-       "the same packing seed, divided by the replicate scatter s of the feature (|change/s| &gt; 2 in bold).</p>\n"
+  p << "<h3>The measured signature</h3>\n<p>Each probe's change of the fitted features from the model's own runs on "
+       "the same packing seeds (their mean), divided by its own standard deviation (what the probes' scatter leaves "
+       "uncertain; |change/sd| &gt; 2 in bold: a change the probes resolve).</p>\n"
        "<table><tr><th class=l>candidate</th><th class=l>parameter</th><th>value (model's)</th><th>&sigma;n (kPa)</th>";
   const auto& specs = feature_specs();
   for (const auto& f : specs)
@@ -266,7 +273,8 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
         {
           if (!specs[k].fitted)
             continue;
-          const double z = g.scatter.size() > k && g.scatter[k] > 0 ? a.change[v][i][k] / g.scatter[k] : std::nan("");
+          const double sd = a.change_variance.empty() ? std::nan("") : std::sqrt(a.change_variance[v][i][k]);
+          const double z = sd > 0 ? a.change[v][i][k] / sd : std::nan("");
           if (!std::isfinite(z))
             p << "<td>&ndash;</td>";
           else if (std::abs(z) > 2)
@@ -279,7 +287,7 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
     }
   p << "</table>\n<h3>What no candidate explains</h3>\n";
   if (g.unexplained.empty())
-    p << "<p>Nothing: after the verdict's fit every feature of the fitted stresses is within two standard deviations.</p>\n";
+    p << "<p>Nothing: after the verdict's fit every fitted feature is within two standard deviations.</p>\n";
   else
   {
     p << "<ul>\n";
@@ -287,8 +295,14 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
       p << "<li>" << html(u) << "</li>\n";
     p << "</ul>\n";
   }
-  p << "<h2>How far it shrinks</h2>\n<p>The held-out stresses were not used by the fit. Before: the model as it is; "
-       "after: re-run with the verdict at its fitted values; both on the same packing seed.</p>\n<h3>Before</h3>"
+  std::string check_values;
+  for (std::size_t a = 0; a < g.check_fit.keys.size(); ++a)
+    check_values += fmt::format("{}{} = {} &plusmn; {}", check_values.empty() ? "" : ", ", g.check_fit.keys[a],
+                                number(g.check_fit.values[a]), number(g.check_fit.sd[a], 2));
+  p << "<h2>How far it shrinks</h2>\n<p>The verdict's parameters fitted again without the held-out stresses ("
+    << (check_values.empty() ? std::string("none") : check_values)
+    << "), and the model re-run at those values: the held-out stresses test a prediction. Before: the model as it "
+       "is; after: the re-run; both on the same packing seed.</p>\n<h3>Before</h3>"
     << feature_table(g, g.held_out_before) << "<h3>After</h3>" << feature_table(g, g.held_out_after);
   p << "<h2>Curves</h2>\n";
   for (const Figure& f : figures)
@@ -320,6 +334,7 @@ int gap(const GapCommandOptions& c)
   o.cache = c.cache.empty() ? default_gap_cache() : fs::path(c.cache);
   o.out = out;
   o.seeds = c.seeds;
+  o.probe_seeds = c.probe_seeds;
   o.scale = c.scale;
   o.max_shear = 1e-3 * c.max_shear_mm;
   o.rerun = !c.no_rerun;
@@ -364,25 +379,9 @@ int gap(const GapCommandOptions& c)
     fmt::print(stderr, "\n{}\n", e.what());
     return interrupted;
   }
-  catch (const ConfigError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return config_error;
-  }
-  catch (const ResultsFileError& e)
-  {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
-  }
-  catch (const SimulationError& e)
-  {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return simulation_error;
-  }
-  catch (const fs::filesystem_error& e)
-  {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
+    return error_exit_code();
   }
   if (line_open)
     fmt::print(stderr, "\n");
@@ -403,10 +402,9 @@ int gap(const GapCommandOptions& c)
     const std::string page = report_page(g, figures, problems);
     write_atomically(out / "index.html", true, [&](const fs::path& t) { write_text_file(t, page); });
   }
-  catch (const ResultsFileError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
+    return error_exit_code();
   }
   fmt::print("{}\n", g.verdict_text);
   for (std::size_t i = 0; i < std::min<std::size_t>(g.effects.size(), 5); ++i)
@@ -433,8 +431,10 @@ void add_gap_command(CLI::App& app, int& exit_code)
   cmd->add_option("--model", o->model, "Model configuration (default: the reference calibration at x3 grains)");
   cmd->add_option("--candidates", o->candidates, "Candidates file (default: resources/gap/candidates.toml)");
   cmd->add_option("--cache", o->cache, "Where signatures are kept (default: $SHEARBOX_CACHE/gap or ~/.cache/shearbox/gap)");
-  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates (the first is shared by the probes)")
-    ->delimiter(',');
+  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates")->delimiter(',');
+  cmd->add_option("--probe-seeds", o->probe_seeds,
+                  "The probes run on the first N of the seeds (default: all; 1 is a third of the cost, and noisier)")
+    ->check(CLI::PositiveNumber);
   cmd->add_option("--scale", o->scale, "Grain up-scaling factor of the model (default: the model's)")->check(CLI::Range(1.0, 10.0));
   cmd->add_option("--max-shear", o->max_shear_mm, "Longest shear the model runs, mm")->check(CLI::Range(0.5, 20.0));
   cmd->add_option("-j,--jobs", o->jobs, "Simulations at once (default: the cores)");

@@ -1,5 +1,6 @@
 // shearbox info RESULTS.h5: what a finished (or interrupted) run found and how it was run.
 #include "commands.hpp"
+#include "error_exit_code.hpp"
 
 #include "io/results_file.hpp"
 #include "io/summary_json.hpp"
@@ -23,10 +24,9 @@ int print_info(const std::string& path, bool all_parameters, bool json)
   {
     r = read_results(path);
   }
-  catch (const ResultsFileError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
+    return error_exit_code();
   }
   if (json)
   {

@@ -2,6 +2,7 @@
 // (DIR/report/), the claim verdicts in DIR/claims.json, and a table of every case. See
 // docs/studies.md.
 #include "commands.hpp"
+#include "error_exit_code.hpp"
 #include "html_text.hpp"
 
 #include "figure/figure_renderer.hpp"
@@ -226,15 +227,9 @@ int report(const ReportOptions& o)
     cases = load_study_results(dir);
     lab = read_lab_envelope(o.lab.empty() ? default_lab_envelope_path() : fs::path(o.lab));
   }
-  catch (const ResultsFileError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
-  }
-  catch (const ConfigError& e)
-  {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return config_error;
+    return error_exit_code();
   }
   const fs::path out = dir / "report";
   fs::create_directories(out);
@@ -407,10 +402,9 @@ int report(const ReportOptions& o)
     write_atomically(dir / "claims.json", true, [&](const fs::path& t) { write_text_file(t, json.str()); });
     write_atomically(out / "index.html", true, [&](const fs::path& t) { write_text_file(t, page.str()); });
   }
-  catch (const ResultsFileError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
+    return error_exit_code();
   }
   for (const ClaimVerdict& v : claims)
     fmt::print("claim {:2d}: {}\n", v.claim, v.verdict);

@@ -2,6 +2,7 @@
 // of an MPI job (mpirun -np N shearbox study ...), or one case per batch-array task (--case K);
 // resumable, a failed case reported and the others run on. See docs/studies.md.
 #include "commands.hpp"
+#include "error_exit_code.hpp"
 #include "study_progress_line.hpp"
 
 #include "study/study_cases.hpp"
@@ -105,10 +106,9 @@ int run_study_command(const StudyOptions& o)
     for (const StudyCase& c : cases) // every case's configuration is checked before any runs
       (void)case_parameters(c);
   }
-  catch (const ConfigError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return config_error;
+    return error_exit_code();
   }
   for (std::size_t k : o.only)
     if (k >= cases.size())
@@ -228,10 +228,9 @@ int run_study_command(const StudyOptions& o)
     {
       write_study_index(out, fs::absolute(o.file).string(), cases);
     }
-    catch (const ResultsFileError& e)
+    catch (...)
     {
-      fmt::print(stderr, "error: {}\n", e.what());
-      return file_error;
+      return error_exit_code();
     }
     if (!o.quiet)
       fmt::print(stderr, "{}: index in {} and {}\n",

@@ -1,6 +1,7 @@
 // The gap diagnosis' parts against what they must give: curve features read off curves of known
 // shape (with and without reading noise), the fit recovering known parameters from a known
-// signature and preferring the simpler candidate when both explain the gap, the lab reader
+// signature and preferring the simpler candidate when both explain the gap, the signature's own
+// uncertainty carried through the interpolation into the fit, the lab reader
 // naming every problem of a bad lab folder, and the blind benchmark's answer key kept out of
 // the diagnosis' reach.
 #include "cli_process.hpp"
@@ -196,6 +197,57 @@ TEST(GapFit, AWrongCandidateLeavesTheGap)
   const double none = gap_chi2({}, {}, o);
   EXPECT_DOUBLE_EQ(wrong.values[0], 0.0) << "b can only make the dilation gap larger";
   EXPECT_NEAR(wrong.chi2, none, 1e-9);
+}
+
+namespace
+{
+/// linear_axis with every probe's change known to a variance `v` (the model's own value exactly).
+SignatureAxis uncertain_axis(const std::string& name, double slope, double dilation, double v)
+{
+  SignatureAxis a = linear_axis(name, slope, dilation);
+  for (double value : a.values)
+    a.change_variance.emplace_back(2, FeatureValues(feature_specs().size(), value == a.off ? 0.0 : v));
+  return a;
+}
+} // namespace
+
+TEST(GapFit, TheSignaturesVarianceFollowsTheInterpolationWeights)
+{
+  const SignatureAxis a = uncertain_axis("a", 0.2, 0.1, 4e-4); // probes at 0.5 and 1 of 0..2
+  EXPECT_DOUBLE_EQ(a.variance_at(0.0, 0)[1], 0.0) << "the model's own value is no probe";
+  EXPECT_DOUBLE_EQ(a.variance_at(0.5, 0)[1], 4e-4);
+  EXPECT_NEAR(a.variance_at(0.25, 1)[1], 0.25 * 4e-4, 1e-15) << "halfway to the first probe: weight 1/2";
+  EXPECT_NEAR(a.variance_at(0.75, 0)[6], (0.25 + 0.25) * 4e-4, 1e-15) << "between the probes";
+  // Extrapolated to 2: 3 x the second probe minus 2 x the first.
+  EXPECT_NEAR(a.variance_at(2.0, 0)[1], (9.0 + 4.0) * 4e-4, 1e-15);
+  EXPECT_NEAR(a.variance_at(5.0, 0)[1], (9.0 + 4.0) * 4e-4, 1e-15) << "clamped to the bound like the change";
+  EXPECT_DOUBLE_EQ(linear_axis("b", 0.2, 0.1).variance_at(1.0, 0)[1], 0.0) << "no variances given: exact";
+}
+
+TEST(GapFit, TheDevianceWeighsAResidualAgainstBothUncertainties)
+{
+  const SignatureAxis a = uncertain_axis("a", 0.2, 0.0, 3e-4); // change of feature 1 at 1.0: 0.2
+  const std::vector<Observation> o{{0, 1, 1.5, 1.0, 0.01}};   // residual 0.5 - 0.2 = 0.3 at theta 1
+  const double s2 = 1e-4, v = 3e-4;
+  EXPECT_NEAR(gap_chi2({&a}, {1.0}, o), 0.09 / (s2 + v) + std::log(1.0 + v / s2), 1e-9);
+  EXPECT_NEAR(gap_chi2({&a}, {0.0}, o), 0.25 / s2, 1e-9) << "the model as it is: the plain chi2";
+}
+
+TEST(GapFit, ANoisySignatureExplainsLessThanAnExactOneOfTheSameChange)
+{
+  // Two candidates that predict the same change; one's probes are uncertain. It must not win by
+  // its uncertainty: the deviance charges ln(1 + v/sigma^2) at every observation it stretches over.
+  const SignatureAxis exact = linear_axis("a", 0.2, 0.1), noisy = uncertain_axis("b", 0.2, 0.1, 1e-3);
+  const auto o = observed(exact, 0.8);
+  const CandidateFit e = fit_candidate("a", {"a"}, {&exact}, o), n = fit_candidate("b", {"b"}, {&noisy}, o);
+  EXPECT_NEAR(e.values[0], 0.8, 1e-3);
+  EXPECT_NEAR(n.values[0], 0.8, 0.05) << "the same change, found through the noise";
+  EXPECT_LT(e.chi2, 1e-6);
+  EXPECT_GT(n.chi2, 4.0 * std::log(1.0 + 0.1 * 1e-3 / 1e-4)) << "at least the log term of the four observations";
+  // And a gap the noisy candidate cannot explain costs it less than the exact one: its residuals
+  // are divided by the larger variance.
+  const auto wrong = observed(linear_axis("c", -0.2, -0.1), 1.0);
+  EXPECT_LT(gap_chi2({&noisy}, {1.0}, wrong), gap_chi2({&exact}, {1.0}, wrong));
 }
 
 TEST(GapLab, ReadsAFolderOfTestsAndItsDatasetFile)

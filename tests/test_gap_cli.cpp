@@ -96,10 +96,19 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
     << json.substr(0, 2000);
   EXPECT_TRUE(std::regex_search(json, std::regex("\"held_out_stresses_kPa\" : \\[\\s*80\\.0\\s*\\]")))
     << "the middle stress is the check";
+  EXPECT_EQ(json_number(json, "probe_replicates"), 2.0) << "the probes ran on both seeds by default";
+  EXPECT_TRUE(mentions(json, {"\"signature_noise_measured\" : true", "\"change_sd\"", "\"run_sd\""}));
+  // The re-run is at the values fitted without 80 kPa, a prediction there.
+  std::string check = json.substr(json.find("\"check_fit\""));
+  check = check.substr(check.find("\"parameters\"")); // after its parameter_sd
+  const double check_gamma = json_number(check, "material.surface_tension");
+  EXPECT_GT(check_gamma, 15.0);
+  EXPECT_LT(check_gamma, 40.0);
   const double before = json_number(json, "gap_before"), after = json_number(json, "gap_after");
   EXPECT_GT(before, 1.5) << "a gap there to shrink";
   EXPECT_LT(after, 0.6 * before);
-  const double gamma = json_number(json.substr(json.find("\"parameters\"")), "material.surface_tension");
+  const std::string verdict = json.substr(json.find("\"effects\"")); // the verdict is the first effect
+  const double gamma = json_number(verdict.substr(verdict.find("\"parameters\"")), "material.surface_tension");
   EXPECT_GT(gamma, 15.0);
   EXPECT_LT(gamma, 40.0);
   EXPECT_TRUE(fs::exists(dir / "diagnosis/index.html"));
@@ -114,6 +123,37 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
   ASSERT_EQ(reused.exit_code, 0) << shown(reused);
   EXPECT_LT(reused.seconds, 0.5 * first.seconds) << "nothing simulated again";
   EXPECT_EQ(read_file(dir / "diagnosis/gap.json").find("\"verdict\" : \"cohesion\"") != std::string::npos, true);
+}
+
+TEST(GapCli, PreparedProbesRunOnTheSeedsAsked)
+{
+  // A lab of two straight-line tests is enough to prepare a signature (nothing is simulated).
+  const TempDir dir;
+  fs::create_directories(dir / "lab");
+  for (int s : {50, 100})
+  {
+    std::ofstream f(dir / "lab" / ("t" + std::to_string(s) + ".csv"));
+    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
+    for (int i = 0; i <= 20; ++i)
+      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
+  }
+  std::ofstream(dir / "candidates.toml") << candidates;
+  const auto prepare = [&](const std::vector<std::string>& extra) {
+    std::vector<std::string> args{"gap", "lab", "--model", quick_box.string(), "--candidates", "candidates.toml",
+                                  "--cache", "cache", "--seeds", "4,5,6", "--out", "d", "--prepare", "-q"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const Outcome o = run_shearbox(dir.path(), args);
+    EXPECT_EQ(o.exit_code, 0) << shown(o);
+    std::smatch m;
+    const std::string out = o.out;
+    EXPECT_TRUE(std::regex_search(out, m, std::regex("(cache/[0-9a-f]{16})"))) << shown(o);
+    return read_file(dir / m[1].str() / "probes.toml");
+  };
+  const std::string all = prepare({}), first = prepare({"--probe-seeds", "1"});
+  EXPECT_TRUE(mentions(all, {"seeds = [4, 5, 6]"})) << all;
+  EXPECT_TRUE(mentions(first, {"seeds = [4]"})) << first;
+  const Outcome zero = run_shearbox(dir.path(), {"gap", "lab", "--out", "d", "--probe-seeds", "0"});
+  EXPECT_NE(zero.exit_code, 0) << "at least one seed";
 }
 
 TEST(GapCli, BadLabDataIsRefusedNamingTheProblem)

@@ -282,9 +282,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   for (std::size_t i = 1; i + 1 < ns; i += 2)
     g.held_out[i] = true;
 
-  SignatureRequest request{model, g.stresses, o.seeds, candidates};
+  SignatureRequest request{model, g.stresses, o.seeds, o.probe_seeds, candidates};
   g.signature_dir = o.cache / signature_key(request);
   g.seeds = o.seeds.size();
+  g.probe_seeds = request.probe_seed_list().size();
   say(o, fmt::format("signature: {} in {}", g.lab.envelope_only ? "envelope points" : "curves", g.signature_dir.string()));
   const std::vector<StudyCase> cases = prepare_signature_study(request, g.signature_dir);
   if (o.prepare_only)
@@ -301,8 +302,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     for (std::size_t i = 0; i < ns; ++i)
       if (std::abs(t.normal_stress - g.stresses[i]) <= 0.02 * g.stresses[i])
         lab_at[i].push_back(&t);
-  std::vector<FeatureValues> lab_features(ns), model_mean(ns), seed_one(ns);
-  std::vector<std::vector<FeatureValues>> model_seeds(ns);
+  std::vector<FeatureValues> lab_features(ns), model_mean(ns);
+  std::vector<std::vector<FeatureValues>> model_seeds(ns);   // the completed ones
+  std::vector<std::vector<FeatureValues>> baseline_by_seed(ns); // every seed, NaN where it failed
   g.curves.resize(ns);
   for (std::size_t i = 0; i < ns; ++i)
   {
@@ -328,15 +330,16 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       if (!t.ok())
       {
         failed.push_back(fmt::format("seed {}: {}", o.seeds[k], t.error));
+        baseline_by_seed[i].emplace_back(feature_specs().size(), nan);
         continue;
       }
-      model_seeds[i].push_back(curve_features(shear_curve(t.curve), range[i]));
+      baseline_by_seed[i].push_back(curve_features(shear_curve(t.curve), range[i]));
+      model_seeds[i].push_back(baseline_by_seed[i].back());
     }
     if (model_seeds[i].size() < std::min<std::size_t>(2, o.seeds.size()) || !runs.baseline[i].front().ok())
       throw SimulationError(fmt::format("the model as it is did not run at {} kPa ({}); see {}", g.stresses[i] / 1e3,
                                         fmt::join(failed, "; "), (g.signature_dir / "cases" / "baseline").string()));
     model_mean[i] = mean_of(model_seeds[i]);
-    seed_one[i] = curve_features(shear_curve(runs.baseline[i].front().curve), range[i]);
     g.curves[i].before = runs.baseline[i].front().curve;
   }
 
@@ -372,7 +375,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     return std::sqrt(scatter[k] * scatter[k] * (1.0 / n_lab + 1.0 / model_runs) + lab_part * lab_part / n_lab);
   };
 
-  std::vector<Observation> observations;
+  // The verdict is fitted to every stress (the more stresses, the better an effect's dependence on
+  // the normal stress tells it from a re-fit); its magnitude is fitted again without the held-out
+  // ones for the check of how far the gap shrinks.
+  std::vector<Observation> observations, check_observations;
   bool any_gap = false;
   for (std::size_t i = 0; i < ns; ++i)
     for (std::size_t k = 0; k < nf; ++k)
@@ -384,8 +390,11 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       f.significant = std::abs(f.difference()) > significance * f.sigma;
       any_gap = any_gap || (f.significant && specs[k].fitted);
       g.features.push_back(f);
-      if (!g.held_out[i] && specs[k].fitted)
-        observations.push_back({i, k, f.lab, f.sim, f.sigma});
+      if (!specs[k].fitted)
+        continue;
+      observations.push_back({i, k, f.lab, f.sim, f.sigma});
+      if (!g.held_out[i])
+        check_observations.push_back(observations.back());
     }
 
   g.envelopes = {envelope_of(g.stresses, lab_features, "peak_stress_ratio"),
@@ -393,11 +402,21 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                  envelope_of(g.stresses, lab_features, "residual_stress_ratio"),
                  envelope_of(g.stresses, model_mean, "residual_stress_ratio")};
 
-  // One axis per candidate parameter, from its probes.
+  // One axis per candidate parameter, from its probes: at each probe value, the mean over the probe
+  // seeds of each seed's change from its own baseline (common random numbers).
   std::map<std::string, std::vector<SignatureAxis>> axes;
-  double baseline_porosity = 0.0;
-  for (std::size_t i = 0; i < ns; ++i)
-    baseline_porosity += runs.baseline[i].front().initial_porosity / double(ns);
+  double baseline_porosity = 0.0; // over the runs the probes are compared with
+  {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ns; ++i)
+      for (std::size_t j = 0; j < g.probe_seeds; ++j)
+        if (runs.baseline[i][j].ok())
+        {
+          baseline_porosity += runs.baseline[i][j].initial_porosity;
+          ++n;
+        }
+    baseline_porosity /= double(n); // at least seed one at every stress ran (checked above)
+  }
   for (std::size_t ci = 0; ci < candidates.size(); ++ci)
   {
     const Candidate& c = candidates[ci];
@@ -411,52 +430,99 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       axis.lower = p.lower;
       axis.upper = p.upper;
       axis.off = p.off == OffValue::Given ? p.off_value : p.off == OffValue::Model ? model.real(p.key) : baseline_porosity;
-      std::vector<std::pair<double, std::vector<FeatureValues>>> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0))}};
+      struct Point
+      {
+        double at = 0.0;
+        std::vector<FeatureValues> change;
+        std::vector<std::vector<double>> runs; // [stress][feature]: how many seeds gave the change
+      };
+      std::vector<Point> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0)), {}}};
+      // The spread of single seeds' changes about their mean, pooled over this axis' probes and stresses.
+      FeatureValues spread_sum(nf, 0.0), spread_dof(nf, 0.0);
       for (const ProbeRuns& probe : runs.probes)
       {
         if (probe.candidate != ci || probe.parameter != pi)
           continue;
-        std::vector<FeatureValues> change(ns, FeatureValues(nf, nan));
+        Point point{0.0, std::vector<FeatureValues>(ns, FeatureValues(nf, nan)),
+                    std::vector<std::vector<double>>(ns, std::vector<double>(nf, 0.0))};
         double porosity = 0.0;
-        std::size_t ok = 0;
+        std::size_t completed = 0;
         for (std::size_t i = 0; i < ns; ++i)
         {
-          if (!probe.tests[i].ok())
+          std::vector<FeatureValues> changes;
+          for (std::size_t j = 0; j < probe.tests[i].size(); ++j)
           {
-            g.notes.push_back(fmt::format("The probe {} = {} of `{}` did not complete at {} kPa ({}); its change "
-                                          "there is not known.", p.key, probe.value, c.name, g.stresses[i] / 1e3,
-                                          probe.tests[i].error));
-            continue;
+            const SimulatedTest& t = probe.tests[i][j];
+            if (!t.ok())
+            {
+              g.notes.push_back(fmt::format("The probe {} = {} of `{}` did not complete at {} kPa on seed {} ({}); "
+                                            "that run is left out of the probe's mean.", p.key, probe.value,
+                                            c.name, g.stresses[i] / 1e3, o.seeds[j], t.error));
+              continue;
+            }
+            const FeatureValues f = curve_features(shear_curve(t.curve), range[i]);
+            FeatureValues d(nf, nan);
+            for (std::size_t k = 0; k < nf; ++k)
+              d[k] = f[k] - baseline_by_seed[i][j][k];
+            changes.push_back(std::move(d));
+            porosity += t.initial_porosity;
+            ++completed;
           }
-          const FeatureValues f = curve_features(shear_curve(probe.tests[i].curve), range[i]);
+          point.change[i] = mean_of(changes);
           for (std::size_t k = 0; k < nf; ++k)
-            change[i][k] = f[k] - seed_one[i][k];
-          porosity += probe.tests[i].initial_porosity;
-          ++ok;
+          {
+            double n = 0.0, sum = 0.0;
+            for (const FeatureValues& d : changes)
+              if (std::isfinite(d[k]) && std::isfinite(point.change[i][k]))
+              {
+                n += 1.0;
+                sum += (d[k] - point.change[i][k]) * (d[k] - point.change[i][k]);
+              }
+            point.runs[i][k] = n;
+            if (n > 1.0)
+            {
+              spread_sum[k] += sum;
+              spread_dof[k] += n - 1.0;
+            }
+          }
         }
-        if (ok == 0)
+        if (completed == 0)
           continue;
         // A porosity target is reached within a tolerance: the axis takes the porosity reached.
-        const double at = p.off == OffValue::InitialPorosity ? porosity / double(ok) : probe.value;
-        points.emplace_back(at, std::move(change));
+        point.at = p.off == OffValue::InitialPorosity ? porosity / double(completed) : probe.value;
+        points.push_back(std::move(point));
       }
-      std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.at < b.at; });
       if (points.size() < 2)
       {
         usable = false;
         g.notes.push_back(fmt::format("`{}` is left out: no probe of {} completed.", c.name, p.key));
         break;
       }
-      axis.lower = std::min(axis.lower, points.front().first);
-      axis.upper = std::max(axis.upper, points.back().first);
+      axis.lower = std::min(axis.lower, points.front().at);
+      axis.upper = std::max(axis.upper, points.back().at);
       // The model's own packing is the densest its preparation gives: a porosity is fitted above it.
       if (p.off == OffValue::InitialPorosity)
         axis.lower = axis.off;
-      for (auto& [v, change] : points)
+      // One probe run's uncertainty: measured from the seeds' spread when there is one; else that of
+      // two independent packings (no credit for what the shared seed cancels).
+      FeatureValues noise(nf, 0.0);
+      for (std::size_t k = 0; k < nf; ++k)
+        noise[k] = std::max(spread_dof[k] > 0 ? std::sqrt(spread_sum[k] / spread_dof[k]) : std::sqrt(2.0) * scatter[k],
+                            resolution(k));
+      g.signature_noise_measured = g.signature_noise_measured || *std::max_element(spread_dof.begin(), spread_dof.end()) > 0;
+      for (Point& point : points)
       {
-        axis.values.push_back(v);
-        axis.change.push_back(std::move(change));
+        std::vector<FeatureValues> variance(ns, FeatureValues(nf, 0.0));
+        if (!point.runs.empty()) // not the model's own value
+          for (std::size_t i = 0; i < ns; ++i)
+            for (std::size_t k = 0; k < nf; ++k)
+              variance[i][k] = point.runs[i][k] > 0 ? noise[k] * noise[k] / point.runs[i][k] : nan;
+        axis.values.push_back(point.at);
+        axis.change.push_back(std::move(point.change));
+        axis.change_variance.push_back(std::move(variance));
       }
+      axis.run_sd = std::move(noise);
       axes[c.name].push_back(std::move(axis));
     }
     if (!usable)
@@ -548,7 +614,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         ? fmt::format("Re-calibration suffices: re-fitting the model's own parameters ({}) explains the gap as well "
                       "as any unmodelled effect (no effect wins by a BIC margin of {}, on both curves).",
                       fmt::join(values, ", "), strong_evidence)
-        : fmt::format("The gap is attributed to {} ({}): it explains {:.0f} % of the gap on the fitted stresses, "
+        : fmt::format("The gap is attributed to {} ({}): it explains {:.0f} % of the gap, "
                       "{:.1f} BIC units better than re-fitting the model's own parameters.",
                       g.verdict, fmt::join(values, ", "), 100.0 * chosen->explained_fraction, -chosen->delta_bic);
   }
@@ -559,7 +625,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                   g.effects.end());
   g.effects.insert(g.effects.begin(), verdict_effect);
 
-  // What the verdict leaves unexplained on the fitted stresses.
+  // What the verdict leaves unexplained.
   {
     const std::vector<const SignatureAxis*> a = axes_of(verdict_effect.fit.members);
     for (const Observation& ob : observations)
@@ -598,6 +664,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     before[i] = g.curves[i].before;
   g.gap_before = held_out_gap(before, g.held_out_before);
   g.gap_after = g.gap_before;
+  // The check: the verdict's parameters fitted again without the held-out stresses, and the model
+  // re-run at those values, so that the held-out gap measures a prediction, not a fit.
+  g.check_fit = fit_candidate(verdict_effect.fit.name, verdict_effect.fit.members, axes_of(verdict_effect.fit.members),
+                              check_observations);
   if (g.verdict != "none" && o.rerun)
   {
     RerunCase c{g.verdict, {}};
@@ -605,9 +675,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       for (const Candidate& cand : candidates)
         if (cand.name == m)
           c.overrides.insert(c.overrides.end(), cand.set.begin(), cand.set.end());
-    for (std::size_t a = 0; a < verdict_effect.fit.keys.size(); ++a)
-      c.overrides.emplace_back(verdict_effect.fit.keys[a], verdict_effect.fit.values[a]);
-    say(o, fmt::format("re-running the model with {} at its fitted values", g.verdict));
+    for (std::size_t a = 0; a < g.check_fit.keys.size(); ++a)
+      c.overrides.emplace_back(g.check_fit.keys[a], g.check_fit.values[a]);
+    say(o, fmt::format("re-running the model with {} at the values fitted without the held-out stresses", g.verdict));
     const auto after = rerun(o, g.signature_dir, c, g.stresses, g.held_out, o.seeds.front());
     if (o.stop && o.stop->load())
       throw GapInterrupted("interrupted while the re-run ran; run the same command again to continue");

@@ -34,6 +34,7 @@ struct GapOptions
   std::filesystem::path cache;      ///< signatures, one folder per model key
   std::filesystem::path out;        ///< this diagnosis' folder (the re-runs go to out/rerun)
   std::vector<std::int64_t> seeds{1, 2, 3}; ///< replicate packings of the baseline
+  std::size_t probe_seeds = 0;      ///< the probes run on the first this many of them (0: all)
   double scale = 0.0;               ///< grain up-scaling of the model; 0: the model's own
   double max_shear = 0.008;         ///< m, the longest shear the model runs
   bool rerun = true;                ///< re-run the best candidate (false: the linearised answer only)
@@ -53,7 +54,7 @@ struct FeatureGap
   double normal_stress = 0.0; ///< Pa
   std::string name;
   double lab = 0.0, sim = 0.0, sigma = 0.0;
-  bool fitted = false;      ///< the normal stress is one the fit used (else held out)
+  bool fitted = false;      ///< not held out: the check's fit used it (the verdict's fit uses every stress)
   bool significant = false; ///< |lab - sim| > 2 sigma
   [[nodiscard]] double difference() const { return lab - sim; }
 };
@@ -95,15 +96,18 @@ struct GapDiagnosis
   std::filesystem::path signature_dir;
   std::vector<double> stresses;   ///< Pa
   std::vector<bool> held_out;     ///< per stress
-  std::size_t seeds = 0;
+  std::size_t seeds = 0, probe_seeds = 0; ///< packings of the baseline, and of each probe
   std::vector<FeatureGap> features;       ///< lab against the model as it is (mean over the seeds)
   GapEnvelopes envelopes;
   std::vector<RankedEffect> effects;      ///< best first: the verdict, then by BIC
   std::vector<SignatureAxis> signature;   ///< each candidate parameter's measured changes
   FeatureValues scatter;                  ///< the model's replicate scatter of each feature (pooled)
+  /// The signature axes' run_sd come from the probes' own spread over seeds (else from the scatter).
+  bool signature_noise_measured = false;
   std::string verdict;                    ///< an effect, a pair "a+b", "recalibration" or "none"
   std::string verdict_text;               ///< the verdict in a sentence
   std::vector<std::string> unexplained;   ///< features still significant after the best fit
+  CandidateFit check_fit;                 ///< the verdict fitted without the held-out stresses (what is re-run)
   bool reran = false;
   std::vector<FeatureGap> held_out_before, held_out_after; ///< same packing seed, before and after
   double gap_before = 0.0, gap_after = 0.0; ///< RMS of (lab - sim) / sigma on the held-out stresses

@@ -19,29 +19,54 @@ std::size_t grid_size(std::size_t dimensions)
 }
 } // namespace
 
+namespace
+{
+/// Where x falls on feature k's points at one stress: the two points of the segment that holds it
+/// (or the end segment to extrapolate from) and the weight of the second, t (1 - t on the first).
+struct Segment
+{
+  std::size_t first = 0, second = 0;
+  double t = 0.0;
+  bool known = false; ///< fewer than two points: only the model itself gave the feature
+};
+
+Segment segment_of(const SignatureAxis& axis, double x, std::size_t stress, std::size_t k)
+{
+  std::vector<std::size_t> points; // the values at which this feature exists at this stress
+  for (std::size_t i = 0; i < axis.values.size(); ++i)
+    if (std::isfinite(axis.change[i][stress][k]))
+      points.push_back(i);
+  if (points.size() < 2)
+    return {};
+  x = std::clamp(x, axis.lower, axis.upper);
+  std::size_t s = 0;
+  while (s + 2 < points.size() && x > axis.values[points[s + 1]])
+    ++s;
+  const double x0 = axis.values[points[s]], x1 = axis.values[points[s + 1]];
+  return {points[s], points[s + 1], (x - x0) / (x1 - x0), true};
+}
+} // namespace
+
 FeatureValues SignatureAxis::at(double x, std::size_t stress) const
 {
   const std::size_t features = change.front()[stress].size();
   FeatureValues out(features, nan);
-  x = std::clamp(x, lower, upper);
   for (std::size_t k = 0; k < features; ++k)
-  {
-    // The points of this feature that exist at this stress.
-    std::vector<std::pair<double, double>> points;
-    for (std::size_t i = 0; i < values.size(); ++i)
-      if (std::isfinite(change[i][stress][k]))
-        points.emplace_back(values[i], change[i][stress][k]);
-    if (points.size() < 2)
-      continue; // only the model itself gave it: no change known
+    if (const Segment g = segment_of(*this, x, stress, k); g.known)
+      out[k] = (1.0 - g.t) * change[g.first][stress][k] + g.t * change[g.second][stress][k];
+  return out;
+}
 
-    // Segment that holds x, or the end segment to extrapolate from.
-    std::size_t s = 0;
-    while (s + 2 < points.size() && x > points[s + 1].first)
-      ++s;
-    const auto [x0, y0] = points[s];
-    const auto [x1, y1] = points[s + 1];
-    out[k] = y0 + (y1 - y0) * (x - x0) / (x1 - x0);
-  }
+FeatureValues SignatureAxis::variance_at(double x, std::size_t stress) const
+{
+  const std::size_t features = change.front()[stress].size();
+  FeatureValues out(features, 0.0);
+  if (change_variance.empty())
+    return out;
+  for (std::size_t k = 0; k < features; ++k)
+    if (const Segment g = segment_of(*this, x, stress, k); g.known)
+      out[k] = (1.0 - g.t) * (1.0 - g.t) * change_variance[g.first][stress][k] +
+               g.t * g.t * change_variance[g.second][stress][k];
   return out;
 }
 
@@ -50,37 +75,46 @@ double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector
 {
   const auto& specs = feature_specs();
   double total = 0.0;
-  // Changes per stress, computed once per stress for all its observations.
-  std::vector<FeatureValues> change;
+  // Changes and their variances per stress, computed once per stress for all its observations.
+  std::vector<FeatureValues> change, variance;
   std::vector<bool> have;
   for (const Observation& o : observations)
   {
     if (o.stress >= change.size())
     {
       change.resize(o.stress + 1);
+      variance.resize(o.stress + 1);
       have.resize(o.stress + 1, false);
     }
     if (!have[o.stress])
     {
-      FeatureValues sum(specs.size(), 0.0);
+      FeatureValues sum(specs.size(), 0.0), var(specs.size(), 0.0);
       for (std::size_t a = 0; a < axes.size(); ++a)
       {
         const FeatureValues d = axes[a]->at(theta[a], o.stress);
+        const FeatureValues v = axes[a]->variance_at(theta[a], o.stress);
         for (std::size_t k = 0; k < sum.size(); ++k)
+        {
           sum[k] += d[k];
+          var[k] += v[k];
+        }
       }
       change[o.stress] = std::move(sum);
+      variance[o.stress] = std::move(var);
       have[o.stress] = true;
     }
     double d = change[o.stress][o.feature];
     if (!std::isfinite(d))
       d = 0.0; // a probe that did not give this feature: no change measured, none predicted
-    const double z = (o.lab - o.model - d) / o.sigma;
-    total += z * z;
+    const double r = o.lab - o.model - d;
+    const double v = std::isfinite(variance[o.stress][o.feature]) ? variance[o.stress][o.feature] : 0.0;
+    const double s2 = o.sigma * o.sigma;
+    const double term = r * r / (s2 + v) + std::log1p(v / s2);
+    total += term;
     if (specs[o.feature].curve == FeatureCurve::Stress && stress_part)
-      *stress_part += z * z;
+      *stress_part += term;
     if (specs[o.feature].curve == FeatureCurve::Dilation && dilation_part)
-      *dilation_part += z * z;
+      *dilation_part += term;
   }
   return total;
 }

@@ -2,10 +2,14 @@
 // Fitting a candidate's parameters to the observed gap. Each parameter is an axis along which
 // the signature gives the change of every feature at each normal stress, measured at the probes
 // and interpolated piecewise linearly through the model's own value (extrapolated linearly to
-// the axis' bounds); a candidate of several axes adds their changes. The fit minimises
-//   chi2 = sum over observations ((lab - model - change(theta)) / sigma)^2
-// over the bounded box (a grid, then a shrinking pattern search) and scores the result by the
-// Bayesian information criterion BIC = chi2 + k ln n (k parameters, n observations).
+// the axis' bounds); a candidate of several axes adds their changes. The probes are simulations
+// too, so a change is known only to within its own variance v(theta), carried through the
+// interpolation; the fit minimises the Gaussian deviance
+//   chi2 = sum over observations (r^2 / (sigma^2 + v) + ln(1 + v / sigma^2)),  r = lab - model - change(theta)
+// (the plain chi2 where the signature is exact; the log term keeps a fit from seeking out the
+// most uncertain stretch of an axis) over the bounded box (a grid, then a shrinking pattern
+// search) and scores the result by the Bayesian information criterion BIC = chi2 + k ln n
+// (k parameters, n observations).
 #include "gap/curve_features.hpp"
 
 #include <string>
@@ -20,9 +24,16 @@ struct SignatureAxis
   double off = 0.0, lower = 0.0, upper = 0.0;
   std::vector<double> values;                       ///< ascending, `off` among them
   std::vector<std::vector<FeatureValues>> change;   ///< [value][stress]: features minus the model's
+  /// [value][stress]: the variance of each measured change (zero at `off`); empty: exact.
+  std::vector<std::vector<FeatureValues>> change_variance;
+  /// The standard deviation of one probe run's change from its seed's baseline (what the variances
+  /// are made of: run_sd^2 / the runs averaged at a point); empty when not known.
+  FeatureValues run_sd;
   /// The change of every feature at stress index `stress` for the parameter at `x` (clamped to
   /// the bounds); NaN where a probe did not give the feature.
   [[nodiscard]] FeatureValues at(double x, std::size_t stress) const;
+  /// The variance of at(x, stress), from the probes' variances and the interpolation's weights.
+  [[nodiscard]] FeatureValues variance_at(double x, std::size_t stress) const;
 };
 
 /// One compared number: a feature at a normal stress.

@@ -15,7 +15,7 @@ void put(toml::table& t, const std::string& key, double value)
     t.insert_or_assign(key, value);
 }
 
-toml::array stresses_kpa(const GapDiagnosis& g, int which) // 0 all, 1 fitted, 2 held out
+toml::array stresses_kpa(const GapDiagnosis& g, int which) // 0 all, 1 not held out, 2 held out
 {
   toml::array a;
   for (std::size_t i = 0; i < g.stresses.size(); ++i)
@@ -53,6 +53,18 @@ toml::array per_stress(const GapDiagnosis& g, const std::vector<FeatureGap>& fea
   return out;
 }
 
+/// A fit's parameters and their standard deviations, by configuration key.
+std::pair<toml::table, toml::table> fitted_values(const CandidateFit& fit)
+{
+  toml::table parameters, sd;
+  for (std::size_t a = 0; a < fit.keys.size(); ++a)
+  {
+    put(parameters, fit.keys[a], fit.values[a]);
+    put(sd, fit.keys[a], fit.sd[a]);
+  }
+  return {std::move(parameters), std::move(sd)};
+}
+
 toml::table envelope(const Envelope& e)
 {
   toml::table t;
@@ -67,12 +79,7 @@ std::string gap_json(const GapDiagnosis& g)
   toml::array effects;
   for (const RankedEffect& e : g.effects)
   {
-    toml::table parameters, sd;
-    for (std::size_t a = 0; a < e.fit.keys.size(); ++a)
-    {
-      put(parameters, e.fit.keys[a], e.fit.values[a]);
-      put(sd, e.fit.keys[a], e.fit.sd[a]);
-    }
+    auto [parameters, sd] = fitted_values(e.fit);
     toml::array members;
     for (const auto& m : e.fit.members)
       members.push_back(m);
@@ -95,13 +102,22 @@ std::string gap_json(const GapDiagnosis& g)
       toml::array per_stress_changes;
       for (std::size_t i = 0; i < g.stresses.size(); ++i)
       {
-        toml::table change;
+        toml::table change, change_sd;
         for (std::size_t k = 0; k < feature_specs().size(); ++k)
+        {
           put(change, feature_specs()[k].name, a.change[v][i][k]);
-        per_stress_changes.push_back(toml::table{{"normal_stress_kPa", g.stresses[i] / 1e3}, {"change", std::move(change)}});
+          if (!a.change_variance.empty())
+            put(change_sd, feature_specs()[k].name, std::sqrt(a.change_variance[v][i][k]));
+        }
+        per_stress_changes.push_back(toml::table{{"normal_stress_kPa", g.stresses[i] / 1e3}, {"change", std::move(change)},
+                                                 {"change_sd", std::move(change_sd)}});
       }
+      toml::table run_sd;
+      for (std::size_t k = 0; k < a.run_sd.size(); ++k)
+        put(run_sd, feature_specs()[k].name, a.run_sd[k]);
       signature.push_back(toml::table{{"candidate", a.candidate}, {"key", a.key}, {"value", a.values[v]},
-                                      {"off", a.off}, {"stresses", std::move(per_stress_changes)}});
+                                      {"off", a.off}, {"run_sd", std::move(run_sd)},
+                                      {"stresses", std::move(per_stress_changes)}});
     }
   toml::table scatter;
   for (std::size_t k = 0; k < g.scatter.size(); ++k)
@@ -120,12 +136,16 @@ std::string gap_json(const GapDiagnosis& g)
     {"lab_grain_mm", 1e3 * g.lab_grain},
     {"shear_distance_mm", 1e3 * g.shear_distance},
     {"replicates", std::int64_t(g.seeds)},
+    {"probe_replicates", std::int64_t(g.probe_seeds)},
+    {"signature_noise_measured", g.signature_noise_measured},
     {"signature", g.signature_dir.string()},
     {"normal_stresses_kPa", stresses_kpa(g, 0)},
-    {"fitted_stresses_kPa", stresses_kpa(g, 1)},
+    {"fitted_stresses_kPa", stresses_kpa(g, 0)},
+    {"check_fitted_stresses_kPa", stresses_kpa(g, 1)},
     {"held_out_stresses_kPa", stresses_kpa(g, 2)},
-    {"criterion", "BIC = chi2 + k ln n over the fitted features at the fitted stresses; an effect is diagnosed "
-                  "when its BIC is at least 6 below that of recalibration and it fits neither curve worse"},
+    {"criterion", "BIC = chi2 + k ln n over the fitted features at every normal stress (chi2 with the signature's own "
+                  "variance: sum of r^2/(sigma^2+v) + ln(1+v/sigma^2)); an effect is diagnosed when its BIC is at "
+                  "least 6 below that of recalibration and it fits neither curve worse"},
     {"features", per_stress(g, g.features, false)},
     {"envelopes", toml::table{{"lab_peak", envelope(g.envelopes.lab_peak)},
                               {"model_peak", envelope(g.envelopes.model_peak)},
@@ -143,6 +163,12 @@ std::string gap_json(const GapDiagnosis& g)
     {"notes", std::move(notes)},
     {"wall_seconds", g.wall_seconds},
   };
+  {
+    auto [parameters, sd] = fitted_values(g.check_fit);
+    toml::table check{{"parameters", std::move(parameters)}, {"parameter_sd", std::move(sd)}};
+    put(check, "chi2", g.check_fit.chi2);
+    root.insert("check_fit", std::move(check));
+  }
   put(root, "gap_before", g.gap_before);
   put(root, "gap_after", g.gap_after);
   std::ostringstream out;

@@ -71,9 +71,9 @@ std::string baseline_study(const SignatureRequest& r)
 std::string probes_study(const SignatureRequest& r)
 {
   std::string text = fmt::format("# Each candidate's parameters moved one at a time to its probe values (shearbox gap).\n"
-                                 "[study]\nname = \"probes\"\nbase = \"model.toml\"\nseeds = [{}]\n"
+                                 "[study]\nname = \"probes\"\nbase = \"model.toml\"\nseeds = {}\n"
                                  "keep = [\"curves\"]\n[grid]\ntest.normal_stress = {}\n",
-                                 r.seeds.front(), stresses_text(r.stresses));
+                                 seeds_text(r.probe_seed_list()), stresses_text(r.stresses));
   for (const Candidate& c : r.candidates)
     for (const CandidateParameter& p : c.parameters)
       for (std::size_t i = 0; i < p.probes.size(); ++i)
@@ -91,6 +91,12 @@ void write_study_file(const fs::path& path, const std::string& text)
   write_atomically(path, true, [&](const fs::path& temp) { write_text_file(temp, text); });
 }
 } // namespace
+
+std::vector<std::int64_t> SignatureRequest::probe_seed_list() const
+{
+  const std::size_t n = probe_seeds == 0 ? seeds.size() : std::min(probe_seeds, seeds.size());
+  return {seeds.begin(), seeds.begin() + std::ptrdiff_t(n)};
+}
 
 std::string signature_key(const SignatureRequest& r)
 {
@@ -175,8 +181,13 @@ SignatureRuns read_signature_runs(const SignatureRequest& r, const fs::path& dir
       {
         ProbeRuns probe{ci, pi, p.probes[i], {}};
         for (double s : r.stresses)
-          probe.tests.push_back(test_of(fmt::format("probes/{}_{}_seed={}", probe_case_name(r.candidates[ci], p, i),
-                                                    stress_name(s), r.seeds.front())));
+        {
+          std::vector<SimulatedTest> seeds;
+          for (std::int64_t seed : r.probe_seed_list())
+            seeds.push_back(test_of(fmt::format("probes/{}_{}_seed={}", probe_case_name(r.candidates[ci], p, i),
+                                                stress_name(s), seed)));
+          probe.tests.push_back(std::move(seeds));
+        }
         runs.probes.push_back(std::move(probe));
       }
     }

@@ -20,8 +20,12 @@ struct SignatureRequest
 {
   Parameters model;              ///< resolved: the lab's known values and the shear distance applied
   std::vector<double> stresses;  ///< Pa, ascending
-  std::vector<std::int64_t> seeds{1, 2, 3}; ///< the baseline's packings; probes use the first
+  std::vector<std::int64_t> seeds{1, 2, 3}; ///< the baseline's packings
+  /// The probes run on the first `probe_seeds` of them (0: all), each compared with the baseline of
+  /// its own seed, so that most of the packing scatter cancels and the rest averages out.
+  std::size_t probe_seeds = 0;
   std::vector<Candidate> candidates;
+  [[nodiscard]] std::vector<std::int64_t> probe_seed_list() const;
 };
 
 /// A value as the study files shearbox writes hold it: TOML, numbers that read back exactly.
@@ -47,7 +51,7 @@ struct ProbeRuns
 {
   std::size_t candidate = 0, parameter = 0; ///< indices into the request's candidates
   double value = 0.0;
-  std::vector<SimulatedTest> tests; ///< per stress
+  std::vector<std::vector<SimulatedTest>> tests; ///< [stress][probe seed]
 };
 
 struct SignatureRuns
