@@ -160,6 +160,35 @@ TEST(StudyCli, AnEditedStudyDoesNotTakeTheFinishedCasesOfItsOldConfiguration)
   EXPECT_EQ(read_file(dir / "out/cases/s/a/curves.csv"), curve) << "the old case is left as it was";
 }
 
+TEST(StudyCli, ATestTheStudyHoldsTwiceRunsOnce)
+{
+  const TempDir dir;
+  // "b" is "a" under another name (the value a grid would give it too), "c" another test.
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\nmaterial.friction = 0.3\n[[case]]\n"
+                                                     "name = \"b\"\nmaterial.friction = 0.3\n[[case]]\nname = \"c\"\n"
+                                                     "material.friction = 0.4\n"));
+  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--jobs", "2"});
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"s/a: complete", "s/b: complete", "s/c: complete"})) << shown(o);
+  EXPECT_EQ(read_file(dir / "out/cases/s/b/curves.csv"), read_file(dir / "out/cases/s/a/curves.csv"));
+  EXPECT_NE(read_file(dir / "out/cases/s/c/curves.csv"), read_file(dir / "out/cases/s/a/curves.csv"));
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/b/log.txt"), {"the same configuration as", "cases/s/a"}));
+  EXPECT_FALSE(mentions(read_file(dir / "out/cases/s/b/log.txt"), {"particles"})) << "b never ran";
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/b/case.toml"), {"name = 's/b'"})) << "b's own description";
+  EXPECT_TRUE(mentions(read_file(dir / "out/study.csv"), {"s/a,s,a,complete", "s/b,s,b,complete"}));
+
+  // A third name for the same test, added later, takes the finished one's results at once.
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\nmaterial.friction = 0.3\n[[case]]\n"
+                                                     "name = \"b\"\nmaterial.friction = 0.3\n[[case]]\nname = \"c\"\n"
+                                                     "material.friction = 0.4\n[[case]]\nname = \"d\"\n"
+                                                     "material.friction = 0.3\n"));
+  const Outcome again = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
+  ASSERT_EQ(again.exit_code, 0) << shown(again);
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/d/log.txt"), {"the same configuration as"}));
+  EXPECT_FALSE(mentions(read_file(dir / "out/cases/s/d/log.txt"), {"particles"})) << "nothing simulated";
+  EXPECT_EQ(read_file(dir / "out/cases/s/d/curves.csv"), read_file(dir / "out/cases/s/a/curves.csv"));
+}
+
 TEST(StudyCli, AFailingCaseIsReportedAndTheOthersRun)
 {
   const TempDir dir;

@@ -16,6 +16,7 @@
 #include <toml++/toml.h>
 
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <sstream>
 
@@ -29,10 +30,6 @@ CaseFiles::CaseFiles(const fs::path& case_dir)
     record(case_dir / "status.toml"), log(case_dir / "log.txt"), description(case_dir / "case.toml")
 {
 }
-
-namespace
-{
-} // namespace
 
 std::string case_description(const StudyCase& c)
 {
@@ -172,5 +169,29 @@ CaseRecord run_case(const StudyCase& c, const Parameters& parameters, const Case
   std::error_code ec;
   fs::remove(files.checkpoint, ec);
   return r;
+}
+
+CaseRecord copy_case(const StudyCase& c, const Parameters& parameters, const CaseFiles& source, const CaseFiles& files)
+{
+  claim_directory(c, files, parameters);
+  const std::optional<CaseRecord> record = read_case_record(source.record);
+  if (!record || record->status != "complete")
+    throw ResultsFileError(fmt::format("{} holds no complete case to copy", source.dir.string()));
+  for (const auto& [from, to] : {std::pair{source.results, files.results}, std::pair{source.curves, files.curves},
+                                 std::pair{source.summary, files.summary}})
+  {
+    std::error_code ec;
+    fs::remove(to, ec);
+    if (!fs::exists(from))
+      continue;
+    fs::create_hard_link(from, to, ec); // the files are never written again: one copy on disk
+    if (ec && !fs::copy_file(from, to, ec))
+      throw ResultsFileError(fmt::format("cannot copy {} to {}: {}", from.string(), to.string(), ec.message()));
+  }
+  std::ofstream(files.log, std::ios::app) << fmt::format("the same configuration as {}: its results are this case's\n",
+                                                         source.dir.string());
+  std::error_code ec;
+  fs::remove(files.checkpoint, ec);
+  return written(files, *record);
 }
 } // namespace shearbox

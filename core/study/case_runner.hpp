@@ -29,4 +29,10 @@ std::string case_description(const StudyCase& c);
 /// "failed" and its reason. Throws ConfigError or ResultsFileError only for a directory that holds
 /// another configuration or cannot be written. The record is also written to files.record.
 CaseRecord run_case(const StudyCase& c, const Parameters& parameters, const CaseFiles& files, RunObserver& observer);
+
+/// Gives `c` the results of `source`, a complete case of the same configuration keeping the same
+/// outputs, by linking (or copying) its files into `files.dir`: a study that holds one test twice
+/// (a calibration case that is also a sweep's middle value) computes it once. Throws ConfigError
+/// for a directory of another configuration, ResultsFileError when a file cannot be copied.
+CaseRecord copy_case(const StudyCase& c, const Parameters& parameters, const CaseFiles& source, const CaseFiles& files);
 } // namespace shearbox

@@ -11,6 +11,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -60,6 +61,20 @@ struct Slot // a case being run by a worker
   std::size_t index = 0;
   std::shared_ptr<CaseObserver> observer;
 };
+
+/// What makes two cases the same test: the resolved configuration and the outputs kept. A case
+/// whose configuration cannot be resolved is like no other (it fails on its own).
+std::string identity(const StudyCase& c)
+{
+  try
+  {
+    return to_toml(case_parameters(c)) + fmt::format("keep {} {} {}", c.keep.results, c.keep.curves, c.keep.snapshots);
+  }
+  catch (const ConfigError&)
+  {
+    return fmt::format("case {} (invalid)", c.index);
+  }
+}
 } // namespace
 
 std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const StudyRunOptions& o)
@@ -111,6 +126,51 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     else
       queue.push_back(k);
     outcomes.push_back(outcome);
+  }
+  const auto outcome_of = [&](std::size_t k) -> CaseOutcome& {
+    return *std::find_if(outcomes.begin(), outcomes.end(), [k](const CaseOutcome& x) { return x.index == k; });
+  };
+
+  // A test the study holds twice runs once: the first of a configuration (or one found complete)
+  // is its source, the others copy its results when it completes (from the calling thread).
+  std::map<std::string, std::size_t> source_of;
+  for (const CaseOutcome& x : outcomes)
+    if (x.record.status == "complete")
+      source_of.emplace(identity(cases.at(x.index)), x.index);
+  std::map<std::size_t, std::vector<std::size_t>> copies; // source -> cases waiting for it
+  const auto copy_from = [&](std::size_t k, std::size_t source) {
+    CaseRecord record;
+    try
+    {
+      record = copy_case(cases[k], case_parameters(cases[k]), CaseFiles(case_directory(o.out, cases[source])),
+                         CaseFiles(case_directory(o.out, cases[k])));
+    }
+    catch (const std::exception& e)
+    {
+      record.status = "failed";
+      record.error = fmt::format("its results were to be copied from {}: {}", cases[source].name, e.what());
+    }
+    CaseOutcome& x = outcome_of(k);
+    x.record = record;
+    x.ran = true;
+    progress.complete += record.status == "complete";
+    progress.failed += record.status == "failed";
+    if (o.on_case_end)
+      o.on_case_end(cases[k], record);
+  };
+  {
+    std::vector<std::size_t> to_run;
+    for (std::size_t k : queue)
+    {
+      const auto [it, first] = source_of.emplace(identity(cases[k]), k);
+      if (first)
+        to_run.push_back(k);
+      else if (outcome_of(it->second).record.status == "complete")
+        copy_from(k, it->second);
+      else
+        copies[it->second].push_back(k);
+    }
+    queue = std::move(to_run);
   }
 
   std::mutex mutex;
@@ -179,9 +239,9 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     }
     for (auto& [k, record] : to_report)
     {
-      auto it = std::find_if(outcomes.begin(), outcomes.end(), [k = k](const CaseOutcome& x) { return x.index == k; });
-      it->record = record;
-      it->ran = true;
+      CaseOutcome& x = outcome_of(k);
+      x.record = record;
+      x.ran = true;
       progress.complete += record.status == "complete";
       progress.failed += record.status == "failed";
       if (record.status == "complete")
@@ -191,6 +251,25 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       }
       if (o.on_case_end)
         o.on_case_end(cases[k], record);
+      // The same test elsewhere in the study: its results, or its failure (an interrupted source
+      // leaves them to the next run).
+      if (const auto waiting = copies.find(k); waiting != copies.end() && record.status != "interrupted")
+      {
+        for (std::size_t d : waiting->second)
+          if (record.status == "complete")
+            copy_from(d, k);
+          else
+          {
+            CaseOutcome& y = outcome_of(d);
+            y.record.status = "failed";
+            y.record.error = fmt::format("the same configuration as {}, which failed: {}", cases[k].name, record.error);
+            y.ran = true;
+            ++progress.failed;
+            if (o.on_case_end)
+              o.on_case_end(cases[d], y.record);
+          }
+        copies.erase(waiting);
+      }
     }
     progress.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     const std::size_t left = progress.total - progress.complete - progress.failed;
