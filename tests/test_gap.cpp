@@ -90,6 +90,9 @@ TEST(GapFeatures, AKnownCurveGivesItsFeatures)
   EXPECT_NEAR(feature(f, "max_contraction"), 0.05, 0.01);
   EXPECT_NEAR(feature(f, "dilation_rate"), 0.2, 1e-9);
   EXPECT_NEAR(feature(f, "final_vertical_displacement"), -0.05 + 0.2 * 4.5, 1e-9);
+  // At 1 mm, the kink of the peak: the window's mean of 100 kPa + 100 kPa/mm x and - 20 kPa/mm x.
+  EXPECT_NEAR(feature(f, "early_stress_ratio"), 0.97, 0.003);
+  EXPECT_NEAR(feature(f, "late_dilation_rate"), 0.2, 1e-9);
 }
 
 TEST(GapFeatures, ReadingNoiseMovesTheFeaturesLessThanTheirResolution)
@@ -103,6 +106,8 @@ TEST(GapFeatures, ReadingNoiseMovesTheFeaturesLessThanTheirResolution)
     EXPECT_NEAR(feature(noisy, "peak_displacement"), feature(clean, "peak_displacement"), 0.1);
     EXPECT_NEAR(feature(noisy, "dilation_rate"), feature(clean, "dilation_rate"), 0.01);
     EXPECT_NEAR(feature(noisy, "max_contraction"), feature(clean, "max_contraction"), 0.005);
+    EXPECT_NEAR(feature(noisy, "early_stress_ratio"), feature(clean, "early_stress_ratio"), 0.005);
+    EXPECT_NEAR(feature(noisy, "late_dilation_rate"), feature(clean, "late_dilation_rate"), 0.005);
   }
 }
 

@@ -14,6 +14,7 @@ constexpr std::size_t grid_points = 201;     // the smoothed curve's samples ove
 constexpr double smoothing_window = 0.04;     // of the compared range: 0.2 mm over 5 mm
 constexpr double residual_fraction = 0.2;     // the residual is the mean over the last fifth
 constexpr double rate_window = 0.1;           // dilation rate: least-squares slope over a tenth
+constexpr double early_fraction = 0.2;        // the strength mobilised early on: at a fifth of the range
 
 enum Feature : std::size_t
 {
@@ -25,6 +26,8 @@ enum Feature : std::size_t
   MaxContraction,
   DilationRate,
   FinalVertical,
+  EarlyRatio,
+  LateDilationRate,
   Count
 };
 
@@ -65,6 +68,20 @@ std::vector<double> smoothed(const std::vector<double>& u, const std::vector<dou
   }
   return out;
 }
+/// The least-squares slope of y against x over the samples first..last.
+double slope(const std::vector<double>& x, const std::vector<double>& y, std::size_t first, std::size_t last)
+{
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  const double m = double(last - first + 1);
+  for (std::size_t g = first; g <= last; ++g)
+  {
+    sx += x[g];
+    sy += y[g];
+    sxx += x[g] * x[g];
+    sxy += x[g] * y[g];
+  }
+  return (m * sxy - sx * sy) / (m * sxx - sx * sx);
+}
 } // namespace
 
 const std::vector<FeatureSpec>& feature_specs()
@@ -83,6 +100,10 @@ const std::vector<FeatureSpec>& feature_specs()
     {"dilation_rate", "-", "steepest rise of the cap against the shear displacement, tan(psi)",
      FeatureCurve::Dilation, true},
     {"final_vertical_displacement", "mm", "cap rise at the end of the compared shear",
+     FeatureCurve::Dilation, true},
+    {"early_stress_ratio", "-", "shear over normal stress at a fifth of the compared shear (how fast strength is mobilised)",
+     FeatureCurve::Stress, true},
+    {"late_dilation_rate", "-", "least-squares slope of the cap over the last fifth of the shear (how far from a critical state)",
      FeatureCurve::Dilation, true},
   };
   return specs;
@@ -150,6 +171,7 @@ FeatureValues curve_features(const ShearCurve& curve, double up_to)
     }
   f[ResidualRatio] = sum / double(count) / sigma;
   f[Softening] = f[PeakRatio] - f[ResidualRatio];
+  f[EarlyRatio] = tau[std::size_t(std::lround(early_fraction * double(grid_points - 1)))] / sigma;
 
   if (!curve.vertical_displacement.empty())
   {
@@ -158,19 +180,11 @@ FeatureValues curve_features(const ShearCurve& curve, double up_to)
     const std::size_t span = std::max<std::size_t>(2, std::size_t(std::lround(rate_window * (grid_points - 1))));
     double best = -std::numeric_limits<double>::infinity();
     for (std::size_t a = 0; a + span < grid_points; ++a)
-    {
-      double su = 0, sv = 0, suu = 0, suv = 0;
-      const double m = double(span + 1);
-      for (std::size_t g = a; g <= a + span; ++g)
-      {
-        su += grid[g];
-        sv += dz[g];
-        suu += grid[g] * grid[g];
-        suv += grid[g] * dz[g];
-      }
-      best = std::max(best, (m * suv - su * sv) / (m * suu - su * su));
-    }
+      best = std::max(best, slope(grid, dz, a, a + span));
     f[DilationRate] = best;
+    // Over the same last fifth as the residual stress.
+    f[LateDilationRate] = slope(grid, dz, grid_points - 1 - std::size_t(std::lround(residual_fraction * (grid_points - 1))),
+                                grid_points - 1);
   }
   return f;
 }

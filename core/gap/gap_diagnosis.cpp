@@ -45,7 +45,8 @@ double resolution(std::size_t feature)
   static const std::map<std::string, double> floor{
     {"initial_stiffness", 0.0},         {"peak_stress_ratio", 0.005}, {"peak_displacement", 0.05},
     {"softening", 0.005},               {"residual_stress_ratio", 0.005}, {"max_contraction", 0.005},
-    {"dilation_rate", 0.005},           {"final_vertical_displacement", 0.01}};
+    {"dilation_rate", 0.005},           {"final_vertical_displacement", 0.01},
+    {"early_stress_ratio", 0.005},      {"late_dilation_rate", 0.005}};
   return floor.at(feature_specs()[feature].name);
 }
 
@@ -56,7 +57,7 @@ double lab_sigma(std::size_t feature, const FeatureValues& lab, double normal_st
   const std::string& name = feature_specs()[feature].name;
   const double tau = u.shear_stress / normal_stress;
   const double v_mm = 1e3 * u.vertical_displacement;
-  if (name == "peak_stress_ratio" || name == "residual_stress_ratio")
+  if (name == "peak_stress_ratio" || name == "residual_stress_ratio" || name == "early_stress_ratio")
     return tau;
   if (name == "softening")
     return std::sqrt(2.0) * tau;
@@ -69,6 +70,8 @@ double lab_sigma(std::size_t feature, const FeatureValues& lab, double normal_st
     return v_mm;
   if (name == "dilation_rate")
     return 2.0 * v_mm / (0.1 * 1e3 * shear_distance);
+  if (name == "late_dilation_rate")
+    return 2.0 * v_mm / (0.2 * 1e3 * shear_distance);
   return 0.0; // peak displacement: read off the displacement axis, taken as exact
 }
 

@@ -17,10 +17,7 @@ std::size_t grid_size(std::size_t dimensions)
 {
   return dimensions == 1 ? 401 : dimensions == 2 ? 61 : 21;
 }
-} // namespace
 
-namespace
-{
 /// Where x falls on feature k's points at one stress: the two points of the segment that holds it
 /// (or the end segment to extrapolate from) and the weight of the second, t (1 - t on the first).
 struct Segment
