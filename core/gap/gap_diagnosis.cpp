@@ -306,8 +306,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       if (std::abs(t.normal_stress - g.stresses[i]) <= 0.02 * g.stresses[i])
         lab_at[i].push_back(&t);
   std::vector<FeatureValues> lab_features(ns), model_mean(ns);
-  std::vector<std::vector<FeatureValues>> model_seeds(ns);   // the completed ones
   std::vector<std::vector<FeatureValues>> baseline_by_seed(ns); // every seed, NaN where it failed
+  std::vector<std::size_t> seeds_run(ns, 0);                    // of them, the completed ones
   g.curves.resize(ns);
   for (std::size_t i = 0; i < ns; ++i)
   {
@@ -337,12 +337,12 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         continue;
       }
       baseline_by_seed[i].push_back(curve_features(shear_curve(t.curve), range[i]));
-      model_seeds[i].push_back(baseline_by_seed[i].back());
+      ++seeds_run[i];
     }
-    if (model_seeds[i].size() < std::min<std::size_t>(2, o.seeds.size()) || !runs.baseline[i].front().ok())
+    if (seeds_run[i] < std::min<std::size_t>(2, o.seeds.size()) || !runs.baseline[i].front().ok())
       throw SimulationError(fmt::format("the model as it is did not run at {} kPa ({}); see {}", g.stresses[i] / 1e3,
                                         fmt::join(failed, "; "), (g.signature_dir / "cases" / "baseline").string()));
-    model_mean[i] = mean_of(model_seeds[i]);
+    model_mean[i] = mean_of(baseline_by_seed[i]); // a failed seed's NaN row counts nowhere
     g.curves[i].before = runs.baseline[i].front().curve;
   }
 
@@ -355,7 +355,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     double sum = 0.0;
     std::size_t dof = 0;
     for (std::size_t i = 0; i < ns; ++i)
-      for (const FeatureValues& r : model_seeds[i])
+      for (const FeatureValues& r : baseline_by_seed[i])
         if (std::isfinite(r[k]) && std::isfinite(model_mean[i][k]))
         {
           sum += (r[k] - model_mean[i][k]) * (r[k] - model_mean[i][k]);
@@ -389,7 +389,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       if (!std::isfinite(lab_features[i][k]) || !std::isfinite(model_mean[i][k]))
         continue;
       FeatureGap f{g.stresses[i], specs[k].name, lab_features[i][k], model_mean[i][k],
-                   sigma_of(i, k, double(model_seeds[i].size())), !g.held_out[i], false};
+                   sigma_of(i, k, double(seeds_run[i])), !g.held_out[i], false};
       f.significant = std::abs(f.difference()) > significance * f.sigma;
       any_gap = any_gap || (f.significant && specs[k].fitted);
       g.features.push_back(f);

@@ -130,6 +130,16 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   const auto outcome_of = [&](std::size_t k) -> CaseOutcome& {
     return *std::find_if(outcomes.begin(), outcomes.end(), [k](const CaseOutcome& x) { return x.index == k; });
   };
+  // A case ended in this call (run, copied or failed with its source): its outcome, the counts, the caller.
+  const auto ended_now = [&](std::size_t k, const CaseRecord& record) {
+    CaseOutcome& x = outcome_of(k);
+    x.record = record;
+    x.ran = true;
+    progress.complete += record.status == "complete";
+    progress.failed += record.status == "failed";
+    if (o.on_case_end)
+      o.on_case_end(cases[k], record);
+  };
 
   // A test the study holds twice runs once: the first of a configuration (or one found complete)
   // is its source, the others copy its results when it completes (from the calling thread).
@@ -150,13 +160,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       record.status = "failed";
       record.error = fmt::format("its results were to be copied from {}: {}", cases[source].name, e.what());
     }
-    CaseOutcome& x = outcome_of(k);
-    x.record = record;
-    x.ran = true;
-    progress.complete += record.status == "complete";
-    progress.failed += record.status == "failed";
-    if (o.on_case_end)
-      o.on_case_end(cases[k], record);
+    ended_now(k, record);
   };
   {
     std::vector<std::size_t> to_run;
@@ -239,18 +243,12 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     }
     for (auto& [k, record] : to_report)
     {
-      CaseOutcome& x = outcome_of(k);
-      x.record = record;
-      x.ran = true;
-      progress.complete += record.status == "complete";
-      progress.failed += record.status == "failed";
       if (record.status == "complete")
       {
         ++finished_now;
         finished_seconds += record.wall_seconds;
       }
-      if (o.on_case_end)
-        o.on_case_end(cases[k], record);
+      ended_now(k, record);
       // The same test elsewhere in the study: its results, or its failure (an interrupted source
       // leaves them to the next run).
       if (const auto waiting = copies.find(k); waiting != copies.end() && record.status != "interrupted")
@@ -260,13 +258,10 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
             copy_from(d, k);
           else
           {
-            CaseOutcome& y = outcome_of(d);
-            y.record.status = "failed";
-            y.record.error = fmt::format("the same configuration as {}, which failed: {}", cases[k].name, record.error);
-            y.ran = true;
-            ++progress.failed;
-            if (o.on_case_end)
-              o.on_case_end(cases[d], y.record);
+            CaseRecord failed;
+            failed.status = "failed";
+            failed.error = fmt::format("the same configuration as {}, which failed: {}", cases[k].name, record.error);
+            ended_now(d, failed);
           }
         copies.erase(waiting);
       }
