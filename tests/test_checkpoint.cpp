@@ -258,6 +258,7 @@ TEST_F(CheckpointTest, EveryFieldSurvivesTheFile)
   c.progress.porosity_trials = 4;
   c.progress.last_trial_friction = 0.0607;
   c.progress.last_trial_porosity = 0.4712;
+  c.progress.protocol_pace = 2.9807;
   const fs::path file = dir_ / "c.h5";
   write_checkpoint(file, c);
   const RunCheckpoint r = read_checkpoint(file);
@@ -543,12 +544,13 @@ TEST_F(CheckpointTest, ProgressOfThePorosityControlIsOptionalInOlderFiles)
     H5::H5File f(file.string(), H5F_ACC_RDWR);
     H5::Group progress = f.openGroup("progress");
     for (const char* name : {"generation_friction", "porosity_trials", "last_trial_friction",
-                             "last_trial_porosity"})
+                             "last_trial_porosity", "protocol_pace"})
       progress.removeAttr(name);
   }
   RunCheckpoint c = read_checkpoint(file);
   EXPECT_EQ(c.progress.generation_friction, -1.0);
   EXPECT_EQ(c.progress.porosity_trials, 0);
+  EXPECT_EQ(c.progress.protocol_pace, 1.0); // runs before the pace ran at its reference step
   // Such a run packs at the parameter's generation friction, as it did before.
   DirectShearProtocol continued(std::move(c));
   EXPECT_EQ(continued.progress().generation_friction,

@@ -351,6 +351,24 @@ TEST(GapCandidates, AnUnknownParameterInACandidatesSetIsRefusedWithItsLine)
   }
 }
 
+TEST(GapCandidates, AFitRangeBeyondTheParametersOwnIsRefused)
+{
+  // The fitted value is run again, so a range the parameter table refuses would fail only then.
+  const TempDir dir;
+  write(dir / "c.toml", "[[candidate]]\nname = \"recalibration\"\n[[candidate.parameter]]\n"
+                        "key = \"material.rolling_damping\"\noff = 0.0\nprobes = [0.3, 1.0]\n"
+                        "lower = 0.0\nupper = 1.5\n");
+  try
+  {
+    (void)load_candidates(dir / "c.toml");
+    FAIL() << "accepted";
+  }
+  catch (const ConfigError& e)
+  {
+    EXPECT_TRUE(mentions(e.what(), {"c.toml:3", "[0, 1.5]", "material.rolling_damping"})) << e.what();
+  }
+}
+
 TEST(GapBlindBenchmark, NoSourceOfShearboxNamesTheAnswerKey)
 {
   // The diagnosis must not be able to read what made the blind data sets.

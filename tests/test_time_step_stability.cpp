@@ -7,6 +7,7 @@
 // factors 0.8 to 1.5, three shakes each, with and without local damping); an unstable one keeps
 // the grains rattling (8-22 % left at 1.7-2.0) or throws the packing apart (2.0 with damping,
 // 3.0). The survey's table is in docs/time_step.md.
+#include "integrate/time_step.hpp"
 #include "io/parameters.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
@@ -29,10 +30,11 @@ struct Outcome
 
 /// A consolidated 12 x 12 x 12 mm specimen of real-size grains (about 400) at 160 kPa, shaken,
 /// then `steps` steps at `factor` times the critical estimate with local damping `alpha`;
-/// `shake_seed` draws the random velocities and spins.
-Outcome shake_at(double factor, double alpha, std::int64_t steps, std::uint64_t shake_seed = 7)
+/// `shake_seed` draws the random velocities and spins. `p` may choose the contact laws; the
+/// specimen is prepared at its automatic step.
+Outcome shake_at(double factor, double alpha, std::int64_t steps, std::uint64_t shake_seed = 7,
+                 Parameters p = {})
 {
-  Parameters p;
   p.set("box.length", 0.012);
   p.set("box.width", 0.012);
   p.set("box.height", 0.012);
@@ -102,6 +104,53 @@ TEST(TimeStepStability, ThreeTimesTheEstimateThrowsThePackingApart)
   EXPECT_FALSE(stable(o)) << "kinetic energy left " << o.kinetic_left << ", lowest elastic energy "
                           << o.elastic_lowest;
   EXPECT_LT(o.elastic_lowest, 0.5);
+}
+
+/// The damped rolling law at full damping (eta_r = 1): its dashpot weighs the rolling inertia
+/// about the contact point, so it damps a grain's own spin at 1.32 times eta_r.
+Parameters full_rolling_damping()
+{
+  Parameters p;
+  p.set("contact.rolling", std::string("linear_damped"));
+  p.set("material.rolling_damping", 1.0);
+  return p;
+}
+
+TEST(TimeStepStability, TheEstimateLowersTheStepForTheRollingDashpot)
+{
+  // A lone sphere: its rotation (I = 2/5 m r^2 under 2 k_s r^2) sets the undamped step, and the
+  // rolling dashpot at eta_r gives that motion xi = eta_r sqrt(7/4).
+  SimulationState state;
+  state.add_sphere(Vec3::Zero(), 1e-3, 2600.0, 1.0);
+  const ContactStiffness stiffness{2e9, 1.0};
+  const double undamped = estimate_time_step(state, stiffness).critical;
+  const double damped = estimate_time_step(state, stiffness, {0.0, 0.0, 1.0}).critical;
+  EXPECT_NEAR(damped / undamped, damped_step_factor(std::sqrt(7.0 / 4.0)), 1e-12);
+  EXPECT_NEAR(damped_step_factor(std::sqrt(7.0 / 4.0)), 0.3355, 1e-4);
+  EXPECT_EQ(damped_step_factor(0.0), 1.0); // no dashpot: the step is the undamped one, bit for bit
+  // The viscous normal dashpot at beta_n = 1 lowers the translational step sqrt(m / k_n) by
+  // sqrt(2) - 1, below the undamped rotational one sqrt(m / (5 k_s)).
+  const double viscous = estimate_time_step(state, stiffness, {1.0, 0.0, 0.0}).critical;
+  EXPECT_NEAR(viscous / undamped, (std::sqrt(2.0) - 1.0) / std::sqrt(0.2), 1e-12);
+}
+
+TEST(TimeStepStability, FullRollingDampingSettlesAtTheAutomaticStep)
+{
+  // The specimen is prepared at the automatic step with the dashpot on (before the estimate knew
+  // of it, equilibration and consolidation ran to their step limits), and a shake dies out.
+  const Outcome o = shake_at(default_safety_factor(), 0.5, 20000, 7, full_rolling_damping());
+  EXPECT_TRUE(stable(o)) << "kinetic energy left " << o.kinetic_left << ", lowest elastic energy "
+                         << o.elastic_lowest;
+}
+
+TEST(TimeStepStability, FullRollingDampingAtTheUndampedStepDoesNotSettle)
+{
+  // The same packing at the step the undamped estimate gives: the dashpot itself is unstable, so
+  // the margin above is a measurement.
+  const double undamped_step = default_safety_factor() / damped_step_factor(std::sqrt(7.0 / 4.0));
+  const Outcome o = shake_at(undamped_step, 0.5, 20000, 7, full_rolling_damping());
+  EXPECT_FALSE(stable(o)) << "kinetic energy left " << o.kinetic_left << ", lowest elastic energy "
+                          << o.elastic_lowest;
 }
 
 // The survey behind docs/time_step.md's table (minutes; run it by hand after a change to the

@@ -80,6 +80,17 @@ CandidateParameter read_parameter(const std::filesystem::path& file, const toml:
   }
   if (p.probes[0] == p.probes[1] || !(p.lower < p.upper))
     fail(file, t, "the two probes must differ and lower < upper");
+  // The fit may land anywhere in [lower, upper] and its value is run again.
+  for (const double bound : {p.lower, p.upper})
+    try
+    {
+      scratch.set(p.key, bound);
+    }
+    catch (const ConfigError& e)
+    {
+      fail(file, t, fmt::format("the range [{}, {}] of {} must lie within the parameter's: {}",
+                                p.lower, p.upper, p.key, e.what()));
+    }
   return p;
 }
 } // namespace

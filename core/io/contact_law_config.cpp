@@ -34,4 +34,17 @@ ContactLaw make_contact_law(const Parameters& p, ContactKind kind)
     throw ConfigError(e.what());
   }
 }
+
+DashpotRatios dashpot_ratios(const Parameters& p)
+{
+  DashpotRatios ratios;
+  if (p.text("contact.damping") == "viscous")
+  {
+    ratios.normal = p.real("material.normal_damping");
+    ratios.shear = p.real("material.shear_damping");
+  }
+  if (p.text("contact.rolling") == "linear_damped")
+    ratios.rolling = p.real("material.rolling_damping");
+  return ratios;
+}
 } // namespace shearbox

@@ -160,7 +160,8 @@ std::vector<ParameterSpec> make_table()
                    0.4, 0.9));
   t.push_back(integer("specimen.growth_steps", 10000,
                       "Steps of the generation stage: radii grow from 60 % to full size in the loose "
-                      "cloud (expansion), or the overlaps relax (distribute)", 100,
+                      "cloud (expansion), or the overlaps relax (distribute); counted at 0.5 x the "
+                      "undamped critical step (a run at a smaller step takes more, in the same time)", 100,
                       1e9));
   t.push_back(real("specimen.deposition_velocity", 0.5, "m/s",
                    "Largest cap speed while the grown cloud settles under gravity and is pressed "
@@ -170,7 +171,7 @@ std::vector<ParameterSpec> make_table()
                    "Equilibrium when the mean unbalanced-force ratio falls below this", 1e-9, 1.0));
   t.push_back(integer("specimen.max_equilibrium_steps", 400000,
                       "Give up cycling to equilibrium after this many steps (with porosity control: at each "
-                      "generation friction)", 0, 1e12));
+                      "generation friction); counted as specimen.growth_steps", 0, 1e12));
   // --- box: Section 2.2 ---
   t.push_back(real("box.length", 0.06, "m", "Box length L along the shear direction x", 1e-6, inf,
                    1e-3, 2.0, looks_mm));
@@ -207,20 +208,22 @@ std::vector<ParameterSpec> make_table()
                             "Shear displacements at which all particles and contacts are saved", 0.0,
                             inf, 0.0, 0.05, {}, looks_mm});
   t.push_back(real("test.servo_relaxation", 0.5, "-",
-                   "Servo gain factor: cap velocity = factor * A * stress error / (sum k_n * dt)",
+                   "Servo gain factor: cap velocity = factor * A * stress error / (sum k_n * dt), at 0.5 x "
+                   "the undamped critical step (scaled at another step to the same physical rate)",
                    1e-3, 1.0));
   t.push_back(real("test.servo_max_velocity", 0.05, "m/s", "Largest cap speed the servo may use",
                    1e-9, inf, 1e-5, 10.0));
   t.push_back(integer("test.servo_integral_steps", 200,
                       "Integral action of the cap servo during consolidation and shear: its "
                       "integral velocity grows by the proportional velocity / this many steps, so "
-                      "a dilating specimen is held at the target stress; 0 = proportional only",
+                      "a dilating specimen is held at the target stress; 0 = proportional only; counted "
+                      "as specimen.growth_steps",
                       0, 1e9));
   t.push_back(real("test.stress_tolerance", 0.01, "-",
                    "Consolidation ends when the relative stress error stays below this", 1e-6,
                    0.5));
   t.push_back(integer("test.max_consolidation_steps", 1000000,
-                      "Give up consolidation after this many steps", 100, 1e12));
+                      "Give up consolidation after this many steps; counted as specimen.growth_steps", 100, 1e12));
   // --- solver ---
   t.push_back(real("solver.time_step", 0.0, "s", "Time step; 0 = automatic (safety * critical)", 0.0,
                    1.0, 0.0, 1e-3));

@@ -28,6 +28,13 @@ constexpr int pressed_hold = 5;
 constexpr double secant_share = 0.7;
 /// Consolidation converges once the stress stays within tolerance this many checks in a row.
 constexpr int tolerance_hold = 20;
+/// The protocol's step counts (specimen.growth_steps, the holds, the step limits) and the servo's
+/// gains are per step of this fraction of the undamped critical step, the default automatic step:
+/// a run at another step (a dashpot's lower limit, another safety factor) grows, presses and
+/// shears its specimen at the same physical pace. In plain steps, radius expansion at a smaller
+/// step grew the grains faster and packed them looser (x3, 160 kPa: porosity 0.474 at a sixth of
+/// this step against 0.443), so a law that only lowers the step seemed to change the specimen.
+constexpr double reference_safety_factor = 0.5;
 /// A particle that moves this fraction of the smallest radius in one step is a sign of
 /// divergence: contact detection assumes much smaller steps.
 constexpr double step_motion_limit = 0.2;
@@ -141,24 +148,29 @@ std::string checkpoint_problem(const RunCheckpoint& c, const ShearBox& box)
   if (progress.stage_steps < 0 || progress.last_stage_record < 0 || progress.pressed_checks < 0 ||
       progress.in_tolerance < 0 || !std::isfinite(progress.servo_integral_velocity) ||
       !std::isfinite(progress.next_record) || !std::isfinite(progress.lower_box_origin_x) ||
-      !std::isfinite(progress.cap_height_at_shear))
+      !std::isfinite(progress.cap_height_at_shear) ||
+      !(progress.protocol_pace > 0.0 && std::isfinite(progress.protocol_pace)))
     return "its protocol counters are not counts or not finite";
   if (!std::is_sorted(progress.pending_snapshots.begin(), progress.pending_snapshots.end()))
     return "its pending snapshots are not in order";
   return {};
 }
 
-StressServo test_servo(const Parameters& p)
+/// The test's servo at the protocol's pace: per step it relaxes 1 / pace of what it relaxes per
+/// reference step and integrates over pace times as many steps, the same in physical time. At a
+/// step above the reference it relaxes at most the whole error per step (more would overshoot).
+StressServo test_servo(const Parameters& p, double pace)
 {
-  return {p.real("test.normal_stress"), p.real("test.servo_relaxation"),
+  return {p.real("test.normal_stress"), std::min(1.0, p.real("test.servo_relaxation") / pace),
           p.real("test.servo_max_velocity"), p.real("test.servo_max_velocity"),
-          double(p.integer("test.servo_integral_steps"))};
+          double(p.integer("test.servo_integral_steps")) * pace};
 }
 } // namespace
 
 DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserver* observer,
                                          ShearBox box)
-  : parameters_(parameters), observer_(observer), box_(std::move(box)), servo_(test_servo(parameters))
+  : parameters_(parameters), observer_(observer), box_(std::move(box)),
+    servo_(test_servo(parameters, 1.0))
 {
 }
 
@@ -187,7 +199,9 @@ DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserv
     full_size.scale_bodies(std::vector<double>(state.bodies.size(), 1.0 / fraction));
 
   SimulationSettings settings = engine_settings(p);
-  const TimeStepEstimate estimate = estimate_time_step(full_size, settings.stiffness);
+  const TimeStepEstimate estimate =
+    estimate_time_step(full_size, settings.stiffness, dashpot_ratios(p));
+  const TimeStepEstimate undamped = estimate_time_step(full_size, settings.stiffness);
   const double requested = p.real("solver.time_step");
   if (requested > estimate.critical)
     throw ConfigError(fmt::format(
@@ -196,6 +210,7 @@ DirectShearProtocol::DirectShearProtocol(const Parameters& parameters, RunObserv
       requested, estimate.critical, estimate.stiffest_normal, estimate.lightest_mass,
       estimate.critical));
   settings.time_step = requested > 0 ? requested : p.real("solver.safety_factor") * estimate.critical;
+  progress_.protocol_pace = reference_safety_factor * undamped.critical / settings.time_step;
 
   state.walls = box_.walls;
   simulation_ = std::make_unique<Simulation>(std::move(state),
@@ -258,6 +273,11 @@ void DirectShearProtocol::announce() const
     p.real("specimen.diameter_max") * scale * 1e3,
     p.text("specimen.size_distribution") == "mass" ? "by mass" : "by number", info.time_step,
     info.time_step / info.critical_time_step, info.critical_time_step, simulation_->thread_count()));
+  if (progress_.protocol_pace != 1.0)
+    observer_->on_message(fmt::format(
+      "the preparation and the servo count {:.3g} steps for each step at the reference step {:.3g} s "
+      "(0.5 x the undamped critical step), so the test keeps its physical pace",
+      progress_.protocol_pace, progress_.protocol_pace * info.time_step));
   if (info.density_scale != 1.0)
     observer_->on_message(fmt::format(
       "DENSITY SCALING is on: inertial masses are x{:g} (gravity uses the real mass); dynamic "
@@ -364,7 +384,7 @@ void DirectShearProtocol::apply_stage_settings()
   const Parameters& p = parameters_;
   Simulation& sim = *simulation_;
   const Vec3 gravity(0, 0, -p.real("solver.gravity"));
-  servo_ = test_servo(p);
+  servo_ = test_servo(p, progress_.protocol_pace);
   switch (progress_.stage)
   {
     case Stage::Generation:
@@ -377,7 +397,7 @@ void DirectShearProtocol::apply_stage_settings()
       // The cap comes down at most at the deposition velocity while the cloud settles.
       servo_.max_velocity = servo_.approach_velocity = p.real("specimen.deposition_velocity");
       servo_.integral_steps = 0.0; // the cap comes down as fast as allowed: nothing to remember
-      sim.set_particle_law(progress_.pressed_checks < pressed_hold
+      sim.set_particle_law(progress_.pressed_checks < paced(pressed_hold)
                              ? generation_law(p, progress_.generation_friction)
                              : make_contact_law(p, ContactKind::ParticleParticle));
       sim.set_gravity(gravity);
@@ -605,15 +625,22 @@ bool DirectShearProtocol::stage_done() const
   switch (progress_.stage)
   {
     case Stage::Generation:
-      return progress_.stage_steps >= p.integer("specimen.growth_steps");
+      return progress_.stage_steps >= paced(p.integer("specimen.growth_steps"));
     case Stage::Equilibration:
-      return progress_.converged || progress_.stage_steps >= p.integer("specimen.max_equilibrium_steps");
+      return progress_.converged ||
+             progress_.stage_steps >= paced(p.integer("specimen.max_equilibrium_steps"));
     case Stage::Consolidation:
-      return progress_.converged || progress_.stage_steps >= p.integer("test.max_consolidation_steps");
+      return progress_.converged ||
+             progress_.stage_steps >= paced(p.integer("test.max_consolidation_steps"));
     case Stage::Shear:
       return shearing() && shear_displacement() >= p.real("test.shear_displacement") - 1e-15;
   }
   return true;
+}
+
+std::int64_t DirectShearProtocol::paced(std::int64_t steps) const
+{
+  return std::max<std::int64_t>(1, std::llround(double(steps) * progress_.protocol_pace));
 }
 
 void DirectShearProtocol::run_chunk()
@@ -631,7 +658,7 @@ void DirectShearProtocol::run_chunk()
         advance_steps(growth_interval, false, true);
         break;
       }
-      const std::int64_t steps = p.integer("specimen.growth_steps");
+      const std::int64_t steps = paced(p.integer("specimen.growth_steps"));
       const double density = p.real("material.density");
       const double density_scale = p.real("solver.density_scale");
       const double f = std::min(1.0, expansion_start + (1.0 - expansion_start) *
@@ -657,13 +684,14 @@ void DirectShearProtocol::run_chunk()
     case Stage::Equilibration:
     {
       advance(poll_interval, true);
-      if (progress_.pressed_checks < pressed_hold)
+      const std::int64_t hold = paced(pressed_hold);
+      if (progress_.pressed_checks < hold)
       {
         const bool near = std::abs(cap_stress() - servo_.target) < near_target * servo_.target;
         progress_.pressed_checks = near ? progress_.pressed_checks + 1 : 0;
-        if (progress_.pressed_checks == pressed_hold && !porosity_search_done())
-          progress_.pressed_checks = std::min(progress_.pressed_checks, pressed_hold - 1);
-        if (progress_.pressed_checks == pressed_hold)
+        if (progress_.pressed_checks == hold && !porosity_search_done())
+          progress_.pressed_checks = int(std::min<std::int64_t>(progress_.pressed_checks, hold - 1));
+        if (progress_.pressed_checks == hold)
           apply_stage_settings(); // the material friction from now on
       }
       else
@@ -677,7 +705,7 @@ void DirectShearProtocol::run_chunk()
       const double tolerance = p.real("test.stress_tolerance");
       const bool stress_ok = std::abs(cap_stress() - servo_.target) <= tolerance * servo_.target;
       progress_.in_tolerance = stress_ok ? progress_.in_tolerance + 1 : 0;
-      progress_.converged = progress_.in_tolerance >= tolerance_hold &&
+      progress_.converged = progress_.in_tolerance >= paced(tolerance_hold) &&
                             sim.contact_statistics().unbalanced_ratio() < p.real("specimen.equilibrium_ratio");
       break;
     }

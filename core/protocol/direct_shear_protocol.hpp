@@ -100,6 +100,8 @@ private:
   void run_chunk();
   void leave_stage();
   [[nodiscard]] bool stage_done() const;
+  /// A preparation step count at this run's pace (progress_.protocol_pace).
+  [[nodiscard]] std::int64_t paced(std::int64_t steps) const;
   /// Equilibration with porosity control: judges the settled packing and, while it is too loose,
   /// lowers the generation friction (false); true once the porosity is reached or cannot be.
   bool porosity_search_done();

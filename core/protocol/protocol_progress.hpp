@@ -25,6 +25,11 @@ struct ProtocolProgress
   double last_trial_friction = -1.0; ///< the previous one and the porosity it gave (secant)
   double last_trial_porosity = -1.0;
   bool converged = false;      ///< equilibration and consolidation: the stage's goal was reached
+  /// The reference step over the time step: the protocol's step counts (growth, holds, step
+  /// limits) and the servo's integral steps are multiplied by it and its relaxation per step
+  /// divided, so that the test runs at the same physical pace at any step (1 at the default
+  /// automatic step of a model without dashpots).
+  double protocol_pace = 1.0;
   int in_tolerance = 0;        ///< consolidation: checks in a row with sigma_n within tolerance
   double servo_integral_velocity = 0.0; ///< m/s, the cap servo's integral part
   double gap_opened = 0.0;          ///< m, shear: how far the upper box has been lifted (box.gap)
@@ -48,7 +53,8 @@ struct ProtocolProgress
   {
     const std::string_view n = name;
     return n == "generation_friction" || n == "porosity_trials" || n == "last_trial_friction" ||
-           n == "last_trial_porosity" || n == "upper_box_lift" || n == "upper_box_velocity";
+           n == "last_trial_porosity" || n == "upper_box_lift" || n == "upper_box_velocity" ||
+           n == "protocol_pace";
   }
 
   /// Calls f(name, member) for every member, so that saving and loading cannot forget one.
@@ -66,6 +72,7 @@ struct ProtocolProgress
     f("last_trial_friction", last_trial_friction);
     f("last_trial_porosity", last_trial_porosity);
     f("converged", converged);
+    f("protocol_pace", protocol_pace);
     f("in_tolerance", in_tolerance);
     f("servo_integral_velocity", servo_integral_velocity);
     f("gap_opened", gap_opened);
