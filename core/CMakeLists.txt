@@ -21,8 +21,20 @@ add_custom_command(
           "-DSETTINGS=${SHEARBOX_DIGEST_SETTINGS}" -P ${PROJECT_SOURCE_DIR}/cmake/engine_digest.cmake
   DEPENDS ${SHEARBOX_CORE_SOURCES} ${SHEARBOX_CORE_HEADERS} ${PROJECT_SOURCE_DIR}/cmake/engine_digest.cmake
   COMMENT "Engine digest for checkpoints")
+# The same without the gap diagnosis' own sources (core/gap), which run no simulation: it keys the
+# diagnosis' cached signature runs, so a signature is reused only by the engine that made it, and
+# a change to the diagnosis alone keeps it.
+set(SHEARBOX_SIMULATION_DIGEST_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/simulation_digest.hpp)
+add_custom_command(
+  OUTPUT ${SHEARBOX_SIMULATION_DIGEST_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${SHEARBOX_SIMULATION_DIGEST_HEADER}
+          "-DSETTINGS=${SHEARBOX_DIGEST_SETTINGS}" -DMACRO=SHEARBOX_SIMULATION_DIGEST
+          "-DEXCLUDE=^core/gap/" -P ${PROJECT_SOURCE_DIR}/cmake/engine_digest.cmake
+  DEPENDS ${SHEARBOX_CORE_SOURCES} ${SHEARBOX_CORE_HEADERS} ${PROJECT_SOURCE_DIR}/cmake/engine_digest.cmake
+  COMMENT "Simulation digest for the gap diagnosis' signature cache")
 
-add_library(shearbox_core STATIC ${SHEARBOX_CORE_SOURCES} ${SHEARBOX_DIGEST_HEADER})
+add_library(shearbox_core STATIC ${SHEARBOX_CORE_SOURCES} ${SHEARBOX_DIGEST_HEADER}
+  ${SHEARBOX_SIMULATION_DIGEST_HEADER})
 target_include_directories(shearbox_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(shearbox_core PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_include_directories(shearbox_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -21,6 +21,10 @@ include(GoogleTest)
 math(EXPR SHEARBOX_CORE_TEST_TIMEOUT "900 * ${SHEARBOX_TIMEOUT_FACTOR}")
 gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SHEARBOX_CORE_TEST_TIMEOUT})
 
+# The signature cache's key follows the simulation's sources, not the diagnosis' own.
+add_test(NAME EngineDigest.SimulationDigestIgnoresTheGapSources
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulation_digest_test.sh ${PROJECT_SOURCE_DIR})
+
 # The layout benchmark's kernels do the same arithmetic in both layouts (bench/layout).
 add_test(NAME LayoutBench.BothLayoutsGiveTheSameSums COMMAND shearbox_layout_bench --check --particles 2000)
 add_test(NAME LayoutBench.NativeBuildGivesTheSameSums COMMAND shearbox_layout_bench_native --check --particles 2000)

@@ -2,6 +2,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
+#include "simulation_digest.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
 #include "util/stable_digest.hpp"
@@ -100,7 +101,10 @@ std::vector<std::int64_t> SignatureRequest::probe_seed_list() const
 
 std::string signature_key(const SignatureRequest& r)
 {
-  const std::string all = std::string(SHEARBOX_VERSION) + "\n" + to_toml(r.model) + baseline_study(r) + probes_study(r);
+  // The engine that runs the signature is part of its identity: a cache made by another build of
+  // the simulation (a fixed time step, a changed law) must not be reused.
+  const std::string all = std::string(SHEARBOX_VERSION) + "\n" + SHEARBOX_SIMULATION_DIGEST + "\n" +
+                          to_toml(r.model) + baseline_study(r) + probes_study(r);
   return fmt::format("{:016x}", fnv1a(all));
 }
 

@@ -31,7 +31,8 @@ struct SignatureRequest
 /// A value as the study files shearbox writes hold it: TOML, numbers that read back exactly.
 std::string study_value_text(const ParameterValue& value);
 
-/// A short digest of everything the signature depends on (the cache folder's name).
+/// A short digest of everything the signature depends on, the build of the simulation included
+/// (the cache folder's name).
 std::string signature_key(const SignatureRequest& request);
 
 /// Writes model.toml, baseline.toml, probes.toml and study.toml into `dir` and returns the
