@@ -5,31 +5,25 @@
 // grew four times faster at a quarter of the step and packed looser (x3 grains, 160 kPa: porosity
 // 0.474 at a sixth of the step against 0.443).
 #include "io/parameters.hpp"
+#include "packing_box.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <string>
+#include <utility>
 
 using namespace shearbox;
 
 namespace
 {
-/// A 12 x 12 x 12 mm box of real-size grains (about 400) pressed to 160 kPa, at `safety` times
-/// the critical step; `p` may choose the contact laws.
+/// The time-step tests' packing box at `safety` times the critical step; `p` may choose the
+/// contact laws.
 Parameters pace_box(double safety, Parameters p = {})
 {
-  p.set("box.length", 0.012);
-  p.set("box.width", 0.012);
-  p.set("box.height", 0.012);
-  p.set("specimen.growth_steps", std::int64_t(2000));
-  p.set("test.normal_stress", 160e3);
-  p.set("test.shear_displacement", 0.001);
-  p.set("test.snapshot_displacements", std::vector<double>{0.0});
   p.set("solver.safety_factor", safety);
-  p.set("solver.threads", std::int64_t(1));
-  return p;
+  return shearbox::testing::packing_box_160kPa(std::move(p));
 }
 
 struct Prepared

@@ -8,6 +8,7 @@
 // the grains rattling (8-22 % left at 1.7-2.0) or throws the packing apart (2.0 with damping,
 // 3.0). The survey's table is in docs/time_step.md.
 #include "integrate/time_step.hpp"
+#include "packing_box.hpp"
 #include "io/parameters.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
@@ -17,6 +18,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 using namespace shearbox;
 
@@ -35,15 +37,7 @@ struct Outcome
 Outcome shake_at(double factor, double alpha, std::int64_t steps, std::uint64_t shake_seed = 7,
                  Parameters p = {})
 {
-  p.set("box.length", 0.012);
-  p.set("box.width", 0.012);
-  p.set("box.height", 0.012);
-  p.set("specimen.growth_steps", std::int64_t(2000));
-  p.set("test.normal_stress", 160e3);
-  p.set("test.shear_displacement", 0.002);
-  p.set("test.snapshot_displacements", std::vector<double>{0.0});
-  p.set("solver.threads", std::int64_t(1));
-  DirectShearProtocol test(p);
+  DirectShearProtocol test(shearbox::testing::packing_box_160kPa(std::move(p)));
   test.generate();
   test.equilibrate();
   test.consolidate();
