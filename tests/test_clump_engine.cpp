@@ -3,7 +3,8 @@
 // torque-free symmetric top; its own members never form a contact; dropped on a floor it comes to
 // rest lying flat at the height the wall springs give; two clumps colliding keep their total
 // linear and angular momentum (the contact point is shared, so the engine's discrete sums keep
-// them to round-off); and a packing of clumps is the same for any thread count.
+// them to round-off); two clumps touching through two member pairs are one contact of grains;
+// and a packing of clumps is the same for any thread count.
 #include "engine/simulation.hpp"
 #include "engine_fixture.hpp"
 #include "model/clump_shape.hpp"
@@ -173,6 +174,20 @@ TEST(ClumpEngine, TwoClumpsCollidingKeepTheirTotalLinearAndAngularMomentum)
   EXPECT_LT((total_angular_momentum(b) - j0).norm(), 1e-10 * scale);
   EXPECT_GT(b.velocity[0].x(), -1.0);
   EXPECT_LT(b.velocity[0].x(), 0.5) << "clump 0 was stopped or turned back";
+}
+
+TEST(ClumpEngine, TwoClumpsSideBySideAreOneContactOfGrainsThroughTwoMemberPairs)
+{
+  // Parallel dumbbells 1.99 radii apart: each member presses on the one beside it, two sphere
+  // contacts, one contact of grains (the coordination number counts grains).
+  SimulationState state;
+  add_dumbbell(state, Vec3(0, 0, 0), Quat::Identity());
+  add_dumbbell(state, Vec3(0, 1.99 * member_radius, 0), Quat::Identity());
+  Simulation sim(std::move(state), law(0.5, 0.0), law(0.0, 0.0), settings(1e-7));
+  sim.step();
+  const ContactStatistics c = sim.contact_statistics();
+  EXPECT_EQ(c.particle_contacts, 2);
+  EXPECT_EQ(c.body_contacts, 1);
 }
 
 TEST(ClumpEngine, AGeneratedClumpSpecimenHasTheClumpsVolumeAndMoments)

@@ -658,14 +658,27 @@ ContactStatistics Simulation::contact_statistics() const
   double force_sum = 0.0;
   const ContactTable& pairs = state_.contacts.pairs;
   // Grains in contact press on each other (F_n > 0); a liquid bridge across a gap is not a contact.
-  for (std::size_t p = 0; p < pairs.size(); ++p)
-    if (pairs.touching[p] && pair_results_[p].normal_force > 0.0)
-    {
-      ++s.particle_contacts;
-      force_sum += pair_results_[p].force.norm();
-    }
-    else if (pairs.touching[p])
-      ++s.bridges_across_gap;
+  // Two clumps touching through several member pairs are one contact of the grains.
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> body_pairs;
+  const auto& body = state_.spheres.body;
+  for (std::size_t i = 0; i < state_.spheres.size(); ++i)
+    for (std::uint32_t p = pairs.begin[i]; p < pairs.begin[i + 1]; ++p)
+      if (pairs.touching[p] && pair_results_[p].normal_force > 0.0)
+      {
+        ++s.particle_contacts;
+        force_sum += pair_results_[p].force.norm();
+        if (clumps_)
+          body_pairs.emplace_back(std::minmax(body[i], body[pairs.other[p]]));
+      }
+      else if (pairs.touching[p])
+        ++s.bridges_across_gap;
+  if (clumps_)
+  {
+    std::sort(body_pairs.begin(), body_pairs.end());
+    s.body_contacts = std::unique(body_pairs.begin(), body_pairs.end()) - body_pairs.begin();
+  }
+  else
+    s.body_contacts = s.particle_contacts;
   for (const WallResult& r : wall_results_)
     if (r.normal_stiffness > 0.0)
     {

@@ -42,6 +42,7 @@ struct SimulationSettings
 struct ContactStatistics
 {
   std::int64_t particle_contacts = 0; ///< sphere pairs in touch
+  std::int64_t body_contacts = 0;     ///< grain pairs in touch: a clump pair touching twice is one
   std::int64_t wall_contacts = 0;
   std::int64_t bridges_across_gap = 0; ///< liquid bridges between grains that no longer touch
   double mean_contact_force = 0.0;    ///< N, over all contacts

@@ -39,7 +39,7 @@ const std::vector<ColumnAccess>& column_table()
     { { "volumetric_strain", "-", "cap rise / h0 (+ = dilation)" },
       &CurvePoint::volumetric_strain },
     { { "porosity", "-", "1 - solid volume / (L B h)" }, &CurvePoint::porosity },
-    { { "coordination_number", "-", "2 x particle-particle contacts / particle count" },
+    { { "coordination_number", "-", "2 x grain-grain contacts / grain count (a clump is one grain)" },
       &CurvePoint::coordination_number },
     { { "unbalanced_ratio", "-", "mean |net force| / mean |contact force| (0 = equilibrium)" },
       &CurvePoint::unbalanced_ratio },

@@ -20,7 +20,7 @@ struct CurvePoint
   double shear_strain = 0.0;          ///< -, d / h0 (h0 specimen height at start of shear)
   double volumetric_strain = 0.0;     ///< -, dh / h0 (+ = dilation)
   double porosity = 0.0;              ///< -, 1 - V_solid / (L B h)
-  double coordination_number = 0.0;   ///< -, 2 C_pp / N
+  double coordination_number = 0.0;   ///< -, 2 x grain contacts / grains (clumps as one)
   double unbalanced_ratio = 0.0;      ///< -, mean |net force| / mean |contact force|
   double kinetic_energy = 0.0;        ///< J, translational + rotational
   double cap_height = 0.0;            ///< m, cap position above the box floor

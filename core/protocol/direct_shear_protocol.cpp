@@ -957,7 +957,7 @@ CurvePoint DirectShearProtocol::measure() const
   }
   c.porosity = porosity();
   const std::size_t n = sim.bodies().size();
-  c.coordination_number = n ? 2.0 * double(contacts.particle_contacts) / double(n) : 0.0;
+  c.coordination_number = n ? 2.0 * double(contacts.body_contacts) / double(n) : 0.0;
   c.unbalanced_ratio = contacts.unbalanced_ratio();
   c.kinetic_energy = sim.energy().kinetic;
   return c;
