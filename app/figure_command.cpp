@@ -131,18 +131,17 @@ int run_figure(const FigureOptions& options)
     fmt::print(stderr, "error: {}\n", e.what());
     return config_error;
   }
-  catch (const ConfigError&)
+  catch (...)
   {
-    return error_exit_code();
-  }
-  catch (const ResultsFileError&)
-  {
-    return error_exit_code();
-  }
-  catch (const std::runtime_error& e)
-  {
-    fmt::print(stderr, "error: rendering failed: {}\n", e.what());
-    return file_error;
+    try
+    {
+      return error_exit_code(); // shearbox's own: a configuration, a results file
+    }
+    catch (const std::runtime_error& e) // what else the rendering throws
+    {
+      fmt::print(stderr, "error: rendering failed: {}\n", e.what());
+      return file_error;
+    }
   }
 }
 } // namespace

@@ -2,6 +2,7 @@
 // checkpoint in DIR/checkpoint.h5 every output.checkpoint_interval seconds to continue it from
 // (--resume) after Ctrl-C, kill -9 or a power cut.
 #include "commands.hpp"
+#include "error_exit_code.hpp"
 #include "terminal_progress.hpp"
 
 #include "io/checkpoint_file.hpp"
@@ -126,10 +127,9 @@ int run_test(const RunOptions& o)
       fmt::print(stderr, "warning: {}\n", w);
     parameters.validate();
   }
-  catch (const ConfigError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return config_error;
+    return error_exit_code();
   }
 
   const fs::path dir = o.out.empty() ? fs::path("results") / fs::path(o.config).stem() : fs::path(o.out);
@@ -176,15 +176,9 @@ int run_test(const RunOptions& o)
       else
         test = std::make_unique<DirectShearProtocol>(parameters, &progress);
     }
-    catch (const ConfigError& e)
+    catch (...)
     {
-      fmt::print(stderr, "error: {}\n", e.what());
-      return config_error;
-    }
-    catch (const ResultsFileError& e)
-    {
-      fmt::print(stderr, "error: {}\n", e.what());
-      return file_error;
+      return error_exit_code();
     }
     const double interval = parameters.real("output.checkpoint_interval");
     auto save_checkpoint = [&](const DirectShearProtocol& t)
@@ -234,10 +228,9 @@ int run_test(const RunOptions& o)
     if (result.info.status == "complete")
       fs::remove(files.checkpoint, ec);
   }
-  catch (const ResultsFileError& e)
+  catch (...)
   {
-    fmt::print(stderr, "error: {}\n", e.what());
-    return file_error;
+    return error_exit_code();
   }
   const CurveSummary s = summarize_curve(result.curve);
   fmt::print("{}: {} particles, {} steps in {:.1f} s ({})\n", files.results.string(),

@@ -16,6 +16,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <optional>
 
 namespace shearbox
 {
@@ -177,6 +178,131 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
         curves[rerun_stress[j]] = r.curve;
   return curves;
 }
+
+/// What a candidate parameter's probes are read against.
+struct AxisInputs
+{
+  const std::vector<Candidate>& candidates;
+  const Parameters& model;
+  const SignatureRuns& runs;
+  const std::vector<double>& range;                            ///< [stress]: the compared shear
+  const std::vector<std::vector<FeatureValues>>& baseline_by_seed; ///< [stress][seed]
+  const FeatureValues& scatter;                                ///< the baseline's replicate scatter
+  const std::vector<std::int64_t>& seeds;
+  double baseline_porosity = 0.0; ///< over the runs the probes are compared with
+};
+
+/// The signature axis of parameter `pi` of candidate `ci`, from its probes: at each probe value,
+/// the mean over the probe seeds of each seed's change from its own baseline (common random
+/// numbers), and its variance from the seeds' spread. None (and a note why) when no probe
+/// completed.
+std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci, std::size_t pi, GapDiagnosis& g)
+{
+  const Candidate& c = in.candidates[ci];
+  const CandidateParameter& p = c.parameters[pi];
+  const std::size_t ns = g.stresses.size();
+  const std::size_t nf = feature_specs().size();
+  SignatureAxis axis;
+  axis.candidate = c.name;
+  axis.key = p.key;
+  axis.lower = p.lower;
+  axis.upper = p.upper;
+  axis.off = p.off == OffValue::Given ? p.off_value : p.off == OffValue::Model ? in.model.real(p.key) : in.baseline_porosity;
+  struct Point
+  {
+    double at = 0.0;
+    std::vector<FeatureValues> change;
+    std::vector<std::vector<double>> runs; // [stress][feature]: how many seeds gave the change
+  };
+  std::vector<Point> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0)), {}}};
+  // The spread of single seeds' changes about their mean, pooled over this axis' probes and stresses.
+  FeatureValues spread_sum(nf, 0.0), spread_dof(nf, 0.0);
+  for (const ProbeRuns& probe : in.runs.probes)
+  {
+    if (probe.candidate != ci || probe.parameter != pi)
+      continue;
+    Point point{0.0, std::vector<FeatureValues>(ns, FeatureValues(nf, nan)),
+                std::vector<std::vector<double>>(ns, std::vector<double>(nf, 0.0))};
+    double porosity = 0.0;
+    std::size_t completed = 0;
+    for (std::size_t i = 0; i < ns; ++i)
+    {
+      std::vector<FeatureValues> changes;
+      for (std::size_t j = 0; j < probe.tests[i].size(); ++j)
+      {
+        const SimulatedTest& t = probe.tests[i][j];
+        if (!t.ok())
+        {
+          g.notes.push_back(fmt::format("The probe {} = {} of `{}` did not complete at {} kPa on seed {} ({}); "
+                                        "that run is left out of the probe's mean.", p.key, probe.value,
+                                        c.name, g.stresses[i] / 1e3, in.seeds[j], t.error));
+          continue;
+        }
+        const FeatureValues f = curve_features(shear_curve(t.curve), in.range[i]);
+        FeatureValues d(nf, nan);
+        for (std::size_t k = 0; k < nf; ++k)
+          d[k] = f[k] - in.baseline_by_seed[i][j][k];
+        changes.push_back(std::move(d));
+        porosity += t.initial_porosity;
+        ++completed;
+      }
+      point.change[i] = mean_of(changes);
+      for (std::size_t k = 0; k < nf; ++k)
+      {
+        double n = 0.0, sum = 0.0;
+        for (const FeatureValues& d : changes)
+          if (std::isfinite(d[k]) && std::isfinite(point.change[i][k]))
+          {
+            n += 1.0;
+            sum += (d[k] - point.change[i][k]) * (d[k] - point.change[i][k]);
+          }
+        point.runs[i][k] = n;
+        if (n > 1.0)
+        {
+          spread_sum[k] += sum;
+          spread_dof[k] += n - 1.0;
+        }
+      }
+    }
+    if (completed == 0)
+      continue;
+    // A porosity target is reached within a tolerance: the axis takes the porosity reached.
+    point.at = p.off == OffValue::InitialPorosity ? porosity / double(completed) : probe.value;
+    points.push_back(std::move(point));
+  }
+  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.at < b.at; });
+  if (points.size() < 2)
+  {
+    g.notes.push_back(fmt::format("`{}` is left out: no probe of {} completed.", c.name, p.key));
+    return std::nullopt;
+  }
+  axis.lower = std::min(axis.lower, points.front().at);
+  axis.upper = std::max(axis.upper, points.back().at);
+  // The model's own packing is the densest its preparation gives: a porosity is fitted above it.
+  if (p.off == OffValue::InitialPorosity)
+    axis.lower = axis.off;
+  // One probe run's uncertainty: measured from the seeds' spread when there is one; else that of
+  // two independent packings (no credit for what the shared seed cancels).
+  FeatureValues noise(nf, 0.0);
+  for (std::size_t k = 0; k < nf; ++k)
+    noise[k] = std::max(spread_dof[k] > 0 ? std::sqrt(spread_sum[k] / spread_dof[k]) : std::sqrt(2.0) * in.scatter[k],
+                        resolution(k));
+  g.signature_noise_measured = g.signature_noise_measured || *std::max_element(spread_dof.begin(), spread_dof.end()) > 0;
+  for (Point& point : points)
+  {
+    std::vector<FeatureValues> variance(ns, FeatureValues(nf, 0.0));
+    if (!point.runs.empty()) // not the model's own value
+      for (std::size_t i = 0; i < ns; ++i)
+        for (std::size_t k = 0; k < nf; ++k)
+          variance[i][k] = point.runs[i][k] > 0 ? noise[k] * noise[k] / point.runs[i][k] : nan;
+    axis.values.push_back(point.at);
+    axis.change.push_back(std::move(point.change));
+    axis.change_variance.push_back(std::move(variance));
+  }
+  axis.run_sd = std::move(noise);
+  return axis;
+}
+
 } // namespace
 
 fs::path default_gap_model()
@@ -405,8 +531,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                  envelope_of(g.stresses, lab_features, "residual_stress_ratio"),
                  envelope_of(g.stresses, model_mean, "residual_stress_ratio")};
 
-  // One axis per candidate parameter, from its probes: at each probe value, the mean over the probe
-  // seeds of each seed's change from its own baseline (common random numbers).
+  // One axis per candidate parameter (signature_axis); a candidate with a parameter no probe
+  // reached is left out whole.
   std::map<std::string, std::vector<SignatureAxis>> axes;
   double baseline_porosity = 0.0; // over the runs the probes are compared with
   {
@@ -420,116 +546,19 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         }
     baseline_porosity /= double(n); // at least seed one at every stress ran (checked above)
   }
+  const AxisInputs inputs{candidates, model, runs, range, baseline_by_seed, scatter, o.seeds, baseline_porosity};
   for (std::size_t ci = 0; ci < candidates.size(); ++ci)
   {
-    const Candidate& c = candidates[ci];
-    bool usable = true;
-    for (std::size_t pi = 0; pi < c.parameters.size() && usable; ++pi)
+    std::vector<SignatureAxis> list;
+    for (std::size_t pi = 0; pi < candidates[ci].parameters.size(); ++pi)
     {
-      const CandidateParameter& p = c.parameters[pi];
-      SignatureAxis axis;
-      axis.candidate = c.name;
-      axis.key = p.key;
-      axis.lower = p.lower;
-      axis.upper = p.upper;
-      axis.off = p.off == OffValue::Given ? p.off_value : p.off == OffValue::Model ? model.real(p.key) : baseline_porosity;
-      struct Point
-      {
-        double at = 0.0;
-        std::vector<FeatureValues> change;
-        std::vector<std::vector<double>> runs; // [stress][feature]: how many seeds gave the change
-      };
-      std::vector<Point> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0)), {}}};
-      // The spread of single seeds' changes about their mean, pooled over this axis' probes and stresses.
-      FeatureValues spread_sum(nf, 0.0), spread_dof(nf, 0.0);
-      for (const ProbeRuns& probe : runs.probes)
-      {
-        if (probe.candidate != ci || probe.parameter != pi)
-          continue;
-        Point point{0.0, std::vector<FeatureValues>(ns, FeatureValues(nf, nan)),
-                    std::vector<std::vector<double>>(ns, std::vector<double>(nf, 0.0))};
-        double porosity = 0.0;
-        std::size_t completed = 0;
-        for (std::size_t i = 0; i < ns; ++i)
-        {
-          std::vector<FeatureValues> changes;
-          for (std::size_t j = 0; j < probe.tests[i].size(); ++j)
-          {
-            const SimulatedTest& t = probe.tests[i][j];
-            if (!t.ok())
-            {
-              g.notes.push_back(fmt::format("The probe {} = {} of `{}` did not complete at {} kPa on seed {} ({}); "
-                                            "that run is left out of the probe's mean.", p.key, probe.value,
-                                            c.name, g.stresses[i] / 1e3, o.seeds[j], t.error));
-              continue;
-            }
-            const FeatureValues f = curve_features(shear_curve(t.curve), range[i]);
-            FeatureValues d(nf, nan);
-            for (std::size_t k = 0; k < nf; ++k)
-              d[k] = f[k] - baseline_by_seed[i][j][k];
-            changes.push_back(std::move(d));
-            porosity += t.initial_porosity;
-            ++completed;
-          }
-          point.change[i] = mean_of(changes);
-          for (std::size_t k = 0; k < nf; ++k)
-          {
-            double n = 0.0, sum = 0.0;
-            for (const FeatureValues& d : changes)
-              if (std::isfinite(d[k]) && std::isfinite(point.change[i][k]))
-              {
-                n += 1.0;
-                sum += (d[k] - point.change[i][k]) * (d[k] - point.change[i][k]);
-              }
-            point.runs[i][k] = n;
-            if (n > 1.0)
-            {
-              spread_sum[k] += sum;
-              spread_dof[k] += n - 1.0;
-            }
-          }
-        }
-        if (completed == 0)
-          continue;
-        // A porosity target is reached within a tolerance: the axis takes the porosity reached.
-        point.at = p.off == OffValue::InitialPorosity ? porosity / double(completed) : probe.value;
-        points.push_back(std::move(point));
-      }
-      std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.at < b.at; });
-      if (points.size() < 2)
-      {
-        usable = false;
-        g.notes.push_back(fmt::format("`{}` is left out: no probe of {} completed.", c.name, p.key));
+      std::optional<SignatureAxis> axis = signature_axis(inputs, ci, pi, g);
+      if (!axis)
         break;
-      }
-      axis.lower = std::min(axis.lower, points.front().at);
-      axis.upper = std::max(axis.upper, points.back().at);
-      // The model's own packing is the densest its preparation gives: a porosity is fitted above it.
-      if (p.off == OffValue::InitialPorosity)
-        axis.lower = axis.off;
-      // One probe run's uncertainty: measured from the seeds' spread when there is one; else that of
-      // two independent packings (no credit for what the shared seed cancels).
-      FeatureValues noise(nf, 0.0);
-      for (std::size_t k = 0; k < nf; ++k)
-        noise[k] = std::max(spread_dof[k] > 0 ? std::sqrt(spread_sum[k] / spread_dof[k]) : std::sqrt(2.0) * scatter[k],
-                            resolution(k));
-      g.signature_noise_measured = g.signature_noise_measured || *std::max_element(spread_dof.begin(), spread_dof.end()) > 0;
-      for (Point& point : points)
-      {
-        std::vector<FeatureValues> variance(ns, FeatureValues(nf, 0.0));
-        if (!point.runs.empty()) // not the model's own value
-          for (std::size_t i = 0; i < ns; ++i)
-            for (std::size_t k = 0; k < nf; ++k)
-              variance[i][k] = point.runs[i][k] > 0 ? noise[k] * noise[k] / point.runs[i][k] : nan;
-        axis.values.push_back(point.at);
-        axis.change.push_back(std::move(point.change));
-        axis.change_variance.push_back(std::move(variance));
-      }
-      axis.run_sd = std::move(noise);
-      axes[c.name].push_back(std::move(axis));
+      list.push_back(std::move(*axis));
     }
-    if (!usable)
-      axes.erase(c.name);
+    if (!list.empty() && list.size() == candidates[ci].parameters.size())
+      axes[candidates[ci].name] = std::move(list);
   }
   for (const auto& [name, list] : axes)
     g.signature.insert(g.signature.end(), list.begin(), list.end());

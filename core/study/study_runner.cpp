@@ -13,6 +13,7 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 namespace shearbox
@@ -62,18 +63,33 @@ struct Slot // a case being run by a worker
   std::shared_ptr<CaseObserver> observer;
 };
 
-/// What makes two cases the same test: the resolved configuration and the outputs kept. A case
-/// whose configuration cannot be resolved is like no other (it fails on its own).
-std::string identity(const StudyCase& c)
+/// A case's configuration, read and checked once for the whole call: its parameters, or why it
+/// has none.
+struct ResolvedCase
+{
+  std::optional<Parameters> parameters;
+  std::string error;
+};
+
+ResolvedCase resolve(const StudyCase& c)
 {
   try
   {
-    return to_toml(case_parameters(c)) + fmt::format("keep {} {} {}", c.keep.results, c.keep.curves, c.keep.snapshots);
+    return {case_parameters(c), {}};
   }
-  catch (const ConfigError&)
+  catch (const std::exception& e)
   {
-    return fmt::format("case {} (invalid)", c.index);
+    return {std::nullopt, e.what()};
   }
+}
+
+/// What makes two cases the same test: the resolved configuration and the outputs kept. A case
+/// whose configuration cannot be resolved is like no other (it fails on its own).
+std::string identity(const StudyCase& c, const ResolvedCase& resolved)
+{
+  if (!resolved.parameters)
+    return fmt::format("case {} (invalid)", c.index);
+  return to_toml(*resolved.parameters) + fmt::format("keep {} {} {}", c.keep.results, c.keep.curves, c.keep.snapshots);
 }
 } // namespace
 
@@ -83,6 +99,9 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   if (todo.empty())
     for (const StudyCase& c : cases)
       todo.push_back(c.index);
+  std::map<std::size_t, ResolvedCase> resolved; // read-only once the workers start
+  for (std::size_t k : todo)
+    resolved.emplace(k, resolve(cases.at(k)));
   std::vector<CaseOutcome> outcomes;
   std::vector<std::size_t> queue; // cases to run now
   StudyProgress progress;
@@ -97,14 +116,17 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     if (record && record->status == "complete")
     {
       std::vector<std::string> differ;
-      try
-      {
-        differ = differing_parameters(load_config(files.config), case_parameters(cases.at(k)));
-      }
-      catch (const ConfigError& e)
-      {
-        differ = {fmt::format("its config.toml cannot be read: {}", e.what())};
-      }
+      if (!resolved.at(k).parameters)
+        differ = {fmt::format("the study's configuration of it is invalid: {}", resolved.at(k).error)};
+      else
+        try
+        {
+          differ = differing_parameters(load_config(files.config), *resolved.at(k).parameters);
+        }
+        catch (const ConfigError& e)
+        {
+          differ = {fmt::format("its config.toml cannot be read: {}", e.what())};
+        }
       if (!differ.empty())
       {
         record->status = "failed";
@@ -146,13 +168,14 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   std::map<std::string, std::size_t> source_of;
   for (const CaseOutcome& x : outcomes)
     if (x.record.status == "complete")
-      source_of.emplace(identity(cases.at(x.index)), x.index);
+      source_of.emplace(identity(cases.at(x.index), resolved.at(x.index)), x.index);
   std::map<std::size_t, std::vector<std::size_t>> copies; // source -> cases waiting for it
   const auto copy_from = [&](std::size_t k, std::size_t source) {
     CaseRecord record;
     try
     {
-      record = copy_case(cases[k], case_parameters(cases[k]), CaseFiles(case_directory(o.out, cases[source])),
+      // A copy shares its source's identity, so its configuration was resolved.
+      record = copy_case(cases[k], resolved.at(k).parameters.value(), CaseFiles(case_directory(o.out, cases[source])),
                          CaseFiles(case_directory(o.out, cases[k])));
     }
     catch (const std::exception& e)
@@ -166,7 +189,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     std::vector<std::size_t> to_run;
     for (std::size_t k : queue)
     {
-      const auto [it, first] = source_of.emplace(identity(cases[k]), k);
+      const auto [it, first] = source_of.emplace(identity(cases[k], resolved.at(k)), k);
       if (first)
         to_run.push_back(k);
       else if (outcome_of(it->second).record.status == "complete")
@@ -205,7 +228,10 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       CaseRecord record;
       try
       {
-        Parameters p = case_parameters(c);
+        const ResolvedCase& r = resolved.at(k);
+        if (!r.parameters)
+          throw ConfigError(r.error);
+        Parameters p = *r.parameters;
         p.set("solver.threads", std::int64_t(o.threads_per_case));
         record = run_case(c, p, files, *observer);
       }
