@@ -33,6 +33,7 @@ struct FigureOptions
   std::string colour = "radius";
   std::vector<std::string> lab;
   std::string axis = "displacement";
+  bool replicates = false;
   bool overwrite = false;
 };
 
@@ -106,6 +107,7 @@ figure::FigureRequest request_from(const FigureOptions& o)
     r.axis = scene::CurveAxis::Strain;
   else
     throw figure::FigureError(fmt::format("--axis {}: allowed are displacement, strain", o.axis));
+  r.replicate_bands = o.replicates;
   r.out = o.out;
   r.overwrite = o.overwrite;
   return r;
@@ -186,6 +188,8 @@ void add_figure_command(CLI::App& app, int& exit_code)
                   "curves: lab curve CSV (shear_displacement_mm, shear_stress_kPa[, "
                   "vertical_displacement_mm]); repeatable");
   cmd->add_option("--axis", options->axis, "curves: displacement | strain")->capture_default_str();
+  cmd->add_flag("--replicates", options->replicates,
+                "curves: the results are replicates of one test (packing seeds): draw their mean over a band of their range");
   cmd->add_flag("--overwrite", options->overwrite, "replace an existing output file");
   cmd->callback([options, &exit_code] { exit_code = run_figure(*options); });
 }

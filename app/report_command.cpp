@@ -90,7 +90,7 @@ struct Figure
 };
 
 /// One PNG per panel of each study: tau and the vertical displacement against the displacement,
-/// one colour per series, replicates in their series' colour.
+/// one colour per series, a series' replicates as their mean and range in its colour.
 std::vector<Figure> curve_figures(const std::vector<CaseResult>& cases, const fs::path& dir, std::vector<std::string>& problems)
 {
   std::vector<Figure> figures;
@@ -117,7 +117,9 @@ std::vector<Figure> curve_figures(const std::vector<CaseResult>& cases, const fs
       r.width = 1500;
       r.height = 560;
       r.overwrite = true;
-      // One colour per series; its replicates (packing seeds) share it and one legend entry.
+      // One colour per series; its replicates (packing seeds) share it and one legend entry, and
+      // are drawn as their mean over the band of their range.
+      r.replicate_bands = true;
       std::vector<std::string> series;
       std::map<std::string, std::vector<std::string>> seeds;
       for (const CaseResult* c : panels[p])
@@ -134,7 +136,7 @@ std::vector<Figure> curve_figures(const std::vector<CaseResult>& cases, const fs
         const std::string s = series_of(*c);
         std::string label = s;
         if (seeds[s].size() > 1)
-          label += fmt::format("{}seeds {}", s.empty() ? "" : ", ", fmt::join(seeds[s], ", "));
+          label += fmt::format("{}mean and range of seeds {}", s.empty() ? "" : ", ", fmt::join(seeds[s], ", "));
         else if (seeds[s].size() == 1)
           label += (s.empty() ? "" : ", ") + seed_text(*c);
         r.runs.push_back({label.empty() ? c->name : label, c->curve, c->parameters.real("test.normal_stress"),

@@ -1,7 +1,8 @@
 // `shearbox figure` as a user runs it on a cluster node: DISPLAY unset, no X server. Each kind is
 // rendered from a small fixed results file (tests/data/demo_results.h5, the demo config; for
 // clumps tests/data/clump_results.h5, the demo's grains as two-sphere clumps in a 12 mm box) and
-// compared with a baseline; a synthetic file checks that chain width is proportional to force;
+// compared with a baseline; two runs given as replicates are drawn as a band under their mean; a
+// synthetic file checks that chain width is proportional to force;
 // bad requests get a clear message and a non-zero exit.
 #include "cli_process.hpp"
 #include "image_compare.hpp"
@@ -183,6 +184,38 @@ TEST(FigureExport, RunsAtOneNormalStressShareOneLabPeakLevel)
        at = svg.find(">lab peak at 160 kPa</text>", at + 1))
     ++levels;
   EXPECT_EQ(levels, 1u);
+}
+
+/// Pixels of the replicate band's shade: the palette's first colour (31, 119, 180) at 60/255 on white.
+long band_shade_pixels(const Picture& p)
+{
+  long count = 0;
+  for (int y = 0; y < p.height; ++y)
+    for (int x = 0; x < p.width; ++x)
+      count += std::abs(p.at(x, y, 0) - 202) <= 10 && std::abs(p.at(x, y, 1) - 223) <= 10 &&
+               std::abs(p.at(x, y, 2) - 237) <= 10;
+  return count;
+}
+
+TEST(FigureExport, ReplicatesAreDrawnAsTheirMeanOverABandOfTheirRange)
+{
+  // Two runs at 160 kPa (the demo's spheres and its clumps) given as replicates: a shaded band
+  // between them under one mean line; the same two drawn as runs of their own: no band.
+  const std::string second = fixture("clump_results.h5").string();
+  const Picture apart = load_png(render("two_runs", {second, "--kind", "curves"}));
+  expect_matches("replicates", {second, "--kind", "curves", "--replicates"}, 0.01);
+  const Picture band = load_png(output_dir() / "rendered" / "replicates.png");
+  ASSERT_TRUE(apart.image && band.image);
+  EXPECT_GT(band_shade_pixels(band), 2000);
+  EXPECT_LT(band_shade_pixels(apart), band_shade_pixels(band) / 20);
+
+  TempDir dir;
+  const Outcome o = run_shearbox(dir.path(),
+                                 {"figure", fixture().string(), fixture("clump_results.h5").string(), "--kind",
+                                  "curves", "--replicates", "--out", "c.svg"},
+                                 headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_TRUE(mentions(read_file(dir / "c.svg"), {">mean and range of 2 runs (160 kPa)</text>"}));
 }
 
 TEST(FigureExport, CurvesAsVectorGraphics)

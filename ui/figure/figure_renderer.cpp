@@ -176,6 +176,20 @@ FigureReport render_figure(const FigureRequest& request)
         throw FigureError(fmt::format("'{}' has no recorded shear stage to plot",
                                       request.results[r].string()));
     }
+    // Files given as replicates of one test: one series, one legend entry.
+    if (request.replicate_bands && request.runs.empty() && runs.size() > 1)
+    {
+      for (const scene::PlotRun& run : runs)
+        if (run.normal_stress != runs.front().normal_stress)
+          throw FigureError("--replicates: the results are of different normal stresses, so not replicates of one test");
+      const std::string label = fmt::format("mean and range of {} runs ({:g} kPa)", runs.size(), 1e-3 * runs.front().normal_stress);
+      for (scene::PlotRun& run : runs)
+      {
+        run.label = label;
+        run.colour = 0;
+        run.in_legend = &run == &runs.front();
+      }
+    }
     std::vector<LabCurve> lab;
     for (const auto& path : request.lab_curves)
       lab.push_back(read_lab_curve(path));
@@ -185,6 +199,7 @@ FigureReport render_figure(const FigureRequest& request)
     else if (fs::exists(default_lab_envelope_path()))
       envelope = read_lab_envelope(default_lab_envelope_path());
     plots = std::make_unique<scene::CurvePlots>();
+    plots->set_replicate_bands(request.replicate_bands);
     plots->show(runs, lab, envelope, request.axis);
     if (!request.stress_title.empty())
       plots->set_titles(request.stress_title, request.dilation_title);

@@ -56,6 +56,9 @@ struct FigureRequest
   /// titles when given.
   std::vector<scene::PlotRun> runs;
   std::string stress_title, dilation_title;
+  /// curves: runs of one colour (a series' packing seeds) as their mean and range; the files of
+  /// `results` (with no `runs`) as replicates of one test.
+  bool replicate_bands = false;
   scene::CurveAxis axis = scene::CurveAxis::Displacement;
   std::filesystem::path out;                  ///< empty = <results dir>/<kind>.png
   bool overwrite = false;

@@ -5,6 +5,7 @@
 #include <vtkFloatArray.h>
 #include <vtkPen.h>
 #include <vtkPlot.h>
+#include <vtkPlotArea.h>
 #include <vtkTable.h>
 #include <vtkTextProperty.h>
 #include <vtkVector.h>
@@ -47,6 +48,46 @@ vtkPlot* add_line(vtkChartXY* chart, const std::string& label, const std::vector
   if (dashed)
     line->GetPen()->SetLineType(vtkPen::DASH_LINE);
   return line;
+}
+
+/// The region between lo and hi over x, filled in a light shade of the colour, without a legend entry.
+void add_area(vtkChartXY* chart, const std::vector<double>& x, const std::vector<double>& lo,
+              const std::vector<double>& hi, const std::array<unsigned char, 3>& colour)
+{
+  auto table = vtkSmartPointer<vtkTable>::New();
+  for (const char* name : {"x", "lo", "hi"})
+  {
+    auto column = vtkSmartPointer<vtkFloatArray>::New();
+    column->SetName(name);
+    table->AddColumn(column);
+  }
+  table->SetNumberOfRows(static_cast<vtkIdType>(x.size()));
+  for (std::size_t k = 0; k < x.size(); ++k)
+  {
+    table->SetValue(static_cast<vtkIdType>(k), 0, x[k]);
+    table->SetValue(static_cast<vtkIdType>(k), 1, lo[k]);
+    table->SetValue(static_cast<vtkIdType>(k), 2, hi[k]);
+  }
+  auto* area = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
+  area->SetInputData(table);
+  area->SetInputArray(0, "x");
+  area->SetInputArray(1, "lo");
+  area->SetInputArray(2, "hi");
+  area->SetColor(colour[0], colour[1], colour[2], 60);
+  area->SetLegendVisibility(false);
+}
+
+/// y of the polyline (x, y) at u, x ascending; the end values beyond its ends.
+double interpolate(const std::vector<double>& x, const std::vector<double>& y, double u)
+{
+  const auto above = std::lower_bound(x.begin(), x.end(), u);
+  if (above == x.begin())
+    return y.front();
+  if (above == x.end())
+    return y.back();
+  const std::size_t k = static_cast<std::size_t>(above - x.begin());
+  const double t = x[k] > x[k - 1] ? (u - x[k - 1]) / (x[k] - x[k - 1]) : 1.0;
+  return y[k - 1] + t * (y[k] - y[k - 1]);
 }
 
 /// Puts the legend in the corner of the plot where the fewest points of its lines lie (bottom
@@ -167,27 +208,84 @@ void CurvePlots::show(const std::vector<PlotRun>& runs, const std::vector<LabCur
 
   // One pass over each run's shear stage: its curves, where it ends, its lab peak, and the
   // specimen height h0 = d / strain of the first run that has one (for lab curves in strain mode).
+  struct Line
+  {
+    std::vector<double> x, tau, dz;
+  };
+  std::vector<Line> lines(runs.size());
   std::vector<double> end(runs.size(), 0.0);
   std::vector<std::optional<LabPeak>> peak(runs.size());
   double height = 0.0;
   for (std::size_t r = 0; r < runs.size(); ++r)
   {
-    const auto points = shear_stage(runs[r].curve);
-    std::vector<double> x, tau, dz;
-    for (const auto& p : points)
+    for (const auto& p : shear_stage(runs[r].curve))
     {
-      x.push_back(strain ? 100.0 * p.shear_strain : 1e3 * p.shear_displacement);
-      tau.push_back(1e-3 * p.shear_stress);
-      dz.push_back(strain ? 100.0 * p.volumetric_strain : 1e3 * p.vertical_displacement);
+      lines[r].x.push_back(strain ? 100.0 * p.shear_strain : 1e3 * p.shear_displacement);
+      lines[r].tau.push_back(1e-3 * p.shear_stress);
+      lines[r].dz.push_back(strain ? 100.0 * p.volumetric_strain : 1e3 * p.vertical_displacement);
       if (height == 0.0 && p.shear_strain > 0.0)
         height = p.shear_displacement / p.shear_strain;
     }
-    const auto& colour = palette[static_cast<std::size_t>(runs[r].colour >= 0 ? runs[r].colour : int(r)) % palette.size()];
-    for (vtkPlot* line : {add_line(stress_, runs[r].label, x, tau, colour, false),
-                          add_line(dilation_, runs[r].label, x, dz, colour, false)})
-      line->SetLegendVisibility(runs[r].in_legend);
-    end[r] = x.empty() ? 0.0 : x.back();
+    end[r] = lines[r].x.empty() ? 0.0 : lines[r].x.back();
     peak[r] = lab_peak_at(lab_envelope, runs[r].normal_stress);
+  }
+  // Each run as its line; with bands, the runs that share a colour (a series' packing seeds) as
+  // their mean and, shaded, their range, up to where the shortest of them ends.
+  std::vector<bool> drawn(runs.size(), false);
+  for (std::size_t r = 0; r < runs.size(); ++r)
+  {
+    if (drawn[r])
+      continue;
+    const auto& colour = palette[static_cast<std::size_t>(runs[r].colour >= 0 ? runs[r].colour : int(r)) % palette.size()];
+    std::vector<std::size_t> group{r};
+    if (replicate_bands_ && runs[r].colour >= 0 && lines[r].x.size() >= 2)
+      for (std::size_t o = r + 1; o < runs.size(); ++o)
+        if (runs[o].colour == runs[r].colour && lines[o].x.size() >= 2)
+          group.push_back(o);
+    if (group.size() == 1)
+    {
+      for (vtkPlot* line : {add_line(stress_, runs[r].label, lines[r].x, lines[r].tau, colour, false),
+                            add_line(dilation_, runs[r].label, lines[r].x, lines[r].dz, colour, false)})
+        line->SetLegendVisibility(runs[r].in_legend);
+      drawn[r] = true;
+      continue;
+    }
+    double common_end = lines[r].x.back();
+    std::string label = runs[r].label;
+    bool in_legend = false;
+    for (std::size_t g : group)
+    {
+      common_end = std::min(common_end, lines[g].x.back());
+      if (runs[g].in_legend && !in_legend)
+        label = runs[g].label;
+      in_legend = in_legend || runs[g].in_legend;
+      drawn[g] = true;
+    }
+    for (std::size_t g : group)
+      end[g] = common_end; // the axis and the lab level end with the band
+    std::vector<double> u;
+    for (double x : lines[r].x)
+      if (x <= common_end)
+        u.push_back(x);
+    for (const auto& [chart, member] : {std::pair{stress_, &Line::tau}, std::pair{dilation_, &Line::dz}})
+    {
+      std::vector<double> lo(u.size()), hi(u.size()), mean(u.size());
+      for (std::size_t k = 0; k < u.size(); ++k)
+      {
+        lo[k] = hi[k] = interpolate(lines[r].x, lines[r].*member, u[k]);
+        double sum = 0.0;
+        for (std::size_t g : group)
+        {
+          const double y = interpolate(lines[g].x, lines[g].*member, u[k]);
+          lo[k] = std::min(lo[k], y);
+          hi[k] = std::max(hi[k], y);
+          sum += y;
+        }
+        mean[k] = sum / double(group.size());
+      }
+      add_area(chart, u, lo, hi, colour);
+      add_line(chart, label, u, mean, colour, false)->SetLegendVisibility(in_legend);
+    }
   }
   // The lab peak at each run's normal stress as a dashed level, once per normal stress: in the
   // run's colour, or grey when several runs share it (a study at one normal stress would otherwise

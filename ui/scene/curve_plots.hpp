@@ -38,6 +38,9 @@ public:
   CurvePlots();
   void show(const std::vector<PlotRun>& runs, const std::vector<LabCurve>& lab_curves,
             const std::vector<LabPeak>& lab_envelope, CurveAxis axis);
+  /// From the next show(): runs that share a palette colour (replicates of one series) are drawn
+  /// as their mean line over a shaded band from their lowest to their highest value.
+  void set_replicate_bands(bool on) { replicate_bands_ = on; }
   /// Replaces the two charts' titles ("Shear stress", "Dilation").
   void set_titles(const std::string& stress, const std::string& dilation);
   /// Tick-label and legend text in pixels; titles are a little larger.
@@ -56,6 +59,7 @@ private:
   vtkChartXY* dilation_ = nullptr; // owned by matrix_
   int body_font_ = 14;
   int view_height_ = 0;
+  bool replicate_bands_ = false;
 };
 
 /// The shear-stage points of a curve.
