@@ -7,6 +7,7 @@
 #include "cli_process.hpp"
 #include "gap/curve_features.hpp"
 #include "gap/gap_candidates.hpp"
+#include "gap/gap_diagnosis.hpp"
 #include "gap/gap_fit.hpp"
 #include "gap/lab_dataset.hpp"
 #include "util/error.hpp"
@@ -253,6 +254,48 @@ TEST(GapFit, ANoisySignatureExplainsLessThanAnExactOneOfTheSameChange)
   // are divided by the larger variance.
   const auto wrong = observed(linear_axis("c", -0.2, -0.1), 1.0);
   EXPECT_LT(gap_chi2({&noisy}, {1.0}, wrong), gap_chi2({&exact}, {1.0}, wrong));
+}
+
+namespace
+{
+/// A ranked effect of `members` with the given BIC, against a re-fit of BIC 50 and chi2 20 + 20.
+RankedEffect ranked(std::vector<std::string> members, double bic, double chi2_stress = 10.0, double chi2_dilation = 10.0)
+{
+  RankedEffect e;
+  e.fit.members = members;
+  for (const std::string& m : members)
+    e.fit.name += (e.fit.name.empty() ? "" : "+") + m;
+  e.fit.bic = bic;
+  e.fit.chi2_stress = chi2_stress;
+  e.fit.chi2_dilation = chi2_dilation;
+  e.delta_bic = bic - 50.0;
+  return e;
+}
+} // namespace
+
+TEST(GapVerdict, AnEffectMustBeatTheRefitClearlyAndAPairMustBeatItsEffectAlone)
+{
+  CandidateFit refit;
+  refit.name = "recalibration";
+  refit.bic = 50.0;
+  refit.chi2_stress = refit.chi2_dilation = 20.0;
+  const auto verdict = [&](const std::vector<RankedEffect>& list) {
+    const RankedEffect* v = choose_verdict(list, refit, true);
+    return v ? v->fit.name : std::string("recalibration");
+  };
+  // 6 BIC units better is the margin; 5 is not enough.
+  EXPECT_EQ(verdict({ranked({"box_gap"}, 44.0)}), "box_gap");
+  EXPECT_EQ(verdict({ranked({"box_gap"}, 45.0)}), "recalibration");
+  // Better on one curve only is not a verdict.
+  EXPECT_EQ(verdict({ranked({"box_gap"}, 40.0, 5.0, 25.0)}), "recalibration");
+  // A pair within 2 BIC of one of its effects alone: that effect; 3 better: the pair.
+  EXPECT_EQ(verdict({ranked({"shape", "box_gap"}, 34.3), ranked({"box_gap"}, 34.4)}), "box_gap");
+  EXPECT_EQ(verdict({ranked({"shape", "box_gap"}, 31.0), ranked({"box_gap"}, 34.4)}), "shape+box_gap");
+  // An effect alone that does not stand out against the re-fit does not replace the pair.
+  EXPECT_EQ(verdict({ranked({"cohesion", "density"}, 40.0), ranked({"density"}, 41.0, 25.0, 10.0)}),
+            "cohesion+density");
+  // Not one of the pair's effects: no say.
+  EXPECT_EQ(verdict({ranked({"shape", "box_gap"}, 34.3), ranked({"cohesion"}, 34.4)}), "shape+box_gap");
 }
 
 TEST(GapLab, ReadsAFolderOfTestsAndItsDatasetFile)

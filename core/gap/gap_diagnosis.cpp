@@ -27,6 +27,7 @@ namespace
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double significance = 2.0;    // |difference| / sigma beyond which a gap is reported
 constexpr double strong_evidence = 6.0; // BIC difference an effect must win by over a re-fit
+constexpr double parsimony = 2.0;       // BIC difference a pair must win by over its effect alone
 constexpr double envelope_shear = 0.005; // m: the shear an envelope-only diagnosis runs
 
 void say(const GapOptions& o, const std::string& text)
@@ -319,6 +320,28 @@ fs::path default_gap_cache()
   if (const char* h = std::getenv("HOME"); h && *h)
     return fs::path(h) / ".cache" / "shearbox" / "gap";
   return fs::temp_directory_path() / "shearbox-gap";
+}
+
+const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
+                                   bool has_dilation)
+{
+  const auto stands_out = [&](const RankedEffect& e) {
+    const bool clearly = e.delta_bic <= -strong_evidence;
+    const bool both = e.fit.chi2_stress <= recalibration.chi2_stress + 2.0 &&
+                      (!has_dilation || e.fit.chi2_dilation <= recalibration.chi2_dilation + 2.0);
+    return e.fit.name != "recalibration" && clearly && both;
+  };
+  const auto best = std::find_if(ranked.begin(), ranked.end(), stands_out);
+  if (best == ranked.end())
+    return nullptr;
+  // A pair is named only when it beats each of its effects alone by more than the 2 BIC units
+  // below which two models are not told apart (Kass & Raftery 1995); else the effect alone.
+  if (best->fit.members.size() > 1)
+    for (const RankedEffect& e : ranked)
+      if (e.fit.members.size() == 1 && stands_out(e) && e.fit.bic <= best->fit.bic + parsimony &&
+          std::find(best->fit.members.begin(), best->fit.members.end(), e.fit.name) != best->fit.members.end())
+        return &e;
+  return &*best;
 }
 
 GapDiagnosis diagnose_gap(const GapOptions& o)
@@ -614,19 +637,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   // The verdict: an effect only when it beats the re-fit clearly, and on both curves.
   const bool has_dilation = chi2_model_dilation > 0.0;
-  const RankedEffect* chosen = nullptr;
-  for (const RankedEffect& e : g.effects)
-  {
-    if (e.fit.name == "recalibration")
-      continue;
-    const bool clearly = e.delta_bic <= -strong_evidence;
-    const bool both = e.fit.chi2_stress <= recal.chi2_stress + 2.0 && (!has_dilation || e.fit.chi2_dilation <= recal.chi2_dilation + 2.0);
-    if (clearly && both)
-    {
-      chosen = &e;
-      break;
-    }
-  }
+  const RankedEffect* chosen = choose_verdict(g.effects, recal, has_dilation);
   if (!chosen)
     chosen = &*std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
   if (!any_gap)

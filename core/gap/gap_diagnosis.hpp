@@ -67,6 +67,12 @@ struct RankedEffect
   double explained_stress = 0.0, explained_dilation = 0.0; ///< the same on each curve (NaN: no gap there)
 };
 
+/// The verdict among `ranked` (best BIC first): the first effect that beats the re-fit by the
+/// strong-evidence margin (6 BIC units) and is no worse than it on either curve, or null (the
+/// re-fit suffices); a pair gives way to one of its effects alone that does as well within 2 BIC.
+const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
+                                   bool has_dilation);
+
 /// tau = c + sigma_n tan(phi), least squares through the per-stress means (NaN with fewer than two).
 struct Envelope
 {
