@@ -298,6 +298,29 @@ TEST(GapVerdict, AnEffectMustBeatTheRefitClearlyAndAPairMustBeatItsEffectAlone)
   EXPECT_EQ(verdict({ranked({"shape", "box_gap"}, 34.3), ranked({"cohesion"}, 34.4)}), "shape+box_gap");
 }
 
+TEST(GapVerdict, AFitAtTheEndOfItsRangeIsCalledABound)
+{
+  SignatureAxis porosity;
+  porosity.key = "specimen.porosity";
+  porosity.off = 0.444;
+  porosity.lower = 0.444;
+  porosity.upper = 0.49;
+  SignatureAxis friction;
+  friction.key = "material.friction";
+  friction.off = 0.3;
+  friction.lower = 0.05;
+  friction.upper = 0.8;
+  CandidateFit fit;
+  fit.values = {0.49, 0.05}; // both at an end away from their effect-off value
+  auto notes = notes_on_range(fit, {&porosity, &friction});
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_TRUE(mentions(notes[0], {"specimen.porosity = 0.49", "bound, not an estimate"})) << notes[0];
+  EXPECT_TRUE(mentions(notes[1], {"material.friction = 0.05"})) << notes[1];
+  // Inside the range, or at the end where the effect is off (no effect needed): nothing to say.
+  fit.values = {0.444, 0.31};
+  EXPECT_TRUE(notes_on_range(fit, {&porosity, &friction}).empty());
+}
+
 TEST(GapLab, ReadsAFolderOfTestsAndItsDatasetFile)
 {
   const TempDir dir;

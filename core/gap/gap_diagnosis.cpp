@@ -322,6 +322,24 @@ fs::path default_gap_cache()
   return fs::temp_directory_path() / "shearbox-gap";
 }
 
+std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vector<const SignatureAxis*>& axes)
+{
+  std::vector<std::string> notes;
+  for (std::size_t a = 0; a < axes.size() && a < fit.values.size(); ++a)
+  {
+    const SignatureAxis& x = *axes[a];
+    const double v = fit.values[a], tolerance = 1e-6 * (x.upper - x.lower);
+    const bool at_lower = v <= x.lower + tolerance && std::abs(x.lower - x.off) > tolerance;
+    const bool at_upper = v >= x.upper - tolerance && std::abs(x.upper - x.off) > tolerance;
+    if (at_lower || at_upper)
+      notes.push_back(fmt::format("The fitted {} = {:.4g} is at the end of the range its candidate allows ([{:.4g}, "
+                                  "{:.4g}]): the lab lies beyond what the signature covers, so the value is a "
+                                  "bound, not an estimate, and the fit's linear picture is stretched.",
+                                  x.key, v, x.lower, x.upper));
+  }
+  return notes;
+}
+
 const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
                                    bool has_dilation)
 {
@@ -649,6 +667,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   else
   {
     g.verdict = chosen->fit.name;
+    for (std::string& note : notes_on_range(chosen->fit, axes_of(chosen->fit.members)))
+      g.notes.push_back(std::move(note));
     std::vector<std::string> values;
     for (std::size_t a = 0; a < chosen->fit.keys.size(); ++a)
       values.push_back(fmt::format("{} = {:.4g}", chosen->fit.keys[a], chosen->fit.values[a]));

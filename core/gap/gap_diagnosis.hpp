@@ -73,6 +73,10 @@ struct RankedEffect
 const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
                                    bool has_dilation);
 
+/// A note for each fitted value of `fit` (its parameters in the order of `axes`) that sits at the
+/// end of its axis' range other than the effect-off end: there the fit is a bound, not an estimate.
+std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vector<const SignatureAxis*>& axes);
+
 /// tau = c + sigma_n tan(phi), least squares through the per-stress means (NaN with fewer than two).
 struct Envelope
 {

@@ -23,12 +23,13 @@ cp "$here/shear.in" "$runs/"
 # grain's sqrt(m/k_n)
 model="-var kn 7.85e6 -var gn 1.8e5 -var dt 5e-7 -var v 0.01 -var shear 5e-3 -var nsettle 200000 -var npress 100000 -var nhold 60000"
 
-tail -n +2 "$here/../truth/liggghts_sets.csv" | while IFS=, read -r set mu mur muw; do
+tail -n +2 "$here/../truth/liggghts_sets.csv" | while IFS=, read -r set mu mur muw mus murs; do
   for stress in 40 80 160; do
     run=$runs/${set}_${stress}
     if [[ ! -s $run.csv || $(wc -l < "$run.csv") -lt 200 ]]; then
       (cd "$runs" && liggghts -in shear.in -var data grains.data -var out "$run.csv" -var sigma "${stress}000" \
-        -var mu "$mu" -var mur "$mur" -var muw "$muw" $model -screen "$run.screen" > /dev/null)
+        -var mu "$mu" -var mur "$mur" -var muw "$muw" -var mus "$mus" -var murs "$murs" $model \
+        -screen "$run.screen" > /dev/null)
     fi
     lab=$out/labs/$set
     mkdir -p "$lab"
