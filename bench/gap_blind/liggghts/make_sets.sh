@@ -31,6 +31,11 @@ tail -n +2 "$here/../truth/liggghts_sets.csv" | while IFS=, read -r set mu mur m
         -var mu "$mu" -var mur "$mur" -var muw "$muw" -var mus "$mus" -var murs "$murs" $model \
         -screen "$run.screen" > /dev/null)
     fi
+  done
+  # A set is exported whole, once its three tests have run: a diagnosis started meanwhile must
+  # not see a lab of fewer stresses.
+  for stress in 40 80 160; do
+    run=$runs/${set}_${stress}
     lab=$out/labs/$set
     mkdir -p "$lab"
     noise_seed=$(( $(printf '%d' "'${set: -1}") * 1000 + stress ))   # fixed per set and stress
