@@ -2,8 +2,7 @@
 # Makes the blind benchmark's lab data sets of a second engine, LIGGGHTS 3.8 (README.md): the
 # same x3 grains, box and speed as the shearbox sets, but another code's contact laws, damping,
 # walls, cap and preparation. Each set of ../truth/liggghts_sets.csv is run at 40, 80 and 160 kPa
-# (shear.in) on one packing and exported like make_sets.sh exports its sets: one CSV per stress
-# with the same reading noise, and a dataset.toml of what a lab would know.
+# (shear.in) on one packing and exported as make_sets.sh exports its sets (../export_lab_test.sh).
 #
 #   bench/gap_blind/liggghts/make_sets.sh OUT     (needs liggghts and /usr/bin/python3 with numpy)
 # Writes OUT/liggghts_runs/SET_STRESS.{csv,screen} (a finished run is not run again) and
@@ -36,34 +35,8 @@ tail -n +2 "$here/../truth/liggghts_sets.csv" | while IFS=, read -r set mu mur m
   # not see a lab of fewer stresses.
   for stress in 40 80 160; do
     run=$runs/${set}_${stress}
-    lab=$out/labs/$set
-    mkdir -p "$lab"
     noise_seed=$(( $(printf '%d' "'${set: -1}") * 1000 + stress ))   # fixed per set and stress
-    awk -F, -v seed="$noise_seed" '
-      function gauss() { return sqrt(-2 * log(1 - rand())) * cos(6.283185307179586 * rand()) }
-      BEGIN { srand(seed); OFS = "," }
-      NR == 1 { print; next }
-      { printf "%.4f,%.3f,%.4f,%.3f\n", $1, $2 + 1.0 * gauss(), $3 + 0.005 * gauss(), $4 }
-    ' "$run.csv" > "$lab/test_${stress}kPa.csv"
+    "$here/../export_lab_test.sh" "$run.csv" "$noise_seed" "$out/labs/$set" "test_${stress}kPa"
   done
-  cat > "$out/labs/$set/dataset.toml" <<TOML
-# What the lab knows of its tests.
-[box]
-length = 0.06
-width = 0.06
-height = 0.024
-
-[specimen]
-diameter_min = 1.2e-3
-diameter_max = 2.15e-3
-scale = 3.0
-
-[test]
-shear_velocity = 0.01
-
-[uncertainty]
-shear_stress_kPa = 1.0
-vertical_displacement_mm = 0.005
-TOML
 done
 echo "lab folders in $out/labs"
