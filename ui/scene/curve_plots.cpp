@@ -16,6 +16,7 @@
 #include <cstring>
 #include <array>
 #include <optional>
+#include <utility>
 
 namespace shearbox::scene
 {
@@ -24,24 +25,29 @@ namespace
 constexpr std::array<std::array<unsigned char, 3>, 6> palette = {{
   {31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}, {255, 127, 14}, {23, 190, 207}}};
 
+/// A table of equally long named columns, as the charts take their data.
+vtkSmartPointer<vtkTable> table_of(const std::vector<std::pair<std::string, const std::vector<double>*>>& columns)
+{
+  auto table = vtkSmartPointer<vtkTable>::New();
+  for (const auto& [name, values] : columns)
+  {
+    auto column = vtkSmartPointer<vtkFloatArray>::New();
+    column->SetName(name.c_str());
+    table->AddColumn(column);
+  }
+  const std::size_t rows = columns.front().second->size();
+  table->SetNumberOfRows(static_cast<vtkIdType>(rows));
+  for (std::size_t k = 0; k < rows; ++k)
+    for (std::size_t c = 0; c < columns.size(); ++c)
+      table->SetValue(static_cast<vtkIdType>(k), static_cast<vtkIdType>(c), (*columns[c].second)[k]);
+  return table;
+}
+
 vtkPlot* add_line(vtkChartXY* chart, const std::string& label, const std::vector<double>& x,
                   const std::vector<double>& y, const std::array<unsigned char, 3>& colour, bool dashed)
 {
-  auto table = vtkSmartPointer<vtkTable>::New();
-  auto xs = vtkSmartPointer<vtkFloatArray>::New();
-  xs->SetName("x");
-  auto ys = vtkSmartPointer<vtkFloatArray>::New();
-  ys->SetName(label.c_str());
-  table->AddColumn(xs);
-  table->AddColumn(ys);
-  table->SetNumberOfRows(static_cast<vtkIdType>(x.size()));
-  for (std::size_t k = 0; k < x.size(); ++k)
-  {
-    table->SetValue(static_cast<vtkIdType>(k), 0, x[k]);
-    table->SetValue(static_cast<vtkIdType>(k), 1, y[k]);
-  }
   vtkPlot* line = chart->AddPlot(vtkChart::LINE);
-  line->SetInputData(table, 0, 1);
+  line->SetInputData(table_of({{"x", &x}, {label, &y}}), 0, 1);
   line->SetColor(colour[0], colour[1], colour[2], 255);
   line->SetWidth(dashed ? 1.5f : 2.0f);
   line->SetLabel(label);
@@ -54,22 +60,8 @@ vtkPlot* add_line(vtkChartXY* chart, const std::string& label, const std::vector
 void add_area(vtkChartXY* chart, const std::vector<double>& x, const std::vector<double>& lo,
               const std::vector<double>& hi, const std::array<unsigned char, 3>& colour)
 {
-  auto table = vtkSmartPointer<vtkTable>::New();
-  for (const char* name : {"x", "lo", "hi"})
-  {
-    auto column = vtkSmartPointer<vtkFloatArray>::New();
-    column->SetName(name);
-    table->AddColumn(column);
-  }
-  table->SetNumberOfRows(static_cast<vtkIdType>(x.size()));
-  for (std::size_t k = 0; k < x.size(); ++k)
-  {
-    table->SetValue(static_cast<vtkIdType>(k), 0, x[k]);
-    table->SetValue(static_cast<vtkIdType>(k), 1, lo[k]);
-    table->SetValue(static_cast<vtkIdType>(k), 2, hi[k]);
-  }
   auto* area = vtkPlotArea::SafeDownCast(chart->AddPlot(vtkChart::AREA));
-  area->SetInputData(table);
+  area->SetInputData(table_of({{"x", &x}, {"lo", &lo}, {"hi", &hi}}));
   area->SetInputArray(0, "x");
   area->SetInputArray(1, "lo");
   area->SetInputArray(2, "hi");
