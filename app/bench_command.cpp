@@ -10,6 +10,8 @@
 
 #include <chrono>
 #include <fstream>
+#include <stdexcept>
+#include <string>
 
 namespace shearbox::app
 {
@@ -22,6 +24,7 @@ struct BenchOptions
   std::int64_t steps = 20000;
   double scale = 1.0;
   double time_step = 2e-7;
+  bool compare_kernels = false;
 };
 
 std::size_t resident_bytes()
@@ -60,6 +63,48 @@ Timing time_steps(DirectShearProtocol& test, std::int64_t steps, F&& advance)
   return t;
 }
 
+/// The pair kernels timed against each other on one packing (their results are the same bits):
+/// in each phase, `steps` steps with each in the order scalar, AVX2, AVX2, scalar, so that a
+/// steady drift of the machine's speed falls on both alike.
+int compare_kernels(DirectShearProtocol& test, const BenchOptions& o)
+{
+  Simulation& sim = test.simulation();
+  if (!pair_sweep::available())
+    throw std::runtime_error("--compare-kernels: no AVX2 pair kernel on this CPU or in this build");
+  std::string phases;
+  for (const bool shearing : {false, true})
+  {
+    if (shearing)
+      test.begin_shear();
+    double seconds[2] = {0.0, 0.0};
+    Timing last;
+    for (const bool vector : {false, true, true, false})
+    {
+      sim.set_vector_pairs(vector);
+      if (sim.vector_pairs() != vector)
+        throw std::runtime_error("--compare-kernels: SHEARBOX_PAIR_KERNEL=scalar keeps the AVX2 kernel off");
+      last = time_steps(test, o.steps,
+                        [&](std::int64_t n)
+                        {
+                          if (shearing)
+                            test.advance(n, true);
+                          else
+                            sim.run(n);
+                        });
+      seconds[vector] += last.seconds;
+    }
+    const double particle_steps = 2.0 * double(sim.spheres().size()) * double(o.steps);
+    phases += fmt::format(R"({}"{}": {{"scalar": {:.6g}, "avx2": {:.6g}, "ratio": {:.4f}, "contacts_per_particle": {:.4f}}})",
+                          shearing ? ", " : "", shearing ? "shear" : "static",
+                          particle_steps / seconds[0], particle_steps / seconds[1],
+                          seconds[0] / seconds[1], last.contacts_per_particle);
+  }
+  fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "unit": "particle-steps/s", {}}})"
+             "\n",
+             sim.spheres().size(), o.steps, sim.thread_count(), phases);
+  return ok;
+}
+
 int run_bench(const BenchOptions& o)
 {
   Parameters p;
@@ -91,6 +136,8 @@ int run_bench(const BenchOptions& o)
   const double prep = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const std::int64_t prep_steps = sim.step_count();
 
+  if (o.compare_kernels)
+    return compare_kernels(test, o);
   const Timing still = time_steps(test, o.steps, [&](std::int64_t n) { sim.run(n); });
   test.begin_shear();
   const Timing shear = time_steps(test, o.steps, [&](std::int64_t n) { test.advance(n, true); });
@@ -109,16 +156,18 @@ int run_bench(const BenchOptions& o)
     fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "time_step": {:.4g}, "porosity": {:.4f}, )"
                R"("contacts_per_particle": {:.4f}, "particle_steps_per_second": {:.6g}, )"
                R"("engine_bytes_per_particle": {:.1f}, "resident_bytes_per_particle": {:.1f}, )"
-               R"("prepare_seconds": {:.2f}, "prepare_steps": {}, "static": {}, "shear": {}}})"
+               R"("prepare_seconds": {:.2f}, "prepare_steps": {}, "pair_kernel": "{}", "static": {}, "shear": {}}})"
                "\n",
                particles.size(), o.steps, sim.thread_count(), o.time_step * o.scale, porosity,
                still.contacts_per_particle, still.rate, double(sim.memory_bytes()) / n,
-               double(resident_bytes()) / n, prep, prep_steps, part(still), part(shear));
+               double(resident_bytes()) / n, prep, prep_steps, sim.vector_pairs() ? "avx2" : "scalar",
+               part(still), part(shear));
   }
   else
   {
-    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, prepared in {:.1f} s ({} steps)\n",
-               particles.size(), porosity, o.time_step * o.scale, sim.thread_count(), prep, prep_steps);
+    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, {} pair kernel, prepared in {:.1f} s ({} steps)\n",
+               particles.size(), porosity, o.time_step * o.scale, sim.thread_count(),
+               sim.vector_pairs() ? "AVX2" : "scalar", prep, prep_steps);
     fmt::print("static cap : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
                still.rate, o.steps, still.seconds, still.contacts_per_particle);
     fmt::print("shearing   : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
@@ -139,6 +188,8 @@ void add_bench_command(CLI::App& app, int& exit_code)
   cmd->add_option("--steps", o->steps, "Timed steps for each phase")->check(CLI::PositiveNumber);
   cmd->add_option("--scale", o->scale, "Particle scale factor (1 = real size, ~19 000 spheres)")->check(CLI::Range(1.0, 5.0));
   cmd->add_option("--dt", o->time_step, "Time step at real size, s (scaled with --scale)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--compare-kernels", o->compare_kernels,
+                "Time the scalar and the AVX2 pair kernel on one packing, alternating (JSON)");
   cmd->callback(
     [o, &exit_code]
     {

@@ -10,6 +10,8 @@ run_example=1
 
 packages=(build-essential cmake pkg-config libeigen3-dev libhdf5-dev libtomlplusplus-dev
           libcli11-dev libfmt-dev libgtest-dev libgmock-dev libbenchmark-dev
+          # the AVX2 pair kernel: portable SIMD, header-only
+          libxsimd-dev
           # `mpirun -np N shearbox study`: OpenMPI
           libopenmpi-dev openmpi-bin
           # figures and the desktop app: VTK with its Qt support, OSMesa for rendering with no

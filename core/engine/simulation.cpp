@@ -8,8 +8,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <stdexcept>
 #include <cmath>
+#include <string_view>
 #include <thread>
 #include <unordered_map>
 #include <utility>
@@ -43,6 +45,7 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
   , pool_(std::make_unique<ThreadPool>(settings.threads))
 {
   thread_max_displacement2_.assign(pool_->size(), 0.0);
+  set_vector_pairs(settings_.vector_pairs);
   adopt_bodies();
   if (state_.walls.size() > std::size_t(max_wall_touches))
     throw std::invalid_argument(fmt::format("{} walls: the engine takes at most {}",
@@ -51,6 +54,13 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
     wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
   sweep_done_ = std::make_unique<SweepDone[]>(pool_->size());
   update_neighbours(); // so measurements are valid before the first step
+}
+
+void Simulation::set_vector_pairs(bool on)
+{
+  settings_.vector_pairs = on;
+  const char* kernel = std::getenv("SHEARBOX_PAIR_KERNEL");
+  vector_pairs_ = on && pair_sweep::available() && !(kernel && std::string_view(kernel) == "scalar");
 }
 
 void Simulation::adopt_bodies()
@@ -320,6 +330,7 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   // would wait for this one's flag forever.
   const unsigned threads = pool_->size();
   const SphereView sv = sphere_view();
+  const pair_sweep::Arrays arrays = pair_sweep_arrays(sv);
   for (unsigned t = 0; t < threads; ++t)
     sweep_done_[t].flag.store(false, std::memory_order_relaxed);
   pool_->parallel_for_split(
@@ -327,11 +338,15 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
     [&](std::size_t begin, std::size_t end, unsigned thread)
     {
       double max_move2 = 0.0;
-      for (std::size_t i = begin; i < end; ++i)
+      for (std::size_t i = begin; i < end;)
       {
-        sum_own_pairs(i, pair_law, sv);
-        if (!deferred_[i])
-          move_particle(i, wall_law, sv, max_move2);
+        // A block's pairs are all computed before its spheres move: each sphere still moves
+        // after its own pairs and before any later pair could read it (their owners are beyond
+        // the block).
+        const std::size_t block_end = sum_own_pairs_block(i, end, pair_law, sv, arrays);
+        for (; i < block_end; ++i)
+          if (!deferred_[i])
+            move_particle(i, wall_law, sv, max_move2);
       }
       sweep_done_[thread].flag.store(true, std::memory_order_release);
       if (deferred_begin_[thread] < deferred_begin_[thread + 1])
@@ -428,6 +443,54 @@ template <class PairLaw>
   }
   sv.force[i] = force_i;
   sv.torque[i] = torque_i;
+}
+
+pair_sweep::Arrays Simulation::pair_sweep_arrays(const SphereView& sv)
+{
+  // The kernel reads the engine's arrays as doubles.
+  static_assert(sizeof(Vec3) == 3 * sizeof(double));
+  static_assert(sizeof(ContactHistory) == 7 * sizeof(double));
+  static_assert(sizeof(PairResult) == 7 * sizeof(double));
+  ContactTable& pairs = state_.contacts.pairs;
+  return {reinterpret_cast<const double*>(sv.position),
+          reinterpret_cast<const double*>(sv.velocity),
+          reinterpret_cast<const double*>(sv.spin),
+          state_.spheres.radius.data(),
+          pairs.begin.data(),
+          pairs.other.data(),
+          pairs.touching.data(),
+          reinterpret_cast<double*>(pairs.history.data()),
+          reinterpret_cast<double*>(pair_results_.data()),
+          reinterpret_cast<double*>(sv.force),
+          reinterpret_cast<double*>(sv.torque)};
+}
+
+template <class PairLaw>
+std::size_t Simulation::sum_own_pairs_block(std::size_t first, std::size_t end, const PairLaw& law,
+                                            const SphereView& sv, const pair_sweep::Arrays& arrays)
+{
+  if constexpr (vector_kernel_law<PairLaw>)
+    if (vector_pairs_)
+    {
+      // Blocks of a few spheres: long enough to fill the lanes across spheres (about three
+      // listed partners each), short enough that a block's data is still in cache when it moves.
+      constexpr std::size_t block_spheres = 16;
+      const auto& begin = state_.contacts.pairs.begin;
+      std::size_t last = first;
+      while (last < end && last - first < block_spheres &&
+             begin[last + 1] - begin[first] <= pair_sweep::max_block_pairs)
+        ++last;
+      if (last > first)
+      {
+        const pair_sweep::RollingLinearLaw numbers{
+          settings_.stiffness.emod, settings_.stiffness.stiffness_ratio, law.tangential.friction,
+          law.rolling.rolling_friction, settings_.time_step};
+        pair_sweep::sum_own_pairs(arrays, numbers, first, last);
+        return last;
+      }
+    }
+  sum_own_pairs(first, law, sv);
+  return first + 1;
 }
 
 template <class WallLaw>
@@ -544,12 +607,13 @@ void Simulation::compute_and_move_clumps(const PairLaw& pair_law, const WallLaw&
   // members' own pairs, members' partner and wall contacts (the partner's side of every pair is
   // written by the first pass), then the bodies.
   const SphereView sv = sphere_view();
+  const pair_sweep::Arrays arrays = pair_sweep_arrays(sv);
   const std::size_t n = state_.spheres.size();
   pool_->parallel_for(n,
                       [&](std::size_t begin, std::size_t end, unsigned)
                       {
-                        for (std::size_t i = begin; i < end; ++i)
-                          sum_own_pairs(i, pair_law, sv);
+                        for (std::size_t i = begin; i < end;)
+                          i = sum_own_pairs_block(i, end, pair_law, sv, arrays);
                       });
   pool_->parallel_for(n,
                       [&](std::size_t begin, std::size_t end, unsigned)

@@ -15,12 +15,14 @@
 namespace shearbox
 {
 /// One wall a sphere overlaps, before the seams are sorted out.
+/// Without member initialisers: the engine keeps a fixed array of them per sphere and step, and
+/// fills only the entries it uses.
 struct WallTouch
 {
-  std::uint32_t wall = 0;
-  Vec3 point = Vec3::Zero(); ///< closest point of the wall to the sphere's centre
-  bool on_face = false;      ///< the point is inside the rectangle, not on an edge
-  bool keep = true;
+  std::uint32_t wall;
+  Vec3 point;   ///< closest point of the wall to the sphere's centre
+  bool on_face; ///< the point is inside the rectangle, not on an edge
+  bool keep;
 };
 
 /// Clears `keep` for the touches that are seams, as described above. `tolerance` (m) decides

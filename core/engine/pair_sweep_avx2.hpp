@@ -1,0 +1,55 @@
+#pragma once
+// The pair contacts of a block of owner spheres, four pairs at a time in AVX2 lanes, for the
+// reference study's law (linear normal spring, Coulomb friction, rolling resistance linear; no
+// dashpots, no cohesion). It does, lane by lane, exactly the arithmetic of
+// Simulation::sum_own_pairs with that law, operation for operation and in the same order (no
+// fused multiply-add: its source file is built with -mavx2 and -ffp-contract=off), so the
+// results are bit-identical to the scalar loop's (tests/test_pair_sweep_avx2.cpp).
+//
+// The interface is plain arrays: the file built for AVX2 includes neither Eigen nor the engine,
+// so no inline function of theirs is compiled there with instructions another CPU may lack.
+#include <cstddef>
+#include <cstdint>
+
+namespace shearbox::pair_sweep
+{
+/// The law's numbers (ContactStiffness, TangentialCoulomb, RollingLinear, the time step).
+struct RollingLinearLaw
+{
+  double emod = 0.0;
+  double stiffness_ratio = 1.0;
+  double friction = 0.0;
+  double rolling_friction = 0.0;
+  double dt = 0.0;
+};
+
+/// The engine's arrays, as doubles: a Vec3 is 3, a ContactHistory 7 (shear force, rolling
+/// moment, capillary bridge) and a pair result 7 (force on the owner, torque on the partner,
+/// normal force).
+struct Arrays
+{
+  const double* position = nullptr; ///< per sphere
+  const double* velocity = nullptr;
+  const double* spin = nullptr;
+  const double* radius = nullptr;
+  const std::uint32_t* begin = nullptr; ///< the pair table's CSR offsets by owner
+  const std::uint32_t* other = nullptr; ///< partner of each pair
+  std::uint8_t* touching = nullptr;     ///< per pair
+  double* history = nullptr;            ///< per pair
+  double* results = nullptr;            ///< per pair
+  double* force = nullptr;              ///< per sphere: the sum over its own pairs (written)
+  double* torque = nullptr;
+};
+
+/// The most pairs one call takes (the owners of a block together).
+inline constexpr std::size_t max_block_pairs = 256;
+
+/// Whether this CPU runs AVX2 and the kernel was built.
+[[nodiscard]] bool available();
+
+/// The pairs of owners [first, last) (together at most max_block_pairs): each pair's history,
+/// touching flag and result, and each owner's force and torque summed over its pairs in list
+/// order. Call only where available().
+void sum_own_pairs(const Arrays& arrays, const RollingLinearLaw& law, std::size_t first,
+                   std::size_t last);
+} // namespace shearbox::pair_sweep
