@@ -52,10 +52,58 @@ Lanes gather(const double* base, const std::uint32_t* index, unsigned stride, un
   auto at = [&](unsigned l) { return base[std::size_t(stride) * index[l] + offset]; };
   return Lanes(_mm256_set_pd(at(3), at(2), at(1), at(0)));
 }
-V gather3(const double* base, const std::uint32_t* index, unsigned stride, unsigned offset)
+
+/// Rows r0..r3 of a 4 x 4 block as its columns c0..c3 (and back: the transpose is its own inverse).
+void transpose(__m256d r0, __m256d r1, __m256d r2, __m256d r3, Lanes* c)
 {
-  return {gather(base, index, stride, offset), gather(base, index, stride, offset + 1),
-          gather(base, index, stride, offset + 2)};
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1); // r0[0] r1[0] r0[2] r1[2]
+  const __m256d t1 = _mm256_unpackhi_pd(r0, r1); // r0[1] r1[1] r0[3] r1[3]
+  const __m256d t2 = _mm256_unpacklo_pd(r2, r3);
+  const __m256d t3 = _mm256_unpackhi_pd(r2, r3);
+  c[0] = Lanes(_mm256_permute2f128_pd(t0, t2, 0x20));
+  c[1] = Lanes(_mm256_permute2f128_pd(t1, t3, 0x20));
+  c[2] = Lanes(_mm256_permute2f128_pd(t0, t2, 0x31));
+  c[3] = Lanes(_mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+/// The Vec3 base[index[l]] (3 doubles each) in lane l: each read whole (a masked load, which
+/// cannot read past the array's end), then transposed.
+V gather3(const double* base, const std::uint32_t* index)
+{
+  const __m256i first_three = _mm256_set_epi64x(0, -1, -1, -1);
+  auto row = [&](unsigned l)
+  { return _mm256_maskload_pd(base + 3 * std::size_t(index[l]), first_three); };
+  Lanes c[4];
+  transpose(row(0), row(1), row(2), row(3), c);
+  return {c[0], c[1], c[2]};
+}
+
+/// Four consecutive records of 7 doubles (a ContactHistory, a pair result) as 7 lanes each:
+/// field k of record l in lane l of c[k]. Loads doubles 0-3 and 3-6 of each record.
+void load_records(const double* base, Lanes* c)
+{
+  Lanes high[4];
+  transpose(_mm256_loadu_pd(base), _mm256_loadu_pd(base + 7), _mm256_loadu_pd(base + 14),
+            _mm256_loadu_pd(base + 21), c);
+  transpose(_mm256_loadu_pd(base + 3), _mm256_loadu_pd(base + 10), _mm256_loadu_pd(base + 17),
+            _mm256_loadu_pd(base + 24), high);
+  c[4] = high[1];
+  c[5] = high[2];
+  c[6] = high[3];
+}
+
+/// The inverse of load_records (double 3 of each record is written twice, with the same value).
+void store_records(double* base, const Lanes* c)
+{
+  Lanes rows[4];
+  transpose(c[0], c[1], c[2], c[3], rows);
+  Lanes high_rows[4];
+  transpose(c[3], c[4], c[5], c[6], high_rows);
+  for (unsigned l = 0; l < width; ++l)
+  {
+    rows[l].store_unaligned(base + 7 * l);
+    high_rows[l].store_unaligned(base + 7 * l + 3);
+  }
 }
 
 /// TangentialCoulomb::rotate_into_plane.
@@ -164,7 +212,7 @@ bool available()
     const Mask active = Lanes(_mm256_set_pd(3.0, 2.0, 1.0, 0.0)) < Lanes(double(p1 - g));
 
     // Geometry (sum_own_pairs).
-    const V d = gather3(a.position, i_of, 3, 0) - gather3(a.position, j_of, 3, 0);
+    const V d = gather3(a.position, i_of) - gather3(a.position, j_of);
     const Lanes ri = gather(a.radius, i_of, 1, 0);
     const Lanes rj = gather(a.radius, j_of, 1, 0);
     const Lanes rsum = ri + rj;
@@ -179,10 +227,10 @@ bool available()
       const Lanes overlap = rsum - dist;
       const V arm_i = (-(ri - half * overlap)) * n;
       const V arm_j = (rj - half * overlap) * n;
-      const V wi = gather3(a.spin, i_of, 3, 0);
-      const V wj = gather3(a.spin, j_of, 3, 0);
-      const V relative_velocity = ((gather3(a.velocity, i_of, 3, 0) + cross(wi, arm_i)) -
-                                   gather3(a.velocity, j_of, 3, 0)) - cross(wj, arm_j);
+      const V wi = gather3(a.spin, i_of);
+      const V wj = gather3(a.spin, j_of);
+      const V relative_velocity = ((gather3(a.velocity, i_of) + cross(wi, arm_i)) -
+                                   gather3(a.velocity, j_of)) - cross(wj, arm_j);
       const V relative_spin = wi - wj;
       const Lanes twist_spin = half * dot(wi + wj, n);
       const Lanes inv_rsum = Lanes(1.0) / rsum;
@@ -196,12 +244,20 @@ bool available()
       const Lanes normal_speed = dot(relative_velocity, n);
       const V tangential_velocity = relative_velocity - normal_speed * n;
       const Turn turn = turn_of(twist_spin * dt, live);
-      V shear = gather3(a.history, pair, 7, 0);
+      // A full group's four pairs are consecutive: their records are read and written whole.
+      const bool full = p1 - g >= width;
+      Lanes history[7];
+      if (full)
+        load_records(a.history + 7 * std::size_t(g), history);
+      else
+        for (unsigned k = 0; k < 6; ++k)
+          history[k] = gather(a.history, pair, 7, k);
+      V shear{history[0], history[1], history[2]};
       rotate_into_plane(n, shear);
       turn_about_normal(n, turn, shear);
       shear = shear - (ks * dt) * tangential_velocity;
       limit_magnitude(Lanes(law.friction) * normal_force, shear);
-      V moment = gather3(a.history, pair, 7, 3);
+      V moment{history[3], history[4], history[5]};
       rotate_into_plane(n, moment);
       turn_about_normal(n, turn, moment);
       const V bend_rate = relative_spin - dot(relative_spin, n) * n;
@@ -216,6 +272,27 @@ bool available()
             &own[2][g - p0]);
       store(select(live, torque_i, V{zero, zero, zero}), &own[3][g - p0], &own[4][g - p0],
             &own[5][g - p0]);
+      if (full)
+      {
+        // A pair apart gets zeros, which it holds already unless it has just come apart: a
+        // pair apart has zero history and result (contact_store.hpp, PairResult), and the
+        // capillary slot is zero without cohesion.
+        const Lanes history_out[7] = {
+          xsimd::select(live, shear.x, zero),  xsimd::select(live, shear.y, zero),
+          xsimd::select(live, shear.z, zero),  xsimd::select(live, moment.x, zero),
+          xsimd::select(live, moment.y, zero), xsimd::select(live, moment.z, zero),
+          xsimd::select(live, history[6], zero)};
+        const Lanes result_out[7] = {
+          xsimd::select(live, force.x, zero),    xsimd::select(live, force.y, zero),
+          xsimd::select(live, force.z, zero),    xsimd::select(live, torque_j.x, zero),
+          xsimd::select(live, torque_j.y, zero), xsimd::select(live, torque_j.z, zero),
+          xsimd::select(live, normal_force, zero)};
+        store_records(a.history + 7 * std::size_t(g), history_out);
+        store_records(a.results + 7 * std::size_t(g), result_out);
+        for (unsigned l = 0; l < width; ++l)
+          a.touching[g + l] = is_live[l];
+        continue;
+      }
       alignas(32) double out[13][width];
       store(shear, out[0], out[1], out[2]);
       store(moment, out[3], out[4], out[5]);
