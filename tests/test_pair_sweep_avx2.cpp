@@ -3,7 +3,8 @@
 // the same bits (positions, velocities, spins, every contact's history), for one and two
 // threads, and for lone spheres and clumps alike. The cloud is made to take every branch the
 // kernel mirrors: contacts opening and closing, sliding, rolling at its limit, springs turned
-// into a tilted plane, and turns about the normal large enough for the library's cos and sin.
+// into a tilted plane, and turns about the normal large enough for the library's cos and sin;
+// and the spheres' update under gravity and local damping, four at a time.
 #include "engine/pair_sweep_avx2.hpp"
 #include "engine_fixture.hpp"
 #include "model/clump_shape.hpp"
@@ -57,7 +58,8 @@ Simulation cloud(bool vector_pairs, unsigned threads, bool clumps)
         else
           state.add_sphere(at, r, density, 1.0);
       }
-  SimulationSettings s = settings(dt, 0.0, threads);
+  SimulationSettings s = settings(dt, 9.81, threads);
+  s.local_damping = 0.5; // the reference's: the sphere update's branches on the sign of v
   s.vector_pairs = vector_pairs;
   Simulation sim(std::move(state), reference_law(), reference_law(), s);
   Bodies& bodies = sim.bodies();

@@ -341,6 +341,68 @@ bool available()
     }
   }
 }
+
+namespace
+{
+/// PFC local damping (simulation.cpp damped): f - alpha |f| where v > 0, f + alpha |f| where
+/// v < 0, f where v = 0.
+Lanes damped(const Lanes& f, const Lanes& v, const Lanes& alpha)
+{
+  const Lanes a = alpha * xsimd::abs(f);
+  return xsimd::select(v > Lanes(0.0), f - a, xsimd::select(v < Lanes(0.0), f + a, f));
+}
+
+/// One sphere, in the scalar order (the spheres past the last group of four).
+void move_sphere(const MotionArrays& m, double dt, double alpha, std::size_t i)
+{
+  auto damped1 = [alpha](double f, double v)
+  { return v > 0.0 ? f - alpha * std::abs(f) : (v < 0.0 ? f + alpha * std::abs(f) : f); };
+  const double step_v = m.inv_mass[i] * dt;
+  const double step_w = m.inv_moment[3 * i] * dt;
+  for (std::size_t c = 3 * i; c < 3 * i + 3; ++c)
+  {
+    m.velocity[c] += damped1(m.force[c], m.velocity[c]) * step_v;
+    m.spin[c] += damped1(m.torque[c], m.spin[c]) * step_w;
+    m.position[c] += m.velocity[c] * dt;
+  }
+}
+} // namespace
+
+void move_spheres(const MotionArrays& m, double dt, double alpha, std::size_t first,
+                  std::size_t last)
+{
+  // Four spheres are twelve consecutive doubles of each Vec3 array, three lanes' worth: the
+  // per-sphere factors are spread over them as (a a a b) (b b c c) (c d d d).
+  const Lanes step(dt);
+  const Lanes damping(alpha);
+  std::size_t i = first;
+  for (; i + width <= last; i += width)
+  {
+    const __m256d step_v = Lanes::load_unaligned(m.inv_mass + i) * step;
+    const __m256d step_w =
+      Lanes(_mm256_set_pd(m.inv_moment[3 * (i + 3)], m.inv_moment[3 * (i + 2)],
+                          m.inv_moment[3 * (i + 1)], m.inv_moment[3 * i])) * step;
+    const Lanes spread_v[3] = {Lanes(_mm256_permute4x64_pd(step_v, 0x40)),
+                               Lanes(_mm256_permute4x64_pd(step_v, 0xA5)),
+                               Lanes(_mm256_permute4x64_pd(step_v, 0xFE))};
+    const Lanes spread_w[3] = {Lanes(_mm256_permute4x64_pd(step_w, 0x40)),
+                               Lanes(_mm256_permute4x64_pd(step_w, 0xA5)),
+                               Lanes(_mm256_permute4x64_pd(step_w, 0xFE))};
+    for (unsigned q = 0; q < 3; ++q)
+    {
+      const std::size_t at = 3 * i + width * q;
+      const Lanes v_old = Lanes::load_unaligned(m.velocity + at);
+      const Lanes v = v_old + damped(Lanes::load_unaligned(m.force + at), v_old, damping) * spread_v[q];
+      v.store_unaligned(m.velocity + at);
+      const Lanes w_old = Lanes::load_unaligned(m.spin + at);
+      const Lanes w = w_old + damped(Lanes::load_unaligned(m.torque + at), w_old, damping) * spread_w[q];
+      w.store_unaligned(m.spin + at);
+      (Lanes::load_unaligned(m.position + at) + v * step).store_unaligned(m.position + at);
+    }
+  }
+  for (; i < last; ++i)
+    move_sphere(m, dt, alpha, i);
+}
 } // namespace shearbox::pair_sweep
 
 #else // no AVX2 kernel in this build: the engine keeps its scalar loop
@@ -355,6 +417,11 @@ bool available()
 void sum_own_pairs(const Arrays&, const RollingLinearLaw&, std::size_t, std::size_t)
 {
   throw std::logic_error("pair_sweep::sum_own_pairs: this build has no AVX2 kernel");
+}
+
+void move_spheres(const MotionArrays&, double, double, std::size_t, std::size_t)
+{
+  throw std::logic_error("pair_sweep::move_spheres: this build has no AVX2 kernel");
 }
 } // namespace shearbox::pair_sweep
 #endif

@@ -1,4 +1,7 @@
 #pragma once
+// Two AVX2 kernels of the sweep (Simulation::compute_and_move): the pair contacts of a block of
+// owner spheres, and the block's central-difference update.
+//
 // The pair contacts of a block of owner spheres, four pairs at a time in AVX2 lanes, for the
 // reference study's law (linear normal spring, Coulomb friction, rolling resistance linear; no
 // dashpots, no cohesion). It does, lane by lane, exactly the arithmetic of
@@ -41,6 +44,18 @@ struct Arrays
   double* torque = nullptr;
 };
 
+/// A lone sphere's motion arrays (Bodies), as doubles: a Vec3 is 3.
+struct MotionArrays
+{
+  double* position = nullptr;
+  double* velocity = nullptr;
+  double* spin = nullptr;
+  const double* force = nullptr; ///< complete: contacts and gravity
+  const double* torque = nullptr;
+  const double* inv_mass = nullptr;   ///< 1 per body
+  const double* inv_moment = nullptr; ///< 3 per body (principal; a sphere's are equal)
+};
+
 /// The most pairs one call takes (the owners of a block together).
 inline constexpr std::size_t max_block_pairs = 256;
 
@@ -52,4 +67,10 @@ inline constexpr std::size_t max_block_pairs = 256;
 /// order. Call only where available().
 void sum_own_pairs(const Arrays& arrays, const RollingLinearLaw& law, std::size_t first,
                    std::size_t last);
+
+/// The central-difference update of lone spheres [first, last) under their complete forces
+/// and torques, PFC local damping `alpha` (Simulation::move_particle after its force sums):
+/// v += damped(F) dt / m, w += damped(T) dt / I, x += v dt. Call only where available().
+void move_spheres(const MotionArrays& arrays, double dt, double alpha, std::size_t first,
+                  std::size_t last);
 } // namespace shearbox::pair_sweep

@@ -331,6 +331,12 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   const unsigned threads = pool_->size();
   const SphereView sv = sphere_view();
   const pair_sweep::Arrays arrays = pair_sweep_arrays(sv);
+  Bodies& bodies = state_.bodies;
+  auto flat = [](std::vector<Vec3>& a) { return reinterpret_cast<double*>(a.data()); };
+  const pair_sweep::MotionArrays motion{flat(bodies.position),         flat(bodies.velocity),
+                                        flat(bodies.spin),             flat(bodies.force),
+                                        flat(bodies.torque),           bodies.inv_inertial_mass.data(),
+                                        flat(bodies.inv_inertial_moment)};
   for (unsigned t = 0; t < threads; ++t)
     sweep_done_[t].flag.store(false, std::memory_order_relaxed);
   pool_->parallel_for_split(
@@ -344,6 +350,17 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
         // after its own pairs and before any later pair could read it (their owners are beyond
         // the block).
         const std::size_t block_end = sum_own_pairs_block(i, end, pair_law, sv, arrays);
+        if (block_end - i >= 4 && vector_pairs_ &&
+            std::none_of(&deferred_[i], &deferred_[i] + (block_end - i), [](auto d) { return d; }))
+        {
+          // The block's forces, then its motion four spheres at a time.
+          for (std::size_t k = i; k < block_end; ++k)
+            complete_forces(k, wall_law, sv);
+          pair_sweep::move_spheres(motion, settings_.time_step, settings_.local_damping, i, block_end);
+          for (; i < block_end; ++i)
+            max_move2 = std::max(max_move2, (state_.bodies.position[i] - neighbours_.position_at_build(i)).squaredNorm());
+          continue;
+        }
         for (; i < block_end; ++i)
           if (!deferred_[i])
             move_particle(i, wall_law, sv, max_move2);
@@ -577,23 +594,34 @@ template <class WallLaw>
 }
 
 template <class WallLaw>
+[[gnu::flatten]] void Simulation::complete_forces(std::size_t i, const WallLaw& law,
+                                                  const SphereView& sv)
+{
+  // A lone sphere: sphere i is body i.
+  Bodies& bodies = state_.bodies;
+  Vec3 f, t;
+  sum_partner_and_wall_contacts(i, law, sv, f, t);
+  f += bodies.mass[i] * settings_.gravity;
+  bodies.force[i] = f;
+  bodies.torque[i] = t;
+}
+
+template <class WallLaw>
 [[gnu::flatten]] void Simulation::move_particle(std::size_t i, const WallLaw& law,
                                                 const SphereView& sv, double& max_move2)
 {
-  // A lone sphere: sphere i is body i.
   Bodies& bodies = state_.bodies;
   auto& x = bodies.position;
   auto& v = bodies.velocity;
   auto& w = bodies.spin;
   const double dt = settings_.time_step;
   const double alpha = settings_.local_damping;
-  Vec3 f, t;
-  sum_partner_and_wall_contacts(i, law, sv, f, t);
-  f += bodies.mass[i] * settings_.gravity;
-  bodies.force[i] = f;
-  bodies.torque[i] = t;
+  complete_forces(i, law, sv);
+  const Vec3& f = bodies.force[i];
+  const Vec3& t = bodies.torque[i];
   // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
   // A lone sphere's inertia is isotropic: one principal moment serves all axes.
+  // (pair_sweep::move_spheres does the same for four spheres at a time.)
   v[i] += damped(f, v[i], alpha) * (bodies.inv_inertial_mass[i] * dt);
   w[i] += damped(t, w[i], alpha) * (bodies.inv_inertial_moment[i].x() * dt);
   x[i] += v[i] * dt;

@@ -213,6 +213,10 @@ private:
   template <class WallLaw>
   void sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv,
                                      Vec3& force, Vec3& torque);
+  /// Lone sphere i's force and torque, complete: its own pairs' sums (already in them), the
+  /// pairs in which it is the partner, its walls and gravity.
+  template <class WallLaw>
+  void complete_forces(std::size_t i, const WallLaw& law, const SphereView& sv);
   /// Completes lone sphere i's forces, then moves it.
   template <class WallLaw>
   void move_particle(std::size_t i, const WallLaw& law, const SphereView& sv, double& max_move2);
