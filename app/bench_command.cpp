@@ -63,14 +63,14 @@ Timing time_steps(DirectShearProtocol& test, std::int64_t steps, F&& advance)
   return t;
 }
 
-/// The pair kernels timed against each other on one packing (their results are the same bits):
+/// The scalar and the AVX2 kernels timed against each other on one packing (their results are the same bits):
 /// in each phase, `steps` steps with each in the order scalar, AVX2, AVX2, scalar, so that a
 /// steady drift of the machine's speed falls on both alike.
 int compare_kernels(DirectShearProtocol& test, const BenchOptions& o)
 {
   Simulation& sim = test.simulation();
-  if (!pair_sweep::available())
-    throw std::runtime_error("--compare-kernels: no AVX2 pair kernel on this CPU or in this build");
+  if (!sweep_avx2::available())
+    throw std::runtime_error("--compare-kernels: no AVX2 kernels on this CPU or in this build");
   std::string phases;
   for (const bool shearing : {false, true})
   {
@@ -80,9 +80,9 @@ int compare_kernels(DirectShearProtocol& test, const BenchOptions& o)
     Timing last;
     for (const bool vector : {false, true, true, false})
     {
-      sim.set_vector_pairs(vector);
-      if (sim.vector_pairs() != vector)
-        throw std::runtime_error("--compare-kernels: SHEARBOX_PAIR_KERNEL=scalar keeps the AVX2 kernel off");
+      sim.set_vector_kernels(vector);
+      if (sim.vector_kernels() != vector)
+        throw std::runtime_error("--compare-kernels: SHEARBOX_KERNELS=scalar keeps the AVX2 kernels off");
       last = time_steps(test, o.steps,
                         [&](std::int64_t n)
                         {
@@ -160,14 +160,14 @@ int run_bench(const BenchOptions& o)
                "\n",
                particles.size(), o.steps, sim.thread_count(), o.time_step * o.scale, porosity,
                still.contacts_per_particle, still.rate, double(sim.memory_bytes()) / n,
-               double(resident_bytes()) / n, prep, prep_steps, sim.vector_pairs() ? "avx2" : "scalar",
+               double(resident_bytes()) / n, prep, prep_steps, sim.vector_kernels() ? "avx2" : "scalar",
                part(still), part(shear));
   }
   else
   {
-    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, {} pair kernel, prepared in {:.1f} s ({} steps)\n",
+    fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, {} kernels, prepared in {:.1f} s ({} steps)\n",
                particles.size(), porosity, o.time_step * o.scale, sim.thread_count(),
-               sim.vector_pairs() ? "AVX2" : "scalar", prep, prep_steps);
+               sim.vector_kernels() ? "AVX2" : "scalar", prep, prep_steps);
     fmt::print("static cap : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
                still.rate, o.steps, still.seconds, still.contacts_per_particle);
     fmt::print("shearing   : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
@@ -189,7 +189,7 @@ void add_bench_command(CLI::App& app, int& exit_code)
   cmd->add_option("--scale", o->scale, "Particle scale factor (1 = real size, ~19 000 spheres)")->check(CLI::Range(1.0, 5.0));
   cmd->add_option("--dt", o->time_step, "Time step at real size, s (scaled with --scale)")->check(CLI::PositiveNumber);
   cmd->add_flag("--compare-kernels", o->compare_kernels,
-                "Time the scalar and the AVX2 pair kernel on one packing, alternating (JSON)");
+                "Time the scalar and the AVX2 kernels on one packing, alternating (JSON)");
   cmd->callback(
     [o, &exit_code]
     {

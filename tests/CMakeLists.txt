@@ -25,10 +25,10 @@ gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SH
 add_test(NAME EngineDigest.SimulationDigestIgnoresTheGapSources
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulation_digest_test.sh ${PROJECT_SOURCE_DIR})
 
-# The AVX2 pair kernel's object shares no inline function with the rest (engine/pair_sweep_avx2.hpp).
-add_test(NAME PairSweepAvx2.ItsObjectDefinesNoWeakSymbol
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pair_sweep_object_test.sh
-                 ${CMAKE_BINARY_DIR}/core/CMakeFiles/shearbox_core.dir/engine/pair_sweep_avx2.cpp.o)
+# The AVX2 kernels' object shares no inline function with the rest (engine/sweep_avx2.hpp).
+add_test(NAME SweepAvx2.ItsObjectDefinesNoWeakSymbol
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_avx2_object_test.sh
+                 ${CMAKE_BINARY_DIR}/core/CMakeFiles/shearbox_core.dir/engine/sweep_avx2.cpp.o)
 
 # The layout benchmark's kernels do the same arithmetic in both layouts (bench/layout).
 add_test(NAME LayoutBench.BothLayoutsGiveTheSameSums COMMAND shearbox_layout_bench --check --particles 2000)

@@ -45,7 +45,7 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
   , pool_(std::make_unique<ThreadPool>(settings.threads))
 {
   thread_max_displacement2_.assign(pool_->size(), 0.0);
-  set_vector_pairs(settings_.vector_pairs);
+  set_vector_kernels(settings_.vector_kernels);
   adopt_bodies();
   if (state_.walls.size() > std::size_t(max_wall_touches))
     throw std::invalid_argument(fmt::format("{} walls: the engine takes at most {}",
@@ -56,11 +56,11 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
   update_neighbours(); // so measurements are valid before the first step
 }
 
-void Simulation::set_vector_pairs(bool on)
+void Simulation::set_vector_kernels(bool on)
 {
-  settings_.vector_pairs = on;
-  const char* kernel = std::getenv("SHEARBOX_PAIR_KERNEL");
-  vector_pairs_ = on && pair_sweep::available() && !(kernel && std::string_view(kernel) == "scalar");
+  settings_.vector_kernels = on;
+  const char* kernel = std::getenv("SHEARBOX_KERNELS");
+  vector_kernels_ = on && sweep_avx2::available() && !(kernel && std::string_view(kernel) == "scalar");
 }
 
 void Simulation::adopt_bodies()
@@ -330,10 +330,10 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   // would wait for this one's flag forever.
   const unsigned threads = pool_->size();
   const SphereView sv = sphere_view();
-  const pair_sweep::Arrays arrays = pair_sweep_arrays(sv);
+  const sweep_avx2::Arrays arrays = sweep_pair_arrays(sv);
   Bodies& bodies = state_.bodies;
   auto flat = [](std::vector<Vec3>& a) { return reinterpret_cast<double*>(a.data()); };
-  const pair_sweep::MotionArrays motion{flat(bodies.position),         flat(bodies.velocity),
+  const sweep_avx2::MotionArrays motion{flat(bodies.position),         flat(bodies.velocity),
                                         flat(bodies.spin),             flat(bodies.force),
                                         flat(bodies.torque),           bodies.inv_inertial_mass.data(),
                                         flat(bodies.inv_inertial_moment)};
@@ -350,13 +350,13 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
         // after its own pairs and before any later pair could read it (their owners are beyond
         // the block).
         const std::size_t block_end = sum_own_pairs_block(i, end, pair_law, sv, arrays);
-        if (block_end - i >= 4 && vector_pairs_ &&
+        if (block_end - i >= 4 && vector_kernels_ &&
             std::none_of(&deferred_[i], &deferred_[i] + (block_end - i), [](auto d) { return d; }))
         {
           // The block's forces, then its motion four spheres at a time.
           for (std::size_t k = i; k < block_end; ++k)
             complete_forces(k, wall_law, sv);
-          pair_sweep::move_spheres(motion, settings_.time_step, settings_.local_damping, i, block_end);
+          sweep_avx2::move_spheres(motion, settings_.time_step, settings_.local_damping, i, block_end);
           for (; i < block_end; ++i)
             max_move2 = std::max(max_move2, (state_.bodies.position[i] - neighbours_.position_at_build(i)).squaredNorm());
           continue;
@@ -462,7 +462,7 @@ template <class PairLaw>
   sv.torque[i] = torque_i;
 }
 
-pair_sweep::Arrays Simulation::pair_sweep_arrays(const SphereView& sv)
+sweep_avx2::Arrays Simulation::sweep_pair_arrays(const SphereView& sv)
 {
   // The kernel reads the engine's arrays as doubles.
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
@@ -484,30 +484,37 @@ pair_sweep::Arrays Simulation::pair_sweep_arrays(const SphereView& sv)
 
 template <class PairLaw>
 std::size_t Simulation::sum_own_pairs_block(std::size_t first, std::size_t end, const PairLaw& law,
-                                            const SphereView& sv, const pair_sweep::Arrays& arrays)
+                                            const SphereView& sv, const sweep_avx2::Arrays& arrays)
 {
+  if (!vector_kernels_)
+  {
+    sum_own_pairs(first, law, sv);
+    return first + 1;
+  }
+  // Blocks of a few spheres: long enough to fill the lanes across spheres (about three listed
+  // partners each) and to move four at a time, short enough that a block's data is still in
+  // cache when it moves.
+  constexpr std::size_t block_spheres = 16;
   if constexpr (vector_kernel_law<PairLaw>)
-    if (vector_pairs_)
+  {
+    const auto& begin = state_.contacts.pairs.begin;
+    std::size_t last = first;
+    while (last < end && last - first < block_spheres &&
+           begin[last + 1] - begin[first] <= sweep_avx2::max_block_pairs)
+      ++last;
+    if (last > first)
     {
-      // Blocks of a few spheres: long enough to fill the lanes across spheres (about three
-      // listed partners each), short enough that a block's data is still in cache when it moves.
-      constexpr std::size_t block_spheres = 16;
-      const auto& begin = state_.contacts.pairs.begin;
-      std::size_t last = first;
-      while (last < end && last - first < block_spheres &&
-             begin[last + 1] - begin[first] <= pair_sweep::max_block_pairs)
-        ++last;
-      if (last > first)
-      {
-        const pair_sweep::RollingLinearLaw numbers{
-          settings_.stiffness.emod, settings_.stiffness.stiffness_ratio, law.tangential.friction,
-          law.rolling.rolling_friction, settings_.time_step};
-        pair_sweep::sum_own_pairs(arrays, numbers, first, last);
-        return last;
-      }
+      const sweep_avx2::RollingLinearLaw numbers{
+        settings_.stiffness.emod, settings_.stiffness.stiffness_ratio, law.tangential.friction,
+        law.rolling.rolling_friction, settings_.time_step};
+      sweep_avx2::sum_own_pairs(arrays, numbers, first, last);
+      return last;
     }
-  sum_own_pairs(first, law, sv);
-  return first + 1;
+  }
+  const std::size_t last = std::min(end, first + block_spheres);
+  for (std::size_t k = first; k < last; ++k)
+    sum_own_pairs(k, law, sv);
+  return last;
 }
 
 template <class WallLaw>
@@ -621,7 +628,7 @@ template <class WallLaw>
   const Vec3& t = bodies.torque[i];
   // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
   // A lone sphere's inertia is isotropic: one principal moment serves all axes.
-  // (pair_sweep::move_spheres does the same for four spheres at a time.)
+  // (sweep_avx2::move_spheres does the same for four spheres at a time.)
   v[i] += damped(f, v[i], alpha) * (bodies.inv_inertial_mass[i] * dt);
   w[i] += damped(t, w[i], alpha) * (bodies.inv_inertial_moment[i].x() * dt);
   x[i] += v[i] * dt;
@@ -635,7 +642,7 @@ void Simulation::compute_and_move_clumps(const PairLaw& pair_law, const WallLaw&
   // members' own pairs, members' partner and wall contacts (the partner's side of every pair is
   // written by the first pass), then the bodies.
   const SphereView sv = sphere_view();
-  const pair_sweep::Arrays arrays = pair_sweep_arrays(sv);
+  const sweep_avx2::Arrays arrays = sweep_pair_arrays(sv);
   const std::size_t n = state_.spheres.size();
   pool_->parallel_for(n,
                       [&](std::size_t begin, std::size_t end, unsigned)

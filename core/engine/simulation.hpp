@@ -13,7 +13,7 @@
 // and for any neighbour-list schedule.
 #include "contact/contact_law.hpp"
 #include "contact/stiffness.hpp"
-#include "engine/pair_sweep_avx2.hpp"
+#include "engine/sweep_avx2.hpp"
 #include "measure/snapshot.hpp"
 #include "neighbour/neighbour_list.hpp"
 #include "parallel/thread_pool.hpp"
@@ -37,10 +37,10 @@ struct SimulationSettings
   /// Also rebuild the neighbour lists every this many steps (0: only when a contact could be
   /// missed). Changes no result; for checking exactly that.
   std::int64_t neighbour_rebuild_interval = 0;
-  /// Compute the reference law's pairs four at a time where the CPU has AVX2
-  /// (engine/pair_sweep_avx2.hpp); false keeps the scalar loop. The results are bit-identical
-  /// either way; the environment variable SHEARBOX_PAIR_KERNEL=scalar also turns it off.
-  bool vector_pairs = true;
+  /// Where the CPU has AVX2, compute the reference law's pairs and move lone spheres four at a
+  /// time (engine/sweep_avx2.hpp); false keeps the scalar loops. The results are bit-identical
+  /// either way; the environment variable SHEARBOX_KERNELS=scalar also turns them off.
+  bool vector_kernels = true;
 };
 
 /// Counts and sums over the current contacts (computed on request, serially, in fixed order).
@@ -93,11 +93,11 @@ public:
   void set_time_step(double dt) { settings_.time_step = dt; }
   void set_local_damping(double alpha) { settings_.local_damping = alpha; }
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
-  /// Chooses the pair kernel (SimulationSettings::vector_pairs) from the next step on: the
+  /// Chooses the kernels (SimulationSettings::vector_kernels) from the next step on: the
   /// results are the same bits either way, so a benchmark may time both on one packing.
-  void set_vector_pairs(bool on);
-  /// Whether the AVX2 pair kernel computes the reference law's pairs.
-  [[nodiscard]] bool vector_pairs() const { return vector_pairs_; }
+  void set_vector_kernels(bool on);
+  /// Whether the AVX2 kernels run (the pairs' only for the reference law).
+  [[nodiscard]] bool vector_kernels() const { return vector_kernels_; }
   /// A law that acts further beyond touching than the old one makes the lists rebuild.
   void set_particle_law(ContactLaw law)
   {
@@ -203,12 +203,13 @@ private:
     std::is_same_v<PairLaw, ResolvedLaw<NormalLinear, NoDamping, TangentialCoulomb, RollingLinear,
                                         NoCohesion>>;
   /// The kernel's view of the arrays sum_own_pairs reads and writes.
-  [[nodiscard]] pair_sweep::Arrays pair_sweep_arrays(const SphereView& sv);
-  /// The own pairs of spheres [first, k) for some k <= end, k > first: a block of them through
-  /// the AVX2 kernel where it serves, else sphere first alone through sum_own_pairs. Returns k.
+  [[nodiscard]] sweep_avx2::Arrays sweep_pair_arrays(const SphereView& sv);
+  /// The own pairs of spheres [first, k) for some k <= end, k > first: with the AVX2 kernels a
+  /// block of them (through the pair kernel where it serves the law), else sphere first alone.
+  /// Returns k.
   template <class PairLaw>
   std::size_t sum_own_pairs_block(std::size_t first, std::size_t end, const PairLaw& law,
-                                  const SphereView& sv, const pair_sweep::Arrays& arrays);
+                                  const SphereView& sv, const sweep_avx2::Arrays& arrays);
   /// Adds to sphere i's own sums the pairs in which i is the partner and i's wall contacts.
   template <class WallLaw>
   void sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv,
@@ -256,7 +257,7 @@ private:
     std::atomic<bool> flag{false};
   };
   std::unique_ptr<SweepDone[]> sweep_done_;
-  bool vector_pairs_ = false; ///< settings_.vector_pairs, and the CPU and build have the kernel
+  bool vector_kernels_ = false; ///< settings_.vector_kernels, and the CPU and build have them
   bool clumps_ = false;
   std::vector<std::uint32_t> body_first_; ///< members of body b: [body_first_[b], [b + 1])
   // Clumps only: per sphere, derived from its body (derive_member_kinematics).

@@ -1,11 +1,11 @@
-// The AVX2 pair kernel (engine/pair_sweep_avx2.hpp) against the engine's scalar loop: a crowded,
+// The AVX2 kernels (engine/sweep_avx2.hpp) against the engine's scalar loop: a crowded,
 // violently moving cloud of unequal spheres under the reference law, run with each, must end in
 // the same bits (positions, velocities, spins, every contact's history), for one and two
 // threads, and for lone spheres and clumps alike. The cloud is made to take every branch the
 // kernel mirrors: contacts opening and closing, sliding, rolling at its limit, springs turned
 // into a tilted plane, and turns about the normal large enough for the library's cos and sin;
 // and the spheres' update under gravity and local damping, four at a time.
-#include "engine/pair_sweep_avx2.hpp"
+#include "engine/sweep_avx2.hpp"
 #include "engine_fixture.hpp"
 #include "model/clump_shape.hpp"
 
@@ -32,7 +32,8 @@ ContactLaw reference_law()
 /// neighbour pair in five overlaps (by up to 40 um), with random velocities up to 2 m/s and spins
 /// up to 12 000 rad/s (turns of up to 2.4 mrad a step about a contact normal). With `clumps`,
 /// every third body is a two-sphere clump of the same reach, turned at random.
-Simulation cloud(bool vector_pairs, unsigned threads, bool clumps)
+Simulation cloud(bool vector_kernels, unsigned threads, bool clumps,
+                 const ContactLaw& law = reference_law())
 {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
@@ -60,8 +61,8 @@ Simulation cloud(bool vector_pairs, unsigned threads, bool clumps)
       }
   SimulationSettings s = settings(dt, 9.81, threads);
   s.local_damping = 0.5; // the reference's: the sphere update's branches on the sign of v
-  s.vector_pairs = vector_pairs;
-  Simulation sim(std::move(state), reference_law(), reference_law(), s);
+  s.vector_kernels = vector_kernels;
+  Simulation sim(std::move(state), law, law, s);
   Bodies& bodies = sim.bodies();
   for (std::size_t b = 0; b < bodies.size(); ++b)
   {
@@ -120,7 +121,7 @@ Branches run_and_compare(Simulation& scalar, Simulation& vector, int steps)
         !same_bits(scalar.bodies().spin, vector.bodies().spin) ||
         !same_contacts(scalar.state().contacts.pairs, vector.state().contacts.pairs))
     {
-      ADD_FAILURE() << "the AVX2 kernel's state differs from the scalar loop's after step " << k + 1;
+      ADD_FAILURE() << "the AVX2 kernels' state differs from the scalar loop's after step " << k + 1;
       return seen;
     }
   }
@@ -128,9 +129,9 @@ Branches run_and_compare(Simulation& scalar, Simulation& vector, int steps)
 }
 } // namespace
 
-TEST(PairSweepAvx2, GivesTheScalarLoopsBitsForLoneSpheres)
+TEST(SweepAvx2, GivesTheScalarLoopsBitsForLoneSpheres)
 {
-  if (!pair_sweep::available())
+  if (!sweep_avx2::available())
     GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
   Simulation scalar = cloud(false, 1, false);
   Simulation vector = cloud(true, 1, false);
@@ -140,9 +141,9 @@ TEST(PairSweepAvx2, GivesTheScalarLoopsBitsForLoneSpheres)
   EXPECT_GT(seen.rolling_at_limit, 1000);
 }
 
-TEST(PairSweepAvx2, GivesTheScalarLoopsBitsOnTwoThreadsAndForClumps)
+TEST(SweepAvx2, GivesTheScalarLoopsBitsOnTwoThreadsAndForClumps)
 {
-  if (!pair_sweep::available())
+  if (!sweep_avx2::available())
     GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
   Simulation scalar = cloud(false, 1, false);
   Simulation vector = cloud(true, 2, false);
@@ -152,5 +153,17 @@ TEST(PairSweepAvx2, GivesTheScalarLoopsBitsOnTwoThreadsAndForClumps)
   const Branches seen = run_and_compare(scalar_clumps, vector_clumps, 100);
   EXPECT_TRUE(vector_clumps.has_clumps());
   EXPECT_GT(seen.opened, 50);
+  EXPECT_GT(seen.sliding, 1000);
+}
+
+TEST(SweepAvx2, MovesTheSpheresOfAnotherLawToTheScalarLoopsBits)
+{
+  if (!sweep_avx2::available())
+    GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
+  // Dashpots and no rolling resistance: the scalar pair loop, the motion kernel.
+  const ContactLaw dashpots{NormalLinear{}, ViscousDamping{0.3, 0.3}, TangentialCoulomb{mu}, NoRolling{}};
+  Simulation scalar = cloud(false, 1, false, dashpots);
+  Simulation vector = cloud(true, 2, false, dashpots);
+  const Branches seen = run_and_compare(scalar, vector, 200);
   EXPECT_GT(seen.sliding, 1000);
 }

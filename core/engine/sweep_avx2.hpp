@@ -1,20 +1,19 @@
 #pragma once
-// Two AVX2 kernels of the sweep (Simulation::compute_and_move): the pair contacts of a block of
-// owner spheres, and the block's central-difference update.
-//
-// The pair contacts of a block of owner spheres, four pairs at a time in AVX2 lanes, for the
-// reference study's law (linear normal spring, Coulomb friction, rolling resistance linear; no
-// dashpots, no cohesion). It does, lane by lane, exactly the arithmetic of
-// Simulation::sum_own_pairs with that law, operation for operation and in the same order (no
-// fused multiply-add: its source file is built with -mavx2 and -ffp-contract=off), so the
-// results are bit-identical to the scalar loop's (tests/test_pair_sweep_avx2.cpp).
+// Two AVX2 kernels of the sweep (Simulation::compute_and_move), four at a time in AVX2 lanes:
+// the pair contacts of a block of owner spheres under the reference study's law (linear normal
+// spring, Coulomb friction, rolling resistance linear; no dashpots, no cohesion), and the lone
+// spheres' central-difference update. Each does, lane by lane, exactly the arithmetic of the
+// scalar code (Simulation::sum_own_pairs with that law, Simulation::move_particle), operation
+// for operation and in the same order (no fused multiply-add: its source file is built with
+// -mavx2 and -ffp-contract=off), so the results are bit-identical to the scalar loops'
+// (tests/test_sweep_avx2.cpp).
 //
 // The interface is plain arrays: the file built for AVX2 includes neither Eigen nor the engine,
 // so no inline function of theirs is compiled there with instructions another CPU may lack.
 #include <cstddef>
 #include <cstdint>
 
-namespace shearbox::pair_sweep
+namespace shearbox::sweep_avx2
 {
 /// The law's numbers (ContactStiffness, TangentialCoulomb, RollingLinear, the time step).
 struct RollingLinearLaw
@@ -73,4 +72,4 @@ void sum_own_pairs(const Arrays& arrays, const RollingLinearLaw& law, std::size_
 /// v += damped(F) dt / m, w += damped(T) dt / I, x += v dt. Call only where available().
 void move_spheres(const MotionArrays& arrays, double dt, double alpha, std::size_t first,
                   std::size_t last);
-} // namespace shearbox::pair_sweep
+} // namespace shearbox::sweep_avx2

@@ -1,20 +1,20 @@
-// Built with -mavx2 -ffp-contract=off (core/CMakeLists.txt); see pair_sweep_avx2.hpp. Each
+// Built with -mavx2 -ffp-contract=off (core/CMakeLists.txt); see sweep_avx2.hpp. Each
 // expression below mirrors one of the scalar law (simulation.cpp sum_own_pairs, contact/*.hpp)
 // with its operands in the same order: IEEE arithmetic in a lane is the scalar arithmetic, so
 // the same order gives the same bits. Where the scalar code branches, the lanes compute what
 // the branch would and keep it where the branch is taken (select).
-#include "engine/pair_sweep_avx2.hpp"
+#include "engine/sweep_avx2.hpp"
 
 #include <stdexcept>
 
-#if defined(SHEARBOX_PAIR_SWEEP_AVX2) && defined(__AVX2__)
+#if defined(SHEARBOX_SWEEP_AVX2) && defined(__AVX2__)
 #include <immintrin.h>
 #include <xsimd/xsimd.hpp>
 
 #include <cmath>
 #include <numbers>
 
-namespace shearbox::pair_sweep
+namespace shearbox::sweep_avx2
 {
 namespace
 {
@@ -191,7 +191,7 @@ bool available()
   const std::uint32_t p0 = a.begin[first];
   const std::uint32_t p1 = a.begin[last];
   if (p1 - p0 > max_block_pairs)
-    throw std::logic_error("pair_sweep::sum_own_pairs: block of more than max_block_pairs pairs");
+    throw std::logic_error("sweep_avx2::sum_own_pairs: block of more than max_block_pairs pairs");
   // Each pair's side of its owner, by pair, summed per owner at the end in list order.
   alignas(32) double own[6][max_block_pairs + width];
   const Lanes zero(0.0);
@@ -403,11 +403,11 @@ void move_spheres(const MotionArrays& m, double dt, double alpha, std::size_t fi
   for (; i < last; ++i)
     move_sphere(m, dt, alpha, i);
 }
-} // namespace shearbox::pair_sweep
+} // namespace shearbox::sweep_avx2
 
 #else // no AVX2 kernel in this build: the engine keeps its scalar loop
 
-namespace shearbox::pair_sweep
+namespace shearbox::sweep_avx2
 {
 bool available()
 {
@@ -416,12 +416,12 @@ bool available()
 
 void sum_own_pairs(const Arrays&, const RollingLinearLaw&, std::size_t, std::size_t)
 {
-  throw std::logic_error("pair_sweep::sum_own_pairs: this build has no AVX2 kernel");
+  throw std::logic_error("sweep_avx2::sum_own_pairs: this build has no AVX2 kernel");
 }
 
 void move_spheres(const MotionArrays&, double, double, std::size_t, std::size_t)
 {
-  throw std::logic_error("pair_sweep::move_spheres: this build has no AVX2 kernel");
+  throw std::logic_error("sweep_avx2::move_spheres: this build has no AVX2 kernel");
 }
-} // namespace shearbox::pair_sweep
+} // namespace shearbox::sweep_avx2
 #endif
