@@ -1,6 +1,6 @@
 // Built with -mavx2 -ffp-contract=off (core/CMakeLists.txt); see sweep_avx2.hpp. Each
-// expression below mirrors one of the scalar law (simulation.cpp sum_own_pairs, contact/*.hpp)
-// with its operands in the same order: IEEE arithmetic in a lane is the scalar arithmetic, so
+// expression below mirrors one of the scalar code (simulation.cpp sum_own_pairs and
+// move_particle, contact/*.hpp) with its operands in the same order: IEEE arithmetic in a lane is the scalar arithmetic, so
 // the same order gives the same bits. Where the scalar code branches, the lanes compute what
 // the branch would and keep it where the branch is taken (select).
 #include "engine/sweep_avx2.hpp"
@@ -12,6 +12,8 @@
 #include <xsimd/xsimd.hpp>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <numbers>
 
 namespace shearbox::sweep_avx2
@@ -190,8 +192,11 @@ bool available()
 {
   const std::uint32_t p0 = a.begin[first];
   const std::uint32_t p1 = a.begin[last];
-  if (p1 - p0 > max_block_pairs)
-    throw std::logic_error("sweep_avx2::sum_own_pairs: block of more than max_block_pairs pairs");
+  if (p1 - p0 > max_block_pairs) // the caller's error; a throw here would hang the other threads
+  {
+    std::fputs("sweep_avx2::sum_own_pairs: a block of more than max_block_pairs pairs\n", stderr);
+    std::abort();
+  }
   // Each pair's side of its owner, by pair, summed per owner at the end in list order.
   alignas(32) double own[6][max_block_pairs + width];
   const Lanes zero(0.0);
