@@ -156,7 +156,7 @@ int run_bench(const BenchOptions& o)
     fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "time_step": {:.4g}, "porosity": {:.4f}, )"
                R"("contacts_per_particle": {:.4f}, "particle_steps_per_second": {:.6g}, )"
                R"("engine_bytes_per_particle": {:.1f}, "resident_bytes_per_particle": {:.1f}, )"
-               R"("prepare_seconds": {:.2f}, "prepare_steps": {}, "pair_kernel": "{}", "static": {}, "shear": {}}})"
+               R"("prepare_seconds": {:.2f}, "prepare_steps": {}, "kernels": "{}", "static": {}, "shear": {}}})"
                "\n",
                particles.size(), o.steps, sim.thread_count(), o.time_step * o.scale, porosity,
                still.contacts_per_particle, still.rate, double(sim.memory_bytes()) / n,

@@ -331,12 +331,7 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   const unsigned threads = pool_->size();
   const SphereView sv = sphere_view();
   const sweep_avx2::Arrays arrays = sweep_pair_arrays(sv);
-  Bodies& bodies = state_.bodies;
-  auto flat = [](std::vector<Vec3>& a) { return reinterpret_cast<double*>(a.data()); };
-  const sweep_avx2::MotionArrays motion{flat(bodies.position),         flat(bodies.velocity),
-                                        flat(bodies.spin),             flat(bodies.force),
-                                        flat(bodies.torque),           bodies.inv_inertial_mass.data(),
-                                        flat(bodies.inv_inertial_moment)};
+  const sweep_avx2::MotionArrays motion = sweep_motion_arrays();
   for (unsigned t = 0; t < threads; ++t)
     sweep_done_[t].flag.store(false, std::memory_order_relaxed);
   pool_->parallel_for_split(
@@ -353,12 +348,15 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
         if (block_end - i >= 4 && vector_kernels_ &&
             std::none_of(&deferred_[i], &deferred_[i] + (block_end - i), [](auto d) { return d; }))
         {
-          // The block's forces, then its motion four spheres at a time.
+          // The block's forces, then its motion four spheres at a time (the rest one by one).
           for (std::size_t k = i; k < block_end; ++k)
             complete_forces(k, wall_law, sv);
-          sweep_avx2::move_spheres(motion, settings_.time_step, settings_.local_damping, i, block_end);
+          const std::size_t moved =
+            sweep_avx2::move_spheres(motion, settings_.time_step, settings_.local_damping, i, block_end);
+          for (; i < moved; ++i)
+            track_move(i, max_move2);
           for (; i < block_end; ++i)
-            max_move2 = std::max(max_move2, (state_.bodies.position[i] - neighbours_.position_at_build(i)).squaredNorm());
+            move_sphere(i, max_move2);
           continue;
         }
         for (; i < block_end; ++i)
@@ -480,6 +478,15 @@ sweep_avx2::Arrays Simulation::sweep_pair_arrays(const SphereView& sv)
           reinterpret_cast<double*>(pair_results_.data()),
           reinterpret_cast<double*>(sv.force),
           reinterpret_cast<double*>(sv.torque)};
+}
+
+sweep_avx2::MotionArrays Simulation::sweep_motion_arrays()
+{
+  Bodies& b = state_.bodies;
+  auto flat = [](std::vector<Vec3>& a) { return reinterpret_cast<double*>(a.data()); };
+  return {flat(b.position), flat(b.velocity), flat(b.spin),
+          flat(b.force),    flat(b.torque),   b.inv_inertial_mass.data(),
+          flat(b.inv_inertial_moment)};
 }
 
 template <class PairLaw>
@@ -617,13 +624,18 @@ template <class WallLaw>
 [[gnu::flatten]] void Simulation::move_particle(std::size_t i, const WallLaw& law,
                                                 const SphereView& sv, double& max_move2)
 {
+  complete_forces(i, law, sv);
+  move_sphere(i, max_move2);
+}
+
+void Simulation::move_sphere(std::size_t i, double& max_move2)
+{
   Bodies& bodies = state_.bodies;
   auto& x = bodies.position;
   auto& v = bodies.velocity;
   auto& w = bodies.spin;
   const double dt = settings_.time_step;
   const double alpha = settings_.local_damping;
-  complete_forces(i, law, sv);
   const Vec3& f = bodies.force[i];
   const Vec3& t = bodies.torque[i];
   // Central difference: v(t + dt/2) = v(t - dt/2) + a dt, x(t + dt) = x(t) + v(t + dt/2) dt.
@@ -632,7 +644,12 @@ template <class WallLaw>
   v[i] += damped(f, v[i], alpha) * (bodies.inv_inertial_mass[i] * dt);
   w[i] += damped(t, w[i], alpha) * (bodies.inv_inertial_moment[i].x() * dt);
   x[i] += v[i] * dt;
-  max_move2 = std::max(max_move2, (x[i] - neighbours_.position_at_build(i)).squaredNorm());
+  track_move(i, max_move2);
+}
+
+void Simulation::track_move(std::size_t i, double& max_move2) const
+{
+  max_move2 = std::max(max_move2, (state_.bodies.position[i] - neighbours_.position_at_build(i)).squaredNorm());
 }
 
 template <class PairLaw, class WallLaw>

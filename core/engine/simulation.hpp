@@ -204,6 +204,8 @@ private:
                                         NoCohesion>>;
   /// The kernel's view of the arrays sum_own_pairs reads and writes.
   [[nodiscard]] sweep_avx2::Arrays sweep_pair_arrays(const SphereView& sv);
+  /// The motion kernel's view of the lone spheres' arrays (Bodies).
+  [[nodiscard]] sweep_avx2::MotionArrays sweep_motion_arrays();
   /// The own pairs of spheres [first, k) for some k <= end, k > first: with the AVX2 kernels a
   /// block of them (through the pair kernel where it serves the law), else sphere first alone.
   /// Returns k.
@@ -221,6 +223,10 @@ private:
   /// Completes lone sphere i's forces, then moves it.
   template <class WallLaw>
   void move_particle(std::size_t i, const WallLaw& law, const SphereView& sv, double& max_move2);
+  /// Moves lone sphere i under its complete force and torque (central difference, local damping).
+  void move_sphere(std::size_t i, double& max_move2);
+  /// Folds lone sphere i's squared displacement since the last neighbour build into max_move2.
+  void track_move(std::size_t i, double& max_move2) const;
   /// The clumps' path: every member's contacts, then every body's motion.
   template <class PairLaw, class WallLaw>
   void compute_and_move_clumps(const PairLaw& pair_law, const WallLaw& wall_law);

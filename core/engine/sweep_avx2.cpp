@@ -1,8 +1,8 @@
 // Built with -mavx2 -ffp-contract=off (core/CMakeLists.txt); see sweep_avx2.hpp. Each
 // expression below mirrors one of the scalar code (simulation.cpp sum_own_pairs and
-// move_particle, contact/*.hpp) with its operands in the same order: IEEE arithmetic in a lane is the scalar arithmetic, so
-// the same order gives the same bits. Where the scalar code branches, the lanes compute what
-// the branch would and keep it where the branch is taken (select).
+// move_sphere, contact/*.hpp) with its operands in the same order: IEEE arithmetic in a lane is
+// the scalar arithmetic, so the same order gives the same bits. Where the scalar code branches,
+// the lanes compute what the branch would and keep it where the branch is taken (select).
 #include "engine/sweep_avx2.hpp"
 
 #include <stdexcept>
@@ -357,24 +357,10 @@ Lanes damped(const Lanes& f, const Lanes& v, const Lanes& alpha)
   return xsimd::select(v > Lanes(0.0), f - a, xsimd::select(v < Lanes(0.0), f + a, f));
 }
 
-/// One sphere, in the scalar order (the spheres past the last group of four).
-void move_sphere(const MotionArrays& m, double dt, double alpha, std::size_t i)
-{
-  auto damped1 = [alpha](double f, double v)
-  { return v > 0.0 ? f - alpha * std::abs(f) : (v < 0.0 ? f + alpha * std::abs(f) : f); };
-  const double step_v = m.inv_mass[i] * dt;
-  const double step_w = m.inv_moment[3 * i] * dt;
-  for (std::size_t c = 3 * i; c < 3 * i + 3; ++c)
-  {
-    m.velocity[c] += damped1(m.force[c], m.velocity[c]) * step_v;
-    m.spin[c] += damped1(m.torque[c], m.spin[c]) * step_w;
-    m.position[c] += m.velocity[c] * dt;
-  }
-}
 } // namespace
 
-void move_spheres(const MotionArrays& m, double dt, double alpha, std::size_t first,
-                  std::size_t last)
+std::size_t move_spheres(const MotionArrays& m, double dt, double alpha, std::size_t first,
+                         std::size_t last)
 {
   // Four spheres are twelve consecutive doubles of each Vec3 array, three lanes' worth: the
   // per-sphere factors are spread over them as (a a a b) (b b c c) (c d d d).
@@ -405,8 +391,7 @@ void move_spheres(const MotionArrays& m, double dt, double alpha, std::size_t fi
       (Lanes::load_unaligned(m.position + at) + v * step).store_unaligned(m.position + at);
     }
   }
-  for (; i < last; ++i)
-    move_sphere(m, dt, alpha, i);
+  return i;
 }
 } // namespace shearbox::sweep_avx2
 
@@ -424,7 +409,7 @@ void sum_own_pairs(const Arrays&, const RollingLinearLaw&, std::size_t, std::siz
   throw std::logic_error("sweep_avx2::sum_own_pairs: this build has no AVX2 kernel");
 }
 
-void move_spheres(const MotionArrays&, double, double, std::size_t, std::size_t)
+std::size_t move_spheres(const MotionArrays&, double, double, std::size_t, std::size_t)
 {
   throw std::logic_error("sweep_avx2::move_spheres: this build has no AVX2 kernel");
 }

@@ -3,7 +3,7 @@
 // the pair contacts of a block of owner spheres under the reference study's law (linear normal
 // spring, Coulomb friction, rolling resistance linear; no dashpots, no cohesion), and the lone
 // spheres' central-difference update. Each does, lane by lane, exactly the arithmetic of the
-// scalar code (Simulation::sum_own_pairs with that law, Simulation::move_particle), operation
+// scalar code (Simulation::sum_own_pairs with that law, Simulation::move_sphere), operation
 // for operation and in the same order (no fused multiply-add: its source file is built with
 // -mavx2 and -ffp-contract=off), so the results are bit-identical to the scalar loops'
 // (tests/test_sweep_avx2.cpp).
@@ -67,9 +67,10 @@ inline constexpr std::size_t max_block_pairs = 256;
 void sum_own_pairs(const Arrays& arrays, const RollingLinearLaw& law, std::size_t first,
                    std::size_t last);
 
-/// The central-difference update of lone spheres [first, last) under their complete forces
-/// and torques, PFC local damping `alpha` (Simulation::move_particle after its force sums):
-/// v += damped(F) dt / m, w += damped(T) dt / I, x += v dt. Call only where available().
-void move_spheres(const MotionArrays& arrays, double dt, double alpha, std::size_t first,
-                  std::size_t last);
+/// The central-difference update of lone spheres under their complete forces and torques, PFC
+/// local damping `alpha` (Simulation::move_sphere): v += damped(F) dt / m, w += damped(T) dt / I,
+/// x += v dt, for the whole groups of four in [first, last). Returns the first sphere it left
+/// (last minus the remainder), for the caller's scalar update. Call only where available().
+[[nodiscard]] std::size_t move_spheres(const MotionArrays& arrays, double dt, double alpha,
+                                       std::size_t first, std::size_t last);
 } // namespace shearbox::sweep_avx2
