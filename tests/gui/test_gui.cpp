@@ -50,6 +50,16 @@ Parameters short_demo()
   return p;
 }
 
+/// The quick box sheared 12 mm, twelve times the short run's shear, for the tests that pause,
+/// stop or reset a run: on a fast machine the short run could end before the command reached it
+/// (seen: `stop` after `resume` found the run complete). They never run it to its end.
+Parameters long_demo()
+{
+  Parameters p = load_config(demo);
+  apply_overrides(p, {"test.shear_displacement=0.012", "test.snapshot_displacements=[0]"});
+  return p;
+}
+
 /// A wait in ms, stretched by SHEARBOX_TEST_TIME_FACTOR (set for sanitizer builds, where the
 /// engine runs several times slower).
 int patience(int ms)
@@ -109,7 +119,7 @@ private slots:
   {
     gui::SimulationController c;
     QCOMPARE(c.state(), RunState::Idle);
-    c.start(short_demo());
+    c.start(long_demo());
     QCOMPARE(c.state(), RunState::Running);
     QTRY_VERIFY_WITH_TIMEOUT(c.progress().has_value(), patience(20000));
 
@@ -146,26 +156,26 @@ private slots:
     gui::SimulationController c;
     for (int delay_ms : {0, 50, 400})
     {
-      c.start(short_demo());
+      c.start(long_demo());
       QTest::qWait(delay_ms);
       c.reset(); // joins the worker; must not hang or crash in any stage
       QCOMPARE(c.state(), RunState::Idle);
       QVERIFY(!c.latest_snapshot());
     }
     // Reset while paused, and stop while paused.
-    c.start(short_demo());
+    c.start(long_demo());
     c.pause();
     QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, patience(20000));
     c.reset();
     QCOMPARE(c.state(), RunState::Idle);
-    c.start(short_demo());
+    c.start(long_demo());
     c.pause();
     QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Paused, patience(20000));
     c.stop();
     QTRY_COMPARE_WITH_TIMEOUT(c.state(), RunState::Finished, patience(10000));
     // A controller destroyed mid-run stops and joins its worker.
     auto doomed = std::make_unique<gui::SimulationController>();
-    doomed->start(short_demo());
+    doomed->start(long_demo());
     QTest::qWait(100);
     doomed.reset();
   }
