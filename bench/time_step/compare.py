@@ -2,6 +2,8 @@
 """Side by side: the curve features of a study's cases at several time-step factors, grouped by
 normal stress, with the mean and the scatter between packings, and each factor's difference from
 the smallest one in standard errors of a difference of means. Reads the study's own index (DIR/study.csv, written by `shearbox study`).
+Any column of study.csv may be the key: a numeric one sorts its values (the smallest is the
+reference), another (`--key case`) keeps them in the study's order (the first is the reference).
 
     bench/time_step/compare.py DIR [--key solver.safety_factor]
 """
@@ -12,6 +14,7 @@ import statistics
 import sys
 
 FEATURES = [
+    ("initial_porosity", "n0", "{:.3f}"),
     ("peak_stress_ratio", "peak τ/σn", "{:.3f}"),
     ("peak_displacement_mm", "at (mm)", "{:.2f}"),
     ("residual_stress_ratio", "residual τ/σn", "{:.3f}"),
@@ -38,19 +41,38 @@ def main():
     if incomplete:
         sys.exit("compare.py: cases not complete: " + ", ".join(incomplete))
 
-    stresses = sorted({float(r["test.normal_stress"]) for r in rows})
-    levels = sorted({float(r[args.key]) for r in rows})
+    def stress_of(r):
+        # A stress set for the whole study is not a column: the servo's mean stands for it.
+        if "test.normal_stress" in r:
+            return float(r["test.normal_stress"])
+        return round(float(r["mean_normal_stress_kPa"])) * 1e3
+
+    stresses = sorted({stress_of(r) for r in rows})
+
+    def level_of(r):
+        try:
+            return float(r[args.key])
+        except ValueError:
+            return r[args.key]
+
+    keyed = [level_of(r) for r in rows]
+    numeric = all(isinstance(v, float) for v in keyed)
+    levels = sorted(set(keyed)) if numeric else list(dict.fromkeys(keyed))
     if len(levels) < 2:
         sys.exit(f"compare.py: needs two values of {args.key} or more, found {levels}")
     reference = levels[0]
-    header = " | ".join(f"{level:g}: seeds; mean ± sd" for level in levels)
-    versus = " | ".join(f"{level:g} − {reference:g}" for level in levels[1:])
+
+    def name(level):
+        return f"{level:g}" if numeric else level
+
+    header = " | ".join(f"{name(level)}: seeds; mean ± sd" for level in levels)
+    versus = " | ".join(f"{name(level)} − {name(reference)}" for level in levels[1:])
     print(f"| σn (kPa) | feature ({args.key}) | {header} | {versus} |")
     print("|---|---|" + "---|" * (2 * len(levels) - 1))
     for stress in stresses:
         for column, label, fmt in FEATURES:
             groups = [[float(r[column]) for r in rows
-                       if float(r["test.normal_stress"]) == stress and float(r[args.key]) == level]
+                       if stress_of(r) == stress and level_of(r) == level]
                       for level in levels]
             cells = []
             for values in groups:
