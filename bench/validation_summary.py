@@ -1,25 +1,20 @@
 #!/usr/bin/env python3
 """The rows of docs/validation_runs.md from one run's curves.csv, by that file's definitions:
-porosity, height change and coordination number at the start of shear; peak = largest tau/sigma_n;
+porosity and coordination number at the start of shear; peak = largest tau/sigma_n;
 residual = mean tau over mean sigma_n between 7.2 and 8 mm (or the last tenth of a shorter run);
 contraction = lowest cap position below its height at the start of shear; dilation = the highest
 above it; final = the cap at the last point; tau and the cap at a list of displacements; the mean
-sigma_n over the shear and its largest excursion; the steps of each stage (the wall time is in
-`shearbox info RUN/results.h5`).
+sigma_n over the shear and its largest excursion; the steps of each stage the file holds (the
+wall time is in `shearbox info RUN/results.h5`).
 
     bench/validation_summary.py RUN/curves.csv [--at 0.1,0.3,0.5,1,2,4,6,8]
 """
 import argparse
-import csv
+import os
 import sys
 
-
-def interpolate(points, x):
-    """Linear interpolation of (u, value) points, u increasing; None outside them."""
-    for (u0, v0), (u1, v1) in zip(points, points[1:]):
-        if u0 <= x <= u1:
-            return v0 + (v1 - v0) * (x - u0) / (u1 - u0) if u1 > u0 else v1
-    return None
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from curves_csv import interpolate, read_rows  # noqa: E402 (bench/curves_csv.py)
 
 
 def main():
@@ -28,12 +23,9 @@ def main():
     parser.add_argument("--at", default="0.1,0.3,0.5,0.74,1,2,3,4,5,6,7,8")
     args = parser.parse_args()
     try:
-        with open(args.curves, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
+        rows = read_rows(args.curves)
+    except (OSError, ValueError) as e:
         sys.exit(f"validation_summary.py: {e}")
-    if not rows or "stage" not in rows[0]:
-        sys.exit(f"validation_summary.py: {args.curves} is not a shearbox curves.csv")
     shear = [r for r in rows if r["stage"] == "shear"]
     if len(shear) < 2:
         sys.exit(f"validation_summary.py: {args.curves} has fewer than two shear points")
@@ -71,24 +63,24 @@ def main():
     j = max(range(len(rise)), key=rise.__getitem__)
     print(f"dilation           {rise[j]:+.3f} mm at {u[j]:.2f} mm; final {rise[-1]:+.3f} mm at {u[-1]:.2f} mm")
     tau_at, rise_at = [], []
+    tau_points, rise_points = list(zip(u, tau)), list(zip(u, rise))
     for x in (float(a) for a in args.at.split(",")):
-        t = interpolate(list(zip(u, tau)), x)
-        c = interpolate(list(zip(u, rise)), x)
+        t = interpolate(tau_points, x)
+        c = interpolate(rise_points, x)
         if t is not None:
             tau_at.append(f"{x:g}: {t:.1f}")
             rise_at.append(f"{x:g}: {c:+.3f}")
     print("tau at mm (kPa)    " + " / ".join(tau_at))
     print("cap rise at mm     " + " / ".join(rise_at))
-    stages = []
+    stages = []  # [name, its first row, its last row], in order
     for r in rows:
         if not stages or stages[-1][0] != r["stage"]:
             stages.append([r["stage"], r, r])
         stages[-1][2] = r
-    previous_step = 0
-    for name, _, last in stages:
-        step, time = int(float(last["step"])), col(last, "time_s")
-        print(f"stage {name:<13}to step {step} ({step - previous_step} steps), simulated time {time:.4f} s")
-        previous_step = step
+    for name, first_row, last_row in stages:
+        begin, end = int(float(first_row["step"])), int(float(last_row["step"]))
+        print(f"stage {name:<13}steps {begin} to {end} ({end - begin} steps), "
+              f"simulated time {col(first_row, 'time_s'):.4f} to {col(last_row, 'time_s'):.4f} s")
 
 
 if __name__ == "__main__":

@@ -6,29 +6,28 @@ mean ± sd over the packing seeds (read from DIR/study.csv and each case's curve
     bench/rolling_damping/at_displacements.py DIR
 """
 import csv
+import os
 import statistics
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from curves_csv import interpolate, read_rows  # noqa: E402 (bench/curves_csv.py)
 
 AT_MM = [0.5, 1.0, 1.5, 2.0]
 
 
-def interpolate(points, x):
-    """Linear interpolation of (u, value) points, u increasing; None beyond the last point."""
-    for (u0, v0), (u1, v1) in zip(points, points[1:]):
-        if u0 <= x <= u1:
-            return v0 + (v1 - v0) * (x - u0) / (u1 - u0) if u1 > u0 else v1
-    return None
-
-
 def case_row(folder):
     ratio, rise = [], []
-    with open(f"{folder}/curves.csv", newline="") as f:
-        for r in csv.DictReader(f):
-            if r["stage"] != "shear":
-                continue
-            u = float(r["shear_displacement_mm"])
-            ratio.append((u, float(r["shear_stress_kPa"]) / float(r["normal_stress_kPa"])))
-            rise.append((u, float(r["vertical_displacement_mm"])))
+    try:
+        rows = read_rows(f"{folder}/curves.csv")
+    except (OSError, ValueError) as e:
+        sys.exit(f"at_displacements.py: {e}")
+    for r in rows:
+        if r["stage"] != "shear":
+            continue
+        u = float(r["shear_displacement_mm"])
+        ratio.append((u, float(r["shear_stress_kPa"]) / float(r["normal_stress_kPa"])))
+        rise.append((u, float(r["vertical_displacement_mm"])))
     values = [interpolate(ratio, x) for x in AT_MM] + [interpolate(rise, AT_MM[-1])]
     if any(v is None for v in values):
         sys.exit(f"at_displacements.py: {folder} was not sheared to {AT_MM[-1]} mm")
