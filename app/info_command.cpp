@@ -51,6 +51,8 @@ int print_info(const std::string& path, bool all_parameters, bool json)
                  : 0.0);
   if (i.density_scale != 1.0)
     fmt::print("  DENSITY SCALING   x{:g}\n", i.density_scale);
+  for (const std::string& warning : split_lines(i.warnings))
+    fmt::print("  WARNING           {}\n", warning);
   fmt::print("  test              sigma_n target {:.4g} kPa, shear {:.4g} mm at {:.4g} m/s\n",
              p.real("test.normal_stress") / 1e3, p.real("test.shear_displacement") * 1e3,
              p.real("test.shear_velocity"));

@@ -8,6 +8,7 @@
 #include "figure/figure_renderer.hpp"
 #include "io/atomic_file.hpp"
 #include "io/lab_reference.hpp"
+#include "protocol/run_result.hpp"
 #include "study/claims.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
@@ -377,14 +378,22 @@ int report(const ReportOptions& o)
       continue;
     }
     const CurveSummary& s = c.record->summary;
-    page << fmt::format("<tr><td>{}</td><td class=l>{}</td><td>complete</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.1f}</td><td>{:.2f}</td>"
+    page << fmt::format("<tr><td>{}</td><td class=l>{}</td><td>{}</td><td>{:.3f}</td><td>{:.3f}</td><td>{:.1f}</td><td>{:.2f}</td>"
                         "<td>{:.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.2f}</td><td>{:.1f}</td></tr>\n",
-                        c.index, html(c.name), s.initial_porosity, s.peak_stress_ratio, s.peak_shear_stress / 1e3,
+                        c.index, html(c.name), c.record->warnings.empty() ? "complete" : "complete, warned",
+                        s.initial_porosity, s.peak_stress_ratio, s.peak_shear_stress / 1e3,
                         1e3 * s.peak_displacement, s.residual_stress_ratio, 1e3 * s.max_contraction,
                         1e3 * s.final_vertical_displacement, s.mean_normal_stress / 1e3, c.record->wall_seconds / 60);
   }
   page << "</table>\n<p>Residual: the mean over the last fifth of the shear. Contraction: the cap's lowest point below "
           "where it started. Every number of every case is in its cases/&lt;name&gt;/summary.json and curves.csv.</p>\n";
+  std::string warned; // a specimen off its porosity target, a stage that gave up: the reader should know
+  for (const CaseResult& c : cases)
+    if (c.record)
+      for (const std::string& warning : split_lines(c.record->warnings))
+        warned += fmt::format("<li>{} {}: {}</li>\n", c.index, html(c.name), html(warning));
+  if (!warned.empty())
+    page << "<h3>Warnings</h3>\n<ul>\n" << warned << "</ul>\n";
 
   page << "<h2>Figures</h2>\n";
   for (const Figure& f : curves)

@@ -9,7 +9,10 @@
 #include "gap/gap_candidates.hpp"
 #include "gap/gap_diagnosis.hpp"
 #include "gap/gap_fit.hpp"
+#include "gap/gap_signature.hpp"
 #include "gap/lab_dataset.hpp"
+#include "io/curves_csv.hpp"
+#include "study/case_record.hpp"
 #include "util/error.hpp"
 
 #include <gtest/gtest.h>
@@ -433,6 +436,35 @@ TEST(GapCandidates, AFitRangeBeyondTheParametersOwnIsRefused)
   {
     EXPECT_TRUE(mentions(e.what(), {"c.toml:3", "[0, 1.5]", "material.rolling_damping"})) << e.what();
   }
+}
+
+TEST(GapSignature, ARunThatWarnedCarriesItsWarningsIntoTheSignature)
+{
+  // One baseline case as `shearbox study` leaves it: its place, its record and its curve.
+  const TempDir dir;
+  const fs::path c = dir / "cases/baseline/normal_stress=40000_seed=1";
+  fs::create_directories(c);
+  std::ofstream(c / "case.toml") << "index = 0\nname = 'baseline/normal_stress=40000_seed=1'\nstudy = 'baseline'\n";
+  CaseRecord record;
+  record.status = "complete";
+  record.warnings = "porosity 0.4301 at generation friction 0.1, below the target 0.444 - 0.005: the last "
+                    "friction step compacted more than expected";
+  write_case_record(c / "status.toml", record);
+  std::vector<CurvePoint> curve(3);
+  for (std::size_t k = 0; k < curve.size(); ++k)
+  {
+    curve[k].stage = 3; // shear
+    curve[k].shear_displacement = 1e-3 * double(k);
+    curve[k].shear_stress = 30e3;
+    curve[k].normal_stress = 40e3;
+  }
+  write_curves_csv(c / "curves.csv", curve, false);
+  SignatureRequest request;
+  request.stresses = {40e3};
+  request.seeds = {1};
+  const SignatureRuns runs = read_signature_runs(request, dir.path());
+  ASSERT_TRUE(runs.baseline.at(0).at(0).ok()) << runs.baseline[0][0].error;
+  EXPECT_EQ(runs.baseline[0][0].warnings, record.warnings);
 }
 
 TEST(GapBlindBenchmark, NoSourceOfShearboxNamesTheAnswerKey)

@@ -69,6 +69,7 @@ TEST(PorosityControl, ReachesTheTargetWithinTheToleranceByLoweringTheFriction)
   EXPECT_GT(test.progress().generation_friction, 0.0);
   EXPECT_TRUE(log.said("reached at generation friction")) << log.messages.back();
   EXPECT_FALSE(log.said("warning"));
+  EXPECT_EQ(test.checkpoint().result.info.warnings, "");
 }
 
 TEST(PorosityControl, AClumpSpecimenReachesItsTargetToo)
@@ -94,10 +95,20 @@ TEST(PorosityControl, AStartAlreadyDenserThanTheTargetIsReported)
   p.set("specimen.generation_porosity", 0.6);
   MessageLog log;
   DirectShearProtocol test(p, &log);
-  const double n = consolidated_porosity(test);
-  EXPECT_LT(n, 0.515);
+  const RunResult r = test.run(RunLimit{Stage::Consolidation, std::nullopt});
+  EXPECT_LT(r.curve.back().porosity, 0.515);
   EXPECT_EQ(test.progress().porosity_trials, 1);
-  EXPECT_TRUE(log.said("already too dense")) << (log.messages.empty() ? "" : log.messages.back());
+  EXPECT_TRUE(log.said("warning: porosity")) << (log.messages.empty() ? "" : log.messages.back());
+  EXPECT_TRUE(log.said("already too dense"));
+  // The results keep it, and so does a checkpoint, for a run continued from it.
+  EXPECT_EQ(r.info.warnings.rfind("porosity ", 0), 0u) << r.info.warnings;
+  EXPECT_NE(r.info.warnings.find("already too dense"), std::string::npos);
+  std::random_device random;
+  const fs::path path = fs::temp_directory_path() / ("shearbox_warned_" + std::to_string(random()) + ".h5");
+  write_checkpoint(path, test.checkpoint());
+  EXPECT_EQ(read_checkpoint(path).result.info.warnings, test.checkpoint().result.info.warnings);
+  EXPECT_EQ(DirectShearProtocol(read_checkpoint(path)).checkpoint().result.info.warnings, r.info.warnings);
+  fs::remove(path);
 }
 
 TEST(PorosityControl, ATargetDenserThanZeroFrictionPacksEndsThereAndSaysSo)

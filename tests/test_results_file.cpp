@@ -188,7 +188,8 @@ RunResult make_result()
   result.parameters = changed_parameters();
   result.info = {
     "0.1.0-test", "complete", "2024-05-01T12:00:00Z", 5, 1.5e-7, 5e-7, 1.0, 2, 12.5, 4321,
-    0.0241,       3.3e-5,          4.25,    1234
+    0.0241,       3.3e-5,          4.25,    1234,
+    "porosity 0.4301 at generation friction 0.12, below the target 0.444 - 0.005\nconsolidation did not converge"
   };
   for (int i = 0; i < 8; ++i)
     result.curve.push_back(make_point(100 * i, std::min(i / 2, 3)));
@@ -215,6 +216,7 @@ void expect_same(const RunInfo& a, const RunInfo& b)
   EXPECT_EQ(a.solid_volume, b.solid_volume);
   EXPECT_EQ(a.preparation_seconds, b.preparation_seconds);
   EXPECT_EQ(a.preparation_steps, b.preparation_steps);
+  EXPECT_EQ(a.warnings, b.warnings);
 }
 
 void expect_same(const Snapshot& a, const Snapshot& b)
@@ -472,10 +474,12 @@ TEST_F(ResultsFileTest, AFileFromBeforeThePreparationTimeReadsItAsZero)
     H5::H5File h5(path.string(), H5F_ACC_RDWR);
     h5.openGroup("run").removeAttr("preparation_seconds");
     h5.openGroup("run").removeAttr("preparation_steps");
+    h5.openGroup("run").removeAttr("warnings");
   }
   const RunResult read = read_results(path);
   EXPECT_EQ(read.info.preparation_seconds, 0.0);
   EXPECT_EQ(read.info.preparation_steps, 0);
+  EXPECT_EQ(read.info.warnings, ""); // a file from before warnings were kept warned of nothing
   EXPECT_EQ(read.info.steps, written.info.steps);
   {
     H5::H5File h5(path.string(), H5F_ACC_RDWR);

@@ -207,6 +207,22 @@ TEST(StudyCli, AFailingCaseIsReportedAndTheOthersRun)
   EXPECT_TRUE(mentions(again.err, {"2/3 complete, 1 failed; 0 running"}));
 }
 
+TEST(StudyCli, ACaseThatWarnedSaysSoInTheIndexTheSummaryAndTheResults)
+{
+  const TempDir dir;
+  // Equilibration given 100 steps: it stops short of equilibrium, says so, and the case goes on.
+  write(dir, "s.toml", study_text("s", short_cases + "specimen.max_equilibrium_steps = 100\n[[case]]\nname = \"hurried\"\n"));
+  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  const std::string csv = read_file(dir / "out/study.csv");
+  EXPECT_TRUE(mentions(csv, {"wall_seconds,warnings,error\n", "s/hurried,s,hurried,complete", "equilibration stopped after"})) << csv;
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/hurried/log.txt"), {"warning: equilibration stopped after"}));
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/hurried/summary.json"), {"\"warnings\"", "equilibration stopped after"}));
+  const Outcome info = run_shearbox(dir.path(), {"info", "out/cases/s/hurried/results.h5"});
+  ASSERT_EQ(info.exit_code, 0) << shown(info);
+  EXPECT_TRUE(mentions(info.out, {"WARNING           equilibration stopped after"})) << info.out;
+}
+
 TEST(StudyCli, AStudyKilledAtARandomMomentContinuesWithoutRecomputingAndGivesTheSameCurves)
 {
   const TempDir dir;

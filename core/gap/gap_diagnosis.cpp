@@ -1,6 +1,7 @@
 #include "gap/gap_diagnosis.hpp"
 
 #include "gap/gap_signature.hpp"
+#include "protocol/run_result.hpp"
 #include "io/config.hpp"
 #include "io/atomic_file.hpp"
 #include "study/claims.hpp"
@@ -9,6 +10,7 @@
 #include "util/stable_digest.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -239,6 +241,10 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
                                         c.name, g.stresses[i] / 1e3, in.seeds[j], t.error));
           continue;
         }
+        if (!t.warnings.empty())
+          g.notes.push_back(fmt::format("The probe {} = {} of `{}` at {} kPa on seed {} warned: {}.", p.key,
+                                        probe.value, c.name, g.stresses[i] / 1e3, in.seeds[j],
+                                        fmt::join(split_lines(t.warnings), "; ")));
         const FeatureValues f = curve_features(shear_curve(t.curve), in.range[i]);
         FeatureValues d(nf, nan);
         for (std::size_t k = 0; k < nf; ++k)
@@ -586,6 +592,11 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
           ++n;
         }
     baseline_porosity /= double(n); // at least seed one at every stress ran (checked above)
+    for (std::size_t i = 0; i < ns; ++i)
+      for (std::size_t j = 0; j < runs.baseline[i].size(); ++j)
+        if (!runs.baseline[i][j].warnings.empty())
+          g.notes.push_back(fmt::format("The model's run at {} kPa on seed {} warned: {}.", g.stresses[i] / 1e3,
+                                        o.seeds[j], fmt::join(split_lines(runs.baseline[i][j].warnings), "; ")));
   }
   const AxisInputs inputs{candidates, model, runs, range, baseline_by_seed, scatter, o.seeds, baseline_porosity};
   for (std::size_t ci = 0; ci < candidates.size(); ++ci)

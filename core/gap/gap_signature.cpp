@@ -162,6 +162,7 @@ SignatureRuns read_signature_runs(const SignatureRequest& r, const fs::path& dir
     {
       t.curve = found->second->curve;
       t.initial_porosity = found->second->record->summary.initial_porosity;
+      t.warnings = found->second->record->warnings;
       if (t.curve.empty())
         t.error = "its curves.csv is missing";
     }

@@ -44,7 +44,8 @@ struct SimulatedTest
 {
   std::vector<CurvePoint> curve;
   double initial_porosity = 0.0;
-  std::string error; ///< why it failed, if it did
+  std::string error;    ///< why it failed, if it did
+  std::string warnings; ///< what its run warned of (RunInfo::warnings), e.g. a porosity off its target
   [[nodiscard]] bool ok() const { return !curve.empty(); }
 };
 

@@ -230,7 +230,8 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("solver.safety_factor", 0.5, "-",
                    "Automatic time step = factor * the single-contact critical step of the lightest "
                    "grain at a wall, min(sqrt(m / k_n), sqrt(I / 2 k_s R^2)); a shaken packing at "
-                   "160 kPa stays stable to 1.5, but 0.75 already lowers the peak (docs/time_step.md)",
+                   "160 kPa stays stable to 1.5; 0.75 runs 1.5 x faster with the same peak and "
+                   "dilation, but every documented number is at 0.5 (docs/time_step.md)",
                    1e-4, 1.0));
   t.push_back(real("solver.density_scale", 1.0, "-",
                    "Inertial mass multiplier (density scaling, 1 = off); gravity uses real mass",

@@ -84,9 +84,9 @@ std::string curve_problem(const std::vector<CurvePoint>& curve)
   return {};
 }
 
-const std::array<RunAttribute, 14>& run_attributes()
+const std::array<RunAttribute, 15>& run_attributes()
 {
-  static const std::array<RunAttribute, 14> attributes = { {
+  static const std::array<RunAttribute, 15> attributes = { {
     { "shearbox_version", "-", &RunInfo::shearbox_version },
     { "status", "-", &RunInfo::status },
     { "created", "-", &RunInfo::created },
@@ -101,6 +101,7 @@ const std::array<RunAttribute, 14>& run_attributes()
     { "solid_volume", "m^3", &RunInfo::solid_volume },
     { "preparation_seconds", "s", &RunInfo::preparation_seconds, true },
     { "preparation_steps", "-", &RunInfo::preparation_steps, true },
+    { "warnings", "-", &RunInfo::warnings, true },
   } };
   return attributes;
 }

@@ -35,10 +35,10 @@ struct RunAttribute
   const char* name;
   const char* unit;
   Field field;
-  /// Added after files were first written: a file without it reads as zero.
+  /// Added after files were first written: a file without it reads as zero (text: empty).
   bool absent_reads_as_zero = false;
 };
 
 /// Every RunInfo member, in file order.
-const std::array<RunAttribute, 14>& run_attributes();
+const std::array<RunAttribute, 15>& run_attributes();
 } // namespace shearbox::results_schema

@@ -16,6 +16,10 @@ std::string summary_json(const RunResult& result)
   for (const ParameterSpec& spec : parameter_table())
     insert_value(parameters, spec.key, result.parameters.value(spec.key));
 
+  toml::array warnings;
+  for (const std::string& line : split_lines(i.warnings))
+    warnings.push_back(line);
+
   const CurveSummary s = summarize_curve(result.curve);
   toml::table summary{
     {"has_shear", s.has_shear},
@@ -44,6 +48,7 @@ std::string summary_json(const RunResult& result)
     {"wall_seconds", i.wall_seconds},
     {"preparation_seconds", i.preparation_seconds},
     {"preparation_steps", i.preparation_steps},
+    {"warnings", std::move(warnings)},
     {"threads", i.threads},
     {"time_step_s", i.time_step},
     {"specimen_height_m", i.specimen_height},

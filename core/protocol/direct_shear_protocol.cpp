@@ -285,6 +285,14 @@ void DirectShearProtocol::announce() const
       info.density_scale));
 }
 
+void DirectShearProtocol::warn(const std::string& text)
+{
+  std::string& kept = result_.info.warnings;
+  kept += (kept.empty() ? "" : "\n") + text;
+  if (observer_)
+    observer_->on_message("warning: " + text);
+}
+
 double DirectShearProtocol::solid_volume() const
 {
   const Spheres& spheres = simulation_->spheres();
@@ -568,8 +576,8 @@ bool DirectShearProtocol::porosity_search_done()
   if (n <= target + tolerance)
   {
     if (n < target - tolerance)
-      say(fmt::format(
-        "warning: porosity {:.4f} at generation friction {:.3g}, below the target {:.4g} - {:.3g}{}",
+      warn(fmt::format(
+        "porosity {:.4f} at generation friction {:.3g}, below the target {:.4g} - {:.3g}{}",
         n, friction, target, tolerance,
         progress_.porosity_trials == 1
           ? ": the first packing is already too dense; raise specimen.generation_friction (or "
@@ -584,11 +592,11 @@ bool DirectShearProtocol::porosity_search_done()
   }
   if (friction == 0.0)
   {
-    say(fmt::format("warning: porosity {:.4f} at zero generation friction is the densest this "
-                    "preparation reaches, above the target {:.4g} + {:.3g}; the specimen is sheared "
-                    "at this porosity (larger boxes, smaller grains, specimen.method = distribute "
-                    "or lower specimen.generation_rolling_friction pack denser)",
-                    n, target, tolerance));
+    warn(fmt::format("porosity {:.4f} at zero generation friction is the densest this "
+                     "preparation reaches, above the target {:.4g} + {:.3g}; the specimen is sheared "
+                     "at this porosity (larger boxes, smaller grains, specimen.method = distribute "
+                     "or lower specimen.generation_rolling_friction pack denser)",
+                     n, target, tolerance));
     return true;
   }
   // Lowering the friction of a packing held at sigma_n lets it compact further and never looser
@@ -748,18 +756,18 @@ void DirectShearProtocol::leave_stage()
       sim.calm();
       break;
     case Stage::Equilibration:
-      if (!progress_.converged && observer_)
-        observer_->on_message(fmt::format(
-          "warning: equilibration stopped after {} steps without reaching an unbalanced-force "
+      if (!progress_.converged)
+        warn(fmt::format(
+          "equilibration stopped after {} steps without reaching an unbalanced-force "
           "ratio of {:g} (sigma_n = {:.4g} kPa); raise specimen.max_equilibrium_steps if this "
           "matters",
           progress_.stage_steps, parameters_.real("specimen.equilibrium_ratio"), cap_stress() / 1e3));
       record();
       break;
     case Stage::Consolidation:
-      if (!progress_.converged && observer_)
-        observer_->on_message(fmt::format(
-          "warning: consolidation did not converge in {} steps (sigma_n = {:.4g} kPa, target "
+      if (!progress_.converged)
+        warn(fmt::format(
+          "consolidation did not converge in {} steps (sigma_n = {:.4g} kPa, target "
           "{:.4g} kPa); shearing anyway",
           progress_.stage_steps, cap_stress() / 1e3, servo_.target / 1e3));
       record();

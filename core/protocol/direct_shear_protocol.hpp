@@ -92,6 +92,8 @@ public:
 private:
   DirectShearProtocol(const Parameters& parameters, RunObserver* observer, ShearBox box);
   void announce() const;
+  /// Tells the observer "warning: <text>" and keeps the text in the run's info (RunInfo::warnings).
+  void warn(const std::string& text);
   /// Sets what the engine runs with in the current stage (contact law, gravity, servo limits):
   /// a function of the stage and its progress, so a resumed run sets the same.
   void apply_stage_settings();

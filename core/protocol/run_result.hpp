@@ -6,6 +6,7 @@
 #include "measure/curve_point.hpp"
 #include "measure/snapshot.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,7 +32,24 @@ struct RunInfo
   /// count when shear began (0 until then, and in files written before they were kept).
   double preparation_seconds = 0.0;
   std::int64_t preparation_steps = 0;
+  /// What the run warned of, one line each, without the "warning: " (empty: nothing): a specimen
+  /// off its porosity target, a stage that gave up. Kept with the results, so that a curve whose
+  /// specimen is not what its configuration asked for says so wherever it is read.
+  std::string warnings;
 };
+
+/// Text of lines, such as RunInfo::warnings, split into them.
+inline std::vector<std::string> split_lines(const std::string& text)
+{
+  std::vector<std::string> lines;
+  for (std::size_t begin = 0; begin < text.size();)
+  {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    lines.push_back(text.substr(begin, end - begin));
+    begin = end + 1;
+  }
+  return lines;
+}
 
 struct RunResult
 {

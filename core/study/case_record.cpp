@@ -32,6 +32,7 @@ void write_case_record(const std::filesystem::path& path, const CaseRecord& r)
   toml::table root{
     {"status", r.status},          {"error", r.error},       {"wall_seconds", r.wall_seconds},
     {"particles", r.particles},    {"steps", r.steps},       {"finished", r.finished},
+    {"warnings", r.warnings},
     {"summary", std::move(summary)},
   };
   std::ostringstream text;
@@ -62,6 +63,7 @@ std::optional<CaseRecord> read_case_record(const std::filesystem::path& path)
   r.particles = root["particles"].value_or(std::int64_t(0));
   r.steps = root["steps"].value_or(std::int64_t(0));
   r.finished = root["finished"].value_or(std::string());
+  r.warnings = root["warnings"].value_or(std::string());
   const auto s = root["summary"];
   CurveSummary& c = r.summary;
   c.has_shear = s["has_shear"].value_or(false);

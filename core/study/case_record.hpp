@@ -18,6 +18,7 @@ struct CaseRecord
   std::int64_t particles = 0;
   std::int64_t steps = 0;
   std::string finished;     ///< ISO 8601 UTC time the record was written
+  std::string warnings;     ///< the run's warnings, one per line (RunInfo::warnings)
   CurveSummary summary;     ///< of a complete case
 };
 

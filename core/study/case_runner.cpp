@@ -152,6 +152,7 @@ CaseRecord run_case(const StudyCase& c, const Parameters& parameters, const Case
   r.wall_seconds = result.info.wall_seconds;
   r.particles = result.info.particle_count;
   r.steps = result.info.steps;
+  r.warnings = result.info.warnings;
   r.summary = summarize_curve(result.curve);
   if (r.status != "complete")
   {

@@ -2,11 +2,13 @@
 
 #include "io/atomic_file.hpp"
 #include "io/toml_value.hpp"
+#include "protocol/run_result.hpp"
 #include "study/case_runner.hpp"
 #include "study/study_runner.hpp"
 #include "util/iso_time.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <set>
@@ -44,7 +46,7 @@ void write_study_index(const std::filesystem::path& out, const std::string& stud
     csv << ',' << key;
   csv << ",status,peak_shear_stress_kPa,peak_stress_ratio,peak_displacement_mm,residual_shear_stress_kPa,"
          "residual_stress_ratio,mean_normal_stress_kPa,max_normal_stress_excursion,initial_porosity,"
-         "max_contraction_mm,max_dilation_mm,max_dilation_rate,final_vertical_displacement_mm,wall_seconds,error\n";
+         "max_contraction_mm,max_dilation_mm,max_dilation_rate,final_vertical_displacement_mm,wall_seconds,warnings,error\n";
   for (const StudyCase& c : cases)
   {
     const CaseFiles files(case_directory(out, c));
@@ -91,11 +93,14 @@ void write_study_index(const std::filesystem::path& out, const std::string& stud
     if (record)
     {
       row.insert("wall_seconds", record->wall_seconds);
+      if (!record->warnings.empty())
+        row.insert("warnings", record->warnings);
       if (!record->error.empty())
         row.insert("error", record->error);
     }
+    const std::string warnings = record ? fmt::format("{}", fmt::join(split_lines(record->warnings), "; ")) : "";
     csv << ',' << (record ? fmt::format("{:.1f}", record->wall_seconds) : std::string()) << ','
-        << csv_field(record ? record->error : std::string()) << '\n';
+        << csv_field(warnings) << ',' << csv_field(record ? record->error : std::string()) << '\n';
     rows.push_back(std::move(row));
   }
   toml::table root{{"study_file", study_file}, {"written", iso_time_now()}, {"cases", std::move(rows)}};
