@@ -207,7 +207,7 @@ TEST(StudyCli, AFailingCaseIsReportedAndTheOthersRun)
   EXPECT_TRUE(mentions(again.err, {"2/3 complete, 1 failed; 0 running"}));
 }
 
-TEST(StudyCli, ACaseThatWarnedSaysSoInTheIndexTheSummaryAndTheResults)
+TEST(StudyCli, ACaseThatWarnedSaysSoInTheIndexTheSummaryTheResultsAndTheReport)
 {
   const TempDir dir;
   // Equilibration given 100 steps: it stops short of equilibrium, says so, and the case goes on.
@@ -221,6 +221,10 @@ TEST(StudyCli, ACaseThatWarnedSaysSoInTheIndexTheSummaryAndTheResults)
   const Outcome info = run_shearbox(dir.path(), {"info", "out/cases/s/hurried/results.h5"});
   ASSERT_EQ(info.exit_code, 0) << shown(info);
   EXPECT_TRUE(mentions(info.out, {"WARNING           equilibration stopped after"})) << info.out;
+  const Outcome report = run_shearbox(dir.path(), {"report", "out"});
+  ASSERT_EQ(report.exit_code, 0) << shown(report);
+  EXPECT_TRUE(mentions(read_file(dir / "out/report/index.html"),
+                       {"complete, warned", "<h3>Warnings</h3>", "s/hurried: equilibration stopped after"}));
 }
 
 TEST(StudyCli, AStudyKilledAtARandomMomentContinuesWithoutRecomputingAndGivesTheSameCurves)
