@@ -1,9 +1,9 @@
 #include "gap/gap_diagnosis.hpp"
 
 #include "gap/gap_signature.hpp"
-#include "protocol/run_result.hpp"
 #include "io/config.hpp"
 #include "io/atomic_file.hpp"
+#include "protocol/run_result.hpp"
 #include "study/claims.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
