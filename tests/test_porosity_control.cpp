@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 using namespace shearbox;
@@ -106,9 +107,10 @@ TEST(PorosityControl, AStartAlreadyDenserThanTheTargetIsReported)
   std::random_device random;
   const fs::path path = fs::temp_directory_path() / ("shearbox_warned_" + std::to_string(random()) + ".h5");
   write_checkpoint(path, test.checkpoint());
-  EXPECT_EQ(read_checkpoint(path).result.info.warnings, test.checkpoint().result.info.warnings);
-  EXPECT_EQ(DirectShearProtocol(read_checkpoint(path)).checkpoint().result.info.warnings, r.info.warnings);
+  RunCheckpoint saved = read_checkpoint(path);
   fs::remove(path);
+  EXPECT_EQ(saved.result.info.warnings, r.info.warnings);
+  EXPECT_EQ(DirectShearProtocol(std::move(saved)).checkpoint().result.info.warnings, r.info.warnings);
 }
 
 TEST(PorosityControl, ATargetDenserThanZeroFrictionPacksEndsThereAndSaysSo)
