@@ -233,8 +233,9 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
                    env(g.envelopes.model_residual));
   p << "<h2>Which effect</h2>\n<p>Each candidate's parameters fitted to the features at every normal stress through its "
        "signature; ranked by BIC = &chi;&sup2; + k ln n (k parameters, n observations). An effect is diagnosed only "
-       "when its BIC is at least 6 below that of <code>recalibration</code> (re-fitting the model's own parameters) "
-       "and it fits neither curve worse. The verdict comes first.</p>\n<table><tr><th class=l>candidate</th>"
+       "when its BIC is at least 6 below that of <code>recalibration</code> (re-fitting the model's own parameters: "
+       "the best by BIC of re-fitting one of them or all, so that a one-parameter effect meets a one-parameter "
+       "re-fit on equal terms) and it fits neither curve worse. The verdict comes first.</p>\n<table><tr><th class=l>candidate</th>"
        "<th class=l>fitted parameters (&plusmn; 1 sd)</th><th>explained</th><th>on &tau;</th><th>on dilation</th>"
        "<th>&chi;&sup2;</th><th>BIC</th><th>&Delta;BIC vs recalibration</th></tr>\n";
   for (const RankedEffect& e : g.effects)

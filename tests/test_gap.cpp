@@ -19,6 +19,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 
@@ -299,6 +300,70 @@ TEST(GapVerdict, AnEffectMustBeatTheRefitClearlyAndAPairMustBeatItsEffectAlone)
             "cohesion+density");
   // Not one of the pair's effects: no say.
   EXPECT_EQ(verdict({ranked({"shape", "box_gap"}, 34.3), ranked({"cohesion"}, 34.4)}), "shape+box_gap");
+}
+
+TEST(GapFit, TheNullCandidateRefitsOnlyTheParametersTheGapNeeds)
+{
+  const SignatureAxis a = linear_axis("a", 0.2, 0.1), b = linear_axis("b", 0.0, -0.1);
+  const auto one_needed = observed(a, 0.8);
+  const CandidateFit nested = fit_nested_candidate("recalibration", {"recalibration"}, {&a, &b}, one_needed);
+  ASSERT_EQ(nested.keys, std::vector<std::string>{"material.a"}) << "b is left at the model's value";
+  EXPECT_NEAR(nested.values[0], 0.8, 1e-3);
+  EXPECT_NEAR(nested.bic, fit_candidate("a", {"a"}, {&a}, one_needed).bic, 1e-9);
+  // A gap that needs both gets both.
+  std::vector<Observation> both_needed;
+  for (std::size_t s = 0; s < 2; ++s)
+    for (std::size_t k : {std::size_t(1), std::size_t(6)})
+      both_needed.push_back({s, k, 1.0 + a.at(0.6, s)[k] + b.at(0.4, s)[k], 1.0, 0.01});
+  EXPECT_EQ(fit_nested_candidate("recalibration", {"recalibration"}, {&a, &b}, both_needed).keys.size(), 2u);
+}
+
+TEST(GapVerdict, AOneParameterEffectMeetsAOneParameterRefitOnEqualTerms)
+{
+  // The lab moved one of the model's parameters (a), plus a little of feature 3 that `mimic`,
+  // an effect that otherwise looks like a, also gives. Against a two-parameter re-fit the
+  // mimic would win by ln n for free; against the re-fit of a alone it must earn its margin.
+  std::map<std::string, std::vector<SignatureAxis>> axes;
+  axes["recalibration"] = {linear_axis("a", 0.2, 0.1), linear_axis("b", 0.0, -0.1)};
+  // The mimic at a = 0.8's value gives the lab's rest exactly.
+  const auto with_mimic = [&](double rest) {
+    SignatureAxis mimic = linear_axis("mimic", 0.2, 0.1);
+    for (std::size_t v = 0; v < mimic.values.size(); ++v)
+      for (auto& at_stress : mimic.change[v])
+        at_stress[3] = rest / 0.8 * mimic.values[v];
+    axes["mimic"] = {mimic};
+  };
+  const auto lab = [&](double rest) {
+    with_mimic(rest);
+    std::vector<Observation> o;
+    for (std::size_t s = 0; s < 2; ++s)
+      for (std::size_t k = 0; k < 9; ++k)
+        o.push_back({s, k, 1.0 + axes["recalibration"][0].at(0.8, s)[k] + (k == 3 ? rest : 0.0), 1.0, 0.01});
+    return o;
+  };
+  const auto named = [](const std::vector<RankedEffect>& ranked, const std::string& name) {
+    return *std::find_if(ranked.begin(), ranked.end(), [&](const RankedEffect& e) { return e.fit.name == name; });
+  };
+  const auto verdict = [](const std::vector<RankedEffect>& ranked, const CandidateFit& null) {
+    const RankedEffect* v = choose_verdict(ranked, null, true);
+    return v ? v->fit.name : std::string("recalibration");
+  };
+  // The mimic explains a 1.3 sigma rest at each stress (chi2 3.4): more than ln 18 = 2.9 against
+  // two re-fitted parameters, but not the 6 the verdict asks against the one that is needed.
+  const std::vector<Observation> small_rest = lab(0.013);
+  const std::vector<RankedEffect> small = rank_candidates({"recalibration", "mimic"}, axes, small_rest);
+  const RankedEffect null = named(small, "recalibration");
+  EXPECT_EQ(null.fit.keys, std::vector<std::string>{"material.a"});
+  EXPECT_NEAR(named(small, "mimic").delta_bic, -2.0 * 1.3 * 1.3, 0.05);
+  EXPECT_EQ(verdict(small, null.fit), "recalibration");
+  const CandidateFit both = fit_candidate("recalibration", {"recalibration"},
+                                          axes_of_members(axes, {"recalibration"}), small_rest);
+  EXPECT_LT(named(small, "mimic").fit.bic - both.bic, -6.0) << "against both parameters re-fitted it would have won";
+  // A rest of 2.5 sigma at each stress (chi2 12.5) is evidence for it.
+  const std::vector<Observation> large_rest = lab(0.025);
+  const std::vector<RankedEffect> large = rank_candidates({"recalibration", "mimic"}, axes, large_rest);
+  EXPECT_NEAR(named(large, "mimic").delta_bic, -2.0 * 2.5 * 2.5, 0.1);
+  EXPECT_EQ(verdict(large, named(large, "recalibration").fit), "mimic");
 }
 
 TEST(GapVerdict, AFitAtTheEndOfItsRangeIsCalledABound)

@@ -113,6 +113,21 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
   EXPECT_LT(gamma, 40.0);
   EXPECT_TRUE(fs::exists(dir / "diagnosis/index.html"));
 
+  // A re-run that warned says so in the notes: its record is what the diagnosis reads (here one
+  // edited to carry a warning, so that the second pass reads it without running it again).
+  EXPECT_FALSE(mentions(json, {"The re-run at 80 kPa warned"}));
+  std::size_t edited = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir / "diagnosis/rerun"))
+    if (e.path().filename() == "status.toml" && e.path().string().find("normal_stress=80000") != std::string::npos)
+    {
+      const std::string text = std::regex_replace(read_file(e.path()), std::regex("warnings = '[^']*'"),
+                                                  "warnings = 'the densest packing stays above the target'");
+      ASSERT_NE(text.find("densest"), std::string::npos) << read_file(e.path());
+      std::ofstream(e.path()) << text;
+      ++edited;
+    }
+  ASSERT_EQ(edited, 1u) << "one re-run case at the held-out 80 kPa";
+
   // An existing diagnosis is not replaced unasked; asked, the cached signature is reused.
   const Outcome again = run_shearbox(dir.path(), args);
   EXPECT_EQ(again.exit_code, 3) << shown(again);
@@ -122,7 +137,9 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
   const Outcome reused = run_shearbox(dir.path(), overwrite);
   ASSERT_EQ(reused.exit_code, 0) << shown(reused);
   EXPECT_LT(reused.seconds, 0.5 * first.seconds) << "nothing simulated again";
-  EXPECT_EQ(read_file(dir / "diagnosis/gap.json").find("\"verdict\" : \"cohesion\"") != std::string::npos, true);
+  const std::string reread = read_file(dir / "diagnosis/gap.json");
+  EXPECT_EQ(reread.find("\"verdict\" : \"cohesion\"") != std::string::npos, true);
+  EXPECT_TRUE(mentions(reread, {"The re-run at 80 kPa warned: the densest packing stays above the target"}));
 }
 
 TEST(GapCli, PreparedProbesRunOnTheSeedsAsked)

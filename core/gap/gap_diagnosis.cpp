@@ -146,8 +146,16 @@ struct RerunCase
   Overrides overrides;
 };
 
-/// Writes and runs the study of the verdict at its fitted values; returns the curves per stress.
-std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& signature_dir,
+/// The re-run's curve at each of the diagnosis' stresses (empty where it did not run or complete)
+/// and what each run warned of.
+struct RerunResult
+{
+  std::vector<std::vector<CurvePoint>> curves;
+  std::vector<std::string> warnings;
+};
+
+/// Writes and runs the study of the verdict at its fitted values.
+RerunResult rerun(const GapOptions& o, const fs::path& signature_dir,
                                            const RerunCase& c, const std::vector<double>& all_stresses,
                                            const std::vector<bool>& held_out, std::int64_t seed)
 {
@@ -174,12 +182,16 @@ std::vector<std::vector<CurvePoint>> rerun(const GapOptions& o, const fs::path& 
   write_atomically(dir / "rerun.toml", true, [&](const fs::path& t) { write_text_file(t, text); });
   const auto cases = expand_cases(load_study(dir / "rerun.toml"));
   run_cases(o, dir, cases);
-  std::vector<std::vector<CurvePoint>> curves(all_stresses.size());
+  RerunResult result{std::vector<std::vector<CurvePoint>>(all_stresses.size()),
+                     std::vector<std::string>(all_stresses.size())};
   for (const CaseResult& r : load_study_results(dir))
     for (std::size_t j = 0; j < rerun_stress.size(); ++j)
       if (r.complete() && r.name == cases[j].name)
-        curves[rerun_stress[j]] = r.curve;
-  return curves;
+      {
+        result.curves[rerun_stress[j]] = r.curve;
+        result.warnings[rerun_stress[j]] = r.record->warnings;
+      }
+  return result;
 }
 
 /// What a candidate parameter's probes are read against.
@@ -366,6 +378,68 @@ const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, cons
           std::find(best->fit.members.begin(), best->fit.members.end(), e.fit.name) != best->fit.members.end())
         return &e;
   return &*best;
+}
+
+std::vector<const SignatureAxis*> axes_of_members(const std::map<std::string, std::vector<SignatureAxis>>& axes,
+                                                  const std::vector<std::string>& members)
+{
+  std::vector<const SignatureAxis*> a;
+  for (const auto& m : members)
+    for (const SignatureAxis& x : axes.at(m))
+      a.push_back(&x);
+  return a;
+}
+
+std::vector<const SignatureAxis*> axes_of_fitted(const std::map<std::string, std::vector<SignatureAxis>>& axes,
+                                                 const CandidateFit& fit)
+{
+  std::vector<const SignatureAxis*> a;
+  for (const SignatureAxis* x : axes_of_members(axes, fit.members))
+    if (std::find(fit.keys.begin(), fit.keys.end(), x->key) != fit.keys.end())
+      a.push_back(x);
+  return a;
+}
+
+std::vector<RankedEffect> rank_candidates(const std::vector<std::string>& names,
+                                          const std::map<std::string, std::vector<SignatureAxis>>& axes,
+                                          const std::vector<Observation>& observations)
+{
+  const auto fit_of = [&](const std::vector<std::string>& members) {
+    return fit_candidate(fmt::format("{}", fmt::join(members, "+")), members, axes_of_members(axes, members),
+                         observations);
+  };
+  std::vector<CandidateFit> fits;
+  for (const std::string& name : names)
+    fits.push_back(name == "recalibration"
+                     ? fit_nested_candidate(name, {name}, axes_of_members(axes, {name}), observations)
+                     : fit_of({name}));
+  for (std::size_t a = 0; a < names.size(); ++a)
+    for (std::size_t b = a + 1; b < names.size(); ++b)
+    {
+      // recalibration goes second in a pair's name: "cohesion+recalibration".
+      if (names[a] == "recalibration")
+        fits.push_back(fit_of({names[b], names[a]}));
+      else
+        fits.push_back(fit_of({names[a], names[b]}));
+    }
+  const auto null = std::find_if(fits.begin(), fits.end(), [](const CandidateFit& f) { return f.name == "recalibration"; });
+  const double null_bic = null == fits.end() ? nan : null->bic;
+  double chi2_model_stress = 0.0, chi2_model_dilation = 0.0;
+  const double chi2_model = gap_chi2({}, {}, observations, &chi2_model_stress, &chi2_model_dilation);
+  const auto explained = [](double after, double before) { return before > 0 ? 1.0 - after / before : nan; };
+  std::vector<RankedEffect> ranked;
+  for (const CandidateFit& f : fits)
+  {
+    RankedEffect e;
+    e.fit = f;
+    e.delta_bic = f.bic - null_bic;
+    e.explained_fraction = explained(f.chi2, chi2_model);
+    e.explained_stress = explained(f.chi2_stress, chi2_model_stress);
+    e.explained_dilation = explained(f.chi2_dilation, chi2_model_dilation);
+    ranked.push_back(e);
+  }
+  std::sort(ranked.begin(), ranked.end(), [](const RankedEffect& a, const RankedEffect& b) { return a.fit.bic < b.fit.bic; });
+  return ranked;
 }
 
 GapDiagnosis diagnose_gap(const GapOptions& o)
@@ -620,49 +694,18 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                           "an effect against a re-fit");
 
   // Fit every candidate, and every pair of them.
-  const double chi2_model = gap_chi2({}, {}, observations);
   double chi2_model_stress = 0.0, chi2_model_dilation = 0.0;
   (void)gap_chi2({}, {}, observations, &chi2_model_stress, &chi2_model_dilation);
   std::vector<std::string> names;
   for (const Candidate& c : candidates)
     if (axes.count(c.name))
       names.push_back(c.name);
-  std::vector<CandidateFit> fits;
-  const auto axes_of = [&](const std::vector<std::string>& members) {
-    std::vector<const SignatureAxis*> a;
-    for (const auto& m : members)
-      for (const SignatureAxis& x : axes.at(m))
-        a.push_back(&x);
-    return a;
-  };
-  const auto fit_of = [&](const std::vector<std::string>& members) {
-    return fit_candidate(fmt::format("{}", fmt::join(members, "+")), members, axes_of(members), observations);
-  };
+  const auto axes_of = [&](const std::vector<std::string>& members) { return axes_of_members(axes, members); };
+  const auto axes_of_fit = [&](const CandidateFit& f) { return axes_of_fitted(axes, f); };
   say(o, fmt::format("fitting {} candidates and their pairs to {} observations", names.size(), observations.size()));
-  for (std::size_t a = 0; a < names.size(); ++a)
-    fits.push_back(fit_of({names[a]}));
-  for (std::size_t a = 0; a < names.size(); ++a)
-    for (std::size_t b = a + 1; b < names.size(); ++b)
-    {
-      // recalibration goes second in a pair's name: "cohesion+recalibration".
-      if (names[a] == "recalibration")
-        fits.push_back(fit_of({names[b], names[a]}));
-      else
-        fits.push_back(fit_of({names[a], names[b]}));
-    }
-  const CandidateFit& recal = *std::find_if(fits.begin(), fits.end(), [](const CandidateFit& f) { return f.name == "recalibration"; });
-  const auto explained = [](double after, double before) { return before > 0 ? 1.0 - after / before : nan; };
-  for (const CandidateFit& f : fits)
-  {
-    RankedEffect e;
-    e.fit = f;
-    e.delta_bic = f.bic - recal.bic;
-    e.explained_fraction = explained(f.chi2, chi2_model);
-    e.explained_stress = explained(f.chi2_stress, chi2_model_stress);
-    e.explained_dilation = explained(f.chi2_dilation, chi2_model_dilation);
-    g.effects.push_back(e);
-  }
-  std::sort(g.effects.begin(), g.effects.end(), [](const RankedEffect& a, const RankedEffect& b) { return a.fit.bic < b.fit.bic; });
+  g.effects = rank_candidates(names, axes, observations);
+  const CandidateFit recal =
+    std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; })->fit;
 
   // The verdict: an effect only when it beats the re-fit clearly, and on both curves.
   const bool has_dilation = chi2_model_dilation > 0.0;
@@ -678,11 +721,14 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   else
   {
     g.verdict = chosen->fit.name;
-    for (std::string& note : notes_on_range(chosen->fit, axes_of(chosen->fit.members)))
+    for (std::string& note : notes_on_range(chosen->fit, axes_of_fit(chosen->fit)))
       g.notes.push_back(std::move(note));
     std::vector<std::string> values;
     for (std::size_t a = 0; a < chosen->fit.keys.size(); ++a)
       values.push_back(fmt::format("{} = {:.4g}", chosen->fit.keys[a], chosen->fit.values[a]));
+    for (const SignatureAxis* x : axes_of(chosen->fit.members))
+      if (std::find(chosen->fit.keys.begin(), chosen->fit.keys.end(), x->key) == chosen->fit.keys.end())
+        values.push_back(fmt::format("{} kept at the model's {:.4g}", x->key, x->off));
     g.verdict_text =
       g.verdict == "recalibration"
         ? fmt::format("Re-calibration suffices: re-fitting the model's own parameters ({}) explains the gap as well "
@@ -701,7 +747,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   // What the verdict leaves unexplained.
   {
-    const std::vector<const SignatureAxis*> a = axes_of(verdict_effect.fit.members);
+    const std::vector<const SignatureAxis*> a = axes_of_fit(verdict_effect.fit);
     for (const Observation& ob : observations)
     {
       const double chi = gap_chi2(a, verdict_effect.fit.values, {ob});
@@ -740,7 +786,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   g.gap_after = g.gap_before;
   // The check: the verdict's parameters fitted again without the held-out stresses, and the model
   // re-run at those values, so that the held-out gap measures a prediction, not a fit.
-  g.check_fit = fit_candidate(verdict_effect.fit.name, verdict_effect.fit.members, axes_of(verdict_effect.fit.members),
+  g.check_fit = fit_candidate(verdict_effect.fit.name, verdict_effect.fit.members, axes_of_fit(verdict_effect.fit),
                               check_observations);
   if (g.verdict != "none" && o.rerun)
   {
@@ -752,7 +798,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     for (std::size_t a = 0; a < g.check_fit.keys.size(); ++a)
       c.overrides.emplace_back(g.check_fit.keys[a], g.check_fit.values[a]);
     say(o, fmt::format("re-running the model with {} at the values fitted without the held-out stresses", g.verdict));
-    const auto after = rerun(o, g.signature_dir, c, g.stresses, g.held_out, o.seeds.front());
+    const RerunResult rerun_result = rerun(o, g.signature_dir, c, g.stresses, g.held_out, o.seeds.front());
+    const auto& after = rerun_result.curves;
     if (o.stop && o.stop->load())
       throw GapInterrupted("interrupted while the re-run ran; run the same command again to continue");
     for (std::size_t i = 0; i < ns; ++i)
@@ -761,6 +808,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       if (after[i].empty() && (!o.rerun_held_out_only || g.held_out[i]))
         g.notes.push_back(fmt::format("The re-run at {} kPa did not complete (see {}).", g.stresses[i] / 1e3,
                                       (o.out / "rerun").string()));
+      if (!rerun_result.warnings[i].empty())
+        g.notes.push_back(fmt::format("The re-run at {} kPa warned: {}.", g.stresses[i] / 1e3,
+                                      fmt::join(split_lines(rerun_result.warnings[i]), "; ")));
     }
     g.gap_after = held_out_gap(after, g.held_out_after);
     g.reran = true;

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -66,6 +67,21 @@ struct RankedEffect
   double explained_fraction = 0.0; ///< 1 - chi2 / chi2 of the model as it is, on the fitted stresses
   double explained_stress = 0.0, explained_dilation = 0.0; ///< the same on each curve (NaN: no gap there)
 };
+
+/// The axes of a candidate's members, in order, from `axes` (by candidate name).
+std::vector<const SignatureAxis*> axes_of_members(const std::map<std::string, std::vector<SignatureAxis>>& axes,
+                                                  const std::vector<std::string>& members);
+/// Those of them whose keys `fit` fitted: the null candidate may have re-fitted one parameter only.
+std::vector<const SignatureAxis*> axes_of_fitted(const std::map<std::string, std::vector<SignatureAxis>>& axes,
+                                                 const CandidateFit& fit);
+
+/// Every candidate of `names` and every pair of them fitted to the observations, best BIC first,
+/// each with its BIC against that of `recalibration`, which is fitted on the best subset of its
+/// parameters (fit_nested_candidate): a one-parameter effect is weighed against a one-parameter
+/// re-fit where one suffices, not against a two-parameter one that pays ln n more.
+std::vector<RankedEffect> rank_candidates(const std::vector<std::string>& names,
+                                          const std::map<std::string, std::vector<SignatureAxis>>& axes,
+                                          const std::vector<Observation>& observations);
 
 /// The verdict among `ranked` (best BIC first): the first effect that beats the re-fit by the
 /// strong-evidence margin (6 BIC units) and is no worse than it on either curve, or null (the

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace shearbox
 {
@@ -208,5 +209,24 @@ CandidateFit fit_candidate(const std::string& name, const std::vector<std::strin
       fit.sd[a] = std::sqrt(covariance(Eigen::Index(a), Eigen::Index(a)));
   }
   return fit;
+}
+
+CandidateFit fit_nested_candidate(const std::string& name, const std::vector<std::string>& members,
+                                  const std::vector<const SignatureAxis*>& axes,
+                                  const std::vector<Observation>& observations)
+{
+  std::optional<CandidateFit> best;
+  for (std::size_t subset = 1; subset < (std::size_t(1) << axes.size()); ++subset)
+  {
+    std::vector<const SignatureAxis*> some;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      if (subset & (std::size_t(1) << a))
+        some.push_back(axes[a]);
+    CandidateFit fit = fit_candidate(name, members, some, observations);
+    // Ties go to the fewer parameters (the subsets come in increasing size only by chance).
+    if (!best || fit.bic < best->bic - 1e-9 || (fit.bic <= best->bic + 1e-9 && fit.keys.size() < best->keys.size()))
+      best = std::move(fit);
+  }
+  return best ? *best : fit_candidate(name, members, axes, observations);
 }
 } // namespace shearbox

@@ -144,8 +144,9 @@ std::string gap_json(const GapDiagnosis& g)
     {"check_fitted_stresses_kPa", stresses_kpa(g, 1)},
     {"held_out_stresses_kPa", stresses_kpa(g, 2)},
     {"criterion", "BIC = chi2 + k ln n over the fitted features at every normal stress (chi2 with the signature's own "
-                  "variance: sum of r^2/(sigma^2+v) + ln(1+v/sigma^2)); an effect is diagnosed when its BIC is at "
-                  "least 6 below that of recalibration and it fits neither curve worse"},
+                  "variance: sum of r^2/(sigma^2+v) + ln(1+v/sigma^2)); recalibration is the best by BIC of re-fitting "
+                  "mu, mu_r or both; an effect is diagnosed when its BIC is at least 6 below that of recalibration "
+                  "and it fits neither curve worse"},
     {"features", per_stress(g, g.features, false)},
     {"envelopes", toml::table{{"lab_peak", envelope(g.envelopes.lab_peak)},
                               {"model_peak", envelope(g.envelopes.model_peak)},
