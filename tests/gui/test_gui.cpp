@@ -12,8 +12,6 @@
 #include "gui/specimen_view.hpp"
 #include "gui/synthetic_snapshot.hpp"
 
-#include <QLineEdit>
-
 #include "gap/gap_json.hpp"
 #include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
@@ -23,8 +21,11 @@
 
 #include <QComboBox>
 #include <QImage>
+#include <QLineEdit>
+#include <QPlainTextEdit>
 #include <QProcess>
 #include <QSet>
+#include <QStatusBar>
 #include <QSurfaceFormat>
 #include <QTemporaryDir>
 #include <QVTKOpenGLNativeWidget.h>
@@ -229,6 +230,21 @@ private slots:
     QVERIFY_EXCEPTION_THROWN(window.save_results(h5, false), ResultsFileError);
     window.save_results(h5, true);
     QCOMPARE(read_results(h5).curve.size(), result->curve.size());
+
+    // What the run warned of is shown when its file is opened: in the log and the status bar.
+    RunResult warned = *result;
+    warned.info.warnings = "the porosity reached, 0.430, is below the target 0.440\nconsolidation gave up at its step limit";
+    const std::filesystem::path warned_h5 = dir.filePath("warned.h5").toStdString();
+    write_results(warned_h5, warned, false);
+    auto* log = window.findChild<QPlainTextEdit*>();
+    QVERIFY(log);
+    QVERIFY(!log->toPlainText().contains("warning (from the run)"));
+    QVERIFY(window.open_file(warned_h5, true).isEmpty());
+    QVERIFY2(log->toPlainText().contains("warning (from the run): the porosity reached, 0.430, is below the target 0.440"),
+             qPrintable(log->toPlainText()));
+    QVERIFY(log->toPlainText().contains("warning (from the run): consolidation gave up at its step limit"));
+    QVERIFY2(window.statusBar()->currentMessage().contains("This run warned 2 times (see Messages): the porosity reached"),
+             qPrintable(window.statusBar()->currentMessage()));
 
     // A file that is not a results file is refused with its reason.
     QVERIFY(!window.open_file(demo.parent_path() / "no_such_file.h5", true).isEmpty());

@@ -1,7 +1,5 @@
 #include "gui/main_window.hpp"
 
-#include "io/checkpoint_file.hpp"
-
 #include "gui/curve_view.hpp"
 #include "gui/gap_panel.hpp"
 #include "gui/lesson_panel.hpp"
@@ -15,6 +13,7 @@
 #include "io/checkpoint_file.hpp"
 #include "io/config.hpp"
 #include "io/lab_reference.hpp"
+#include "protocol/run_result.hpp"
 #include "util/error.hpp"
 
 #include <QAction>
@@ -228,6 +227,14 @@ QString MainWindow::open_file(const std::filesystem::path& path, bool quiet)
       show_replay_snapshot(0);
       side_->setCurrentWidget(replay_);
       log(QString("opened %1").arg(QString::fromStdString(path.string())));
+      // What the run warned of while it ran (a porosity off its target, a stage that gave up).
+      const std::vector<std::string> warnings = split_lines(result->info.warnings);
+      for (const std::string& w : warnings)
+        log(QString("warning (from the run): %1").arg(QString::fromStdString(w)));
+      if (!warnings.empty())
+        statusBar()->showMessage(QString("This run warned%1 (see Messages): %2")
+                                   .arg(warnings.size() > 1 ? QString(" %1 times").arg(warnings.size()) : QString())
+                                   .arg(QString::fromStdString(warnings.front())));
     }
     else
     {
