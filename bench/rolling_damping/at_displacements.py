@@ -5,13 +5,13 @@ mean ± sd over the packing seeds (read from DIR/study.csv and each case's curve
 
     bench/rolling_damping/at_displacements.py DIR
 """
-import csv
 import os
 import statistics
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 from curves_csv import interpolate, read_rows  # noqa: E402 (bench/curves_csv.py)
+from study_csv import read_complete_cases  # noqa: E402 (bench/study_csv.py)
 
 AT_MM = [0.5, 1.0, 1.5, 2.0]
 
@@ -39,14 +39,11 @@ def main():
         sys.exit(__doc__)
     folder = sys.argv[1]
     try:
-        with open(f"{folder}/study.csv", newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
+        rows = read_complete_cases(folder)
+    except (OSError, ValueError) as e:
         sys.exit(f"at_displacements.py: {e}")
     cases = {}
     for r in rows:
-        if r["status"] != "complete":
-            sys.exit(f"at_displacements.py: case {r['name']} is {r['status']}")
         values = [float(r["initial_porosity"])] + case_row(f"{folder}/cases/{r['name']}")
         cases.setdefault(r["case"], []).append(values)
     print("| case | runs | n0 | " + " | ".join(f"τ/σn at {x} mm" for x in AT_MM) + f" | rise at {AT_MM[-1]} mm (mm) |")

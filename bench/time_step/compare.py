@@ -8,10 +8,13 @@ reference), another (`--key case`) keeps them in the study's order (the first is
     bench/time_step/compare.py DIR [--key solver.safety_factor]
 """
 import argparse
-import csv
 import math
+import os
 import statistics
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from study_csv import read_complete_cases  # noqa: E402 (bench/study_csv.py)
 
 FEATURES = [
     ("initial_porosity", "n0", "{:.3f}"),
@@ -31,15 +34,11 @@ def main():
     parser.add_argument("--key", default="solver.safety_factor")
     args = parser.parse_args()
     try:
-        with open(f"{args.study_dir}/study.csv", newline="") as f:
-            rows = [r for r in csv.DictReader(f)]
-    except OSError as e:
+        rows = read_complete_cases(args.study_dir)
+    except (OSError, ValueError) as e:
         sys.exit(f"compare.py: {e}")
-    if not rows or args.key not in rows[0]:
+    if args.key not in rows[0]:
         sys.exit(f"compare.py: {args.study_dir}/study.csv has no column '{args.key}'")
-    incomplete = [r["name"] for r in rows if r["status"] != "complete"]
-    if incomplete:
-        sys.exit("compare.py: cases not complete: " + ", ".join(incomplete))
 
     def stress_of(r):
         # A stress set for the whole study is not a column: the servo's mean stands for it.
