@@ -310,6 +310,10 @@ TEST(GapFit, TheNullCandidateRefitsOnlyTheParametersTheGapNeeds)
   ASSERT_EQ(nested.keys, std::vector<std::string>{"material.a"}) << "b is left at the model's value";
   EXPECT_NEAR(nested.values[0], 0.8, 1e-3);
   EXPECT_NEAR(nested.bic, fit_candidate("a", {"a"}, {&a}, one_needed).bic, 1e-9);
+  // In a pair the effect's own axes are always fitted, the null's as the gap needs them.
+  const SignatureAxis effect = linear_axis("e", 0.0, 0.0);
+  const CandidateFit pair = fit_nested_candidate("e+recalibration", {"e", "recalibration"}, {&effect, &a, &b}, one_needed, 1);
+  EXPECT_EQ(pair.keys, (std::vector<std::string>{"material.e", "material.a"}));
   // A gap that needs both gets both.
   std::vector<Observation> both_needed;
   for (std::size_t s = 0; s < 2; ++s)

@@ -404,15 +404,17 @@ std::vector<RankedEffect> rank_candidates(const std::vector<std::string>& names,
                                           const std::map<std::string, std::vector<SignatureAxis>>& axes,
                                           const std::vector<Observation>& observations)
 {
+  // recalibration, alone or last in a pair, re-fits the best subset of its parameters.
   const auto fit_of = [&](const std::vector<std::string>& members) {
-    return fit_candidate(fmt::format("{}", fmt::join(members, "+")), members, axes_of_members(axes, members),
-                         observations);
+    const std::string name = fmt::format("{}", fmt::join(members, "+"));
+    const std::vector<const SignatureAxis*> a = axes_of_members(axes, members);
+    if (members.back() != "recalibration")
+      return fit_candidate(name, members, a, observations);
+    return fit_nested_candidate(name, members, a, observations, a.size() - axes.at("recalibration").size());
   };
   std::vector<CandidateFit> fits;
   for (const std::string& name : names)
-    fits.push_back(name == "recalibration"
-                     ? fit_nested_candidate(name, {name}, axes_of_members(axes, {name}), observations)
-                     : fit_of({name}));
+    fits.push_back(fit_of({name}));
   for (std::size_t a = 0; a < names.size(); ++a)
     for (std::size_t b = a + 1; b < names.size(); ++b)
     {

@@ -76,9 +76,10 @@ std::vector<const SignatureAxis*> axes_of_fitted(const std::map<std::string, std
                                                  const CandidateFit& fit);
 
 /// Every candidate of `names` and every pair of them fitted to the observations, best BIC first,
-/// each with its BIC against that of `recalibration`, which is fitted on the best subset of its
-/// parameters (fit_nested_candidate): a one-parameter effect is weighed against a one-parameter
-/// re-fit where one suffices, not against a two-parameter one that pays ln n more.
+/// each with its BIC against that of `recalibration`. recalibration, alone or in a pair, is fitted
+/// on the best subset of its parameters (fit_nested_candidate): a one-parameter effect is weighed
+/// against a one-parameter re-fit where one suffices, not against a two-parameter one that pays
+/// ln n more.
 std::vector<RankedEffect> rank_candidates(const std::vector<std::string>& names,
                                           const std::map<std::string, std::vector<SignatureAxis>>& axes,
                                           const std::vector<Observation>& observations);

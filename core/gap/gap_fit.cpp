@@ -213,15 +213,17 @@ CandidateFit fit_candidate(const std::string& name, const std::vector<std::strin
 
 CandidateFit fit_nested_candidate(const std::string& name, const std::vector<std::string>& members,
                                   const std::vector<const SignatureAxis*>& axes,
-                                  const std::vector<Observation>& observations)
+                                  const std::vector<Observation>& observations, std::size_t always)
 {
+  always = std::min(always, axes.size());
+  const std::size_t optional = axes.size() - always;
   std::optional<CandidateFit> best;
-  for (std::size_t subset = 1; subset < (std::size_t(1) << axes.size()); ++subset)
+  for (std::size_t subset = 1; subset < (std::size_t(1) << optional); ++subset)
   {
-    std::vector<const SignatureAxis*> some;
-    for (std::size_t a = 0; a < axes.size(); ++a)
+    std::vector<const SignatureAxis*> some(axes.begin(), axes.begin() + std::ptrdiff_t(always));
+    for (std::size_t a = 0; a < optional; ++a)
       if (subset & (std::size_t(1) << a))
-        some.push_back(axes[a]);
+        some.push_back(axes[always + a]);
     CandidateFit fit = fit_candidate(name, members, some, observations);
     // Ties go to the fewer parameters (the subsets come in increasing size only by chance).
     if (!best || fit.bic < best->bic - 1e-9 || (fit.bic <= best->bic + 1e-9 && fit.keys.size() < best->keys.size()))

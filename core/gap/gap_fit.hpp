@@ -67,11 +67,12 @@ CandidateFit fit_candidate(const std::string& name, const std::vector<std::strin
                            const std::vector<const SignatureAxis*>& axes,
                            const std::vector<Observation>& observations);
 
-/// The best, by BIC, of the candidate fitted on every non-empty subset of its axes (the others
-/// left at their `off` values); its keys are those of the subset. The null candidate is fitted so:
-/// a gap that one of the model's parameters explains is a one-parameter re-fit, not a two-parameter
-/// one, and an effect of one parameter must beat it on equal terms.
+/// The best, by BIC, of the candidate fitted with its first `always` axes and every non-empty
+/// subset of the others (those left out stay at their `off` values); its keys are those fitted.
+/// The null candidate is fitted so, alone and in a pair: a gap that one of the model's parameters
+/// explains is a one-parameter re-fit, not a two-parameter one, and an effect of one parameter
+/// must beat it on equal terms.
 CandidateFit fit_nested_candidate(const std::string& name, const std::vector<std::string>& members,
                                   const std::vector<const SignatureAxis*>& axes,
-                                  const std::vector<Observation>& observations);
+                                  const std::vector<Observation>& observations, std::size_t always = 0);
 } // namespace shearbox
