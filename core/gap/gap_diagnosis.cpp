@@ -155,9 +155,8 @@ struct RerunResult
 };
 
 /// Writes and runs the study of the verdict at its fitted values.
-RerunResult rerun(const GapOptions& o, const fs::path& signature_dir,
-                                           const RerunCase& c, const std::vector<double>& all_stresses,
-                                           const std::vector<bool>& held_out, std::int64_t seed)
+RerunResult rerun(const GapOptions& o, const fs::path& signature_dir, const RerunCase& c,
+                  const std::vector<double>& all_stresses, const std::vector<bool>& held_out, std::int64_t seed)
 {
   std::vector<std::size_t> rerun_stress; // the re-run's stresses, as indices of all_stresses
   std::vector<double> stresses;

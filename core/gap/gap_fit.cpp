@@ -225,7 +225,7 @@ CandidateFit fit_nested_candidate(const std::string& name, const std::vector<std
       if (subset & (std::size_t(1) << a))
         some.push_back(axes[always + a]);
     CandidateFit fit = fit_candidate(name, members, some, observations);
-    // Ties go to the fewer parameters (the subsets come in increasing size only by chance).
+    // On a tie the fewer parameters win.
     if (!best || fit.bic < best->bic - 1e-9 || (fit.bic <= best->bic + 1e-9 && fit.keys.size() < best->keys.size()))
       best = std::move(fit);
   }
