@@ -370,6 +370,16 @@ TEST(GapVerdict, AOneParameterEffectMeetsAOneParameterRefitOnEqualTerms)
   EXPECT_EQ(verdict(large, named(large, "recalibration").fit), "mimic");
 }
 
+TEST(GapScatter, ANewPackingIsJudgedByTheStudentTOfTheScattersDegreesOfFreedom)
+{
+  EXPECT_DOUBLE_EQ(new_packing_variance_factor(6), 1.5) << "three seeds at three stresses";
+  EXPECT_DOUBLE_EQ(new_packing_variance_factor(12), 1.2);
+  EXPECT_DOUBLE_EQ(new_packing_variance_factor(3), 3.0) << "two seeds at three stresses: the t's own variance";
+  EXPECT_DOUBLE_EQ(new_packing_variance_factor(2), 3.0) << "unbounded for a t; capped";
+  EXPECT_DOUBLE_EQ(new_packing_variance_factor(0), 3.0);
+  EXPECT_LT(new_packing_variance_factor(1000), 1.01) << "a well measured scatter is its own variance";
+}
+
 TEST(GapVerdict, AFitAtTheEndOfItsRangeIsCalledABound)
 {
   SignatureAxis porosity;

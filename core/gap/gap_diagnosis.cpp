@@ -379,6 +379,11 @@ const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, cons
   return &*best;
 }
 
+double new_packing_variance_factor(std::size_t dof)
+{
+  return dof > 3 ? double(dof) / double(dof - 2) : 3.0;
+}
+
 std::vector<const SignatureAxis*> axes_of_members(const std::map<std::string, std::vector<SignatureAxis>>& axes,
                                                   const std::vector<std::string>& members)
 {
@@ -598,6 +603,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const auto& specs = feature_specs();
   const std::size_t nf = specs.size();
   FeatureValues scatter(nf, 0.0);
+  FeatureValues packing_variance_factor(nf, new_packing_variance_factor(0));
   for (std::size_t k = 0; k < nf; ++k)
   {
     double sum = 0.0;
@@ -611,6 +617,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         }
     dof = dof > ns ? dof - ns : 0;
     scatter[k] = dof ? std::sqrt(sum / double(dof)) : 0.0;
+    packing_variance_factor[k] = new_packing_variance_factor(dof);
     if (specs[k].name == "initial_stiffness")
     {
       double level = 0.0;
@@ -623,7 +630,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const auto sigma_of = [&](std::size_t i, std::size_t k, double model_runs) {
     const double n_lab = double(std::max<std::size_t>(lab_at[i].size(), 1));
     const double lab_part = lab_sigma(k, lab_features[i], g.stresses[i], range[i], g.lab.uncertainty);
-    return std::sqrt(scatter[k] * scatter[k] * (1.0 / n_lab + 1.0 / model_runs) + lab_part * lab_part / n_lab);
+    return std::sqrt(packing_variance_factor[k] * scatter[k] * scatter[k] * (1.0 / n_lab + 1.0 / model_runs) +
+                     lab_part * lab_part / n_lab);
   };
 
   // The verdict is fitted to every stress (the more stresses, the better an effect's dependence on

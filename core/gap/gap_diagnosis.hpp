@@ -68,6 +68,14 @@ struct RankedEffect
   double explained_stress = 0.0, explained_dilation = 0.0; ///< the same on each curve (NaN: no gap there)
 };
 
+/// How much larger than the estimated replicate variance s^2 the variance of a new packing's
+/// departure from the model is, when s comes from `dof` degrees of freedom: a Student t's
+/// nu / (nu - 2) (1.5 for three seeds at three stresses, 6 dof), and 3 at 3 dof or fewer, where
+/// the t's variance is that or unbounded. A lab's packing is such a new one: at the Gaussian
+/// of the estimate, a packing of the model's own parameters unseen by the signature was taken
+/// for grain shape and a box gap (docs/gap.md).
+double new_packing_variance_factor(std::size_t dof);
+
 /// The axes of a candidate's members, in order, from `axes` (by candidate name).
 std::vector<const SignatureAxis*> axes_of_members(const std::map<std::string, std::vector<SignatureAxis>>& axes,
                                                   const std::vector<std::string>& members);
