@@ -255,7 +255,7 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
         if (!t.warnings.empty())
           g.notes.push_back(fmt::format("The probe {} = {} of `{}` at {} kPa on seed {} warned: {}.", p.key,
                                         probe.value, c.name, g.stresses[i] / 1e3, in.seeds[j],
-                                        fmt::join(split_lines(t.warnings), "; ")));
+                                        on_one_line(t.warnings)));
         const FeatureValues f = curve_features(shear_curve(t.curve), in.range[i]);
         FeatureValues d(nf, nan);
         for (std::size_t k = 0; k < nf; ++k)
@@ -679,7 +679,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       for (std::size_t j = 0; j < runs.baseline[i].size(); ++j)
         if (!runs.baseline[i][j].warnings.empty())
           g.notes.push_back(fmt::format("The model's run at {} kPa on seed {} warned: {}.", g.stresses[i] / 1e3,
-                                        o.seeds[j], fmt::join(split_lines(runs.baseline[i][j].warnings), "; ")));
+                                        o.seeds[j], on_one_line(runs.baseline[i][j].warnings)));
   }
   const AxisInputs inputs{candidates, model, runs, range, baseline_by_seed, scatter, o.seeds, baseline_porosity};
   for (std::size_t ci = 0; ci < candidates.size(); ++ci)
@@ -819,7 +819,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                                       (o.out / "rerun").string()));
       if (!rerun_result.warnings[i].empty())
         g.notes.push_back(fmt::format("The re-run at {} kPa warned: {}.", g.stresses[i] / 1e3,
-                                      fmt::join(split_lines(rerun_result.warnings[i]), "; ")));
+                                      on_one_line(rerun_result.warnings[i])));
     }
     g.gap_after = held_out_gap(after, g.held_out_after);
     g.reran = true;

@@ -51,6 +51,15 @@ inline std::vector<std::string> split_lines(const std::string& text)
   return lines;
 }
 
+/// Text of lines, such as RunInfo::warnings, on one line: "first; second" (for an index or a note).
+inline std::string on_one_line(const std::string& text)
+{
+  std::string line;
+  for (const std::string& part : split_lines(text))
+    line += (line.empty() ? "" : "; ") + part;
+  return line;
+}
+
 struct RunResult
 {
   Parameters parameters;

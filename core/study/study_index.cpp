@@ -8,7 +8,6 @@
 #include "util/iso_time.hpp"
 
 #include <fmt/format.h>
-#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <set>
@@ -98,9 +97,8 @@ void write_study_index(const std::filesystem::path& out, const std::string& stud
       if (!record->error.empty())
         row.insert("error", record->error);
     }
-    const std::string warnings = record ? fmt::format("{}", fmt::join(split_lines(record->warnings), "; ")) : "";
     csv << ',' << (record ? fmt::format("{:.1f}", record->wall_seconds) : std::string()) << ','
-        << csv_field(warnings) << ',' << csv_field(record ? record->error : std::string()) << '\n';
+        << csv_field(record ? on_one_line(record->warnings) : std::string()) << ',' << csv_field(record ? record->error : std::string()) << '\n';
     rows.push_back(std::move(row));
   }
   toml::table root{{"study_file", study_file}, {"written", iso_time_now()}, {"cases", std::move(rows)}};
