@@ -1,14 +1,19 @@
 // Switching grain shape on moves a direct shear curve the way the literature says it should:
-// elongated grains interlock and cannot roll away as easily as spheres, so the mobilised strength
-// and the dilation rise (CEGEO 2012; Estrada et al. 2011 find rolling resistance standing in for
-// angularity for the same reason). The quick test box with x2 grains at 160 kPa, 2 mm of shear,
-// the same seed with spheres and with two-sphere clumps of aspect ratio 1.5 (same volumes).
+// elongated grains fill space better and cannot roll away as easily as spheres, so a specimen of
+// clumps packs denser and dilates more (CEGEO 2012; Estrada et al. 2011 find rolling resistance
+// standing in for angularity for the same reason). The quick test box with x2 grains at 160 kPa,
+// 2 mm of shear, the same seeds with spheres and with two-sphere clumps of aspect ratio 1.5 (same
+// volumes). Their higher strength is measured where it stands out of the scatter (x3, 5 mm at
+// 0.01 m/s, three seeds: docs/effects.md, "Signature"); in this box it does not: twelve pairs
+// (seeds 1-6 at steps 0.5 and 0.75) gave +0.07 +- 0.14 in tau/sigma_n over 1-2 mm, one pair in
+// four weaker, while the clumps packed denser in all twelve and dilated more in eleven.
 #include "io/config.hpp"
 #include "measure/curve_summary.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <iostream>
 
 using namespace shearbox;
@@ -23,10 +28,11 @@ struct Sheared
   double final_dilation = 0.0; ///< m
 };
 
-Sheared shear(const std::string& shape)
+Sheared shear(const std::string& shape, std::int64_t seed)
 {
   Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/tests/data/quick_box.toml");
   p.set("specimen.scale", 2.0);
+  p.set("specimen.seed", seed);
   p.set("specimen.grain_shape", shape);
   p.set("specimen.clump_aspect_ratio", 1.5);
   p.set("test.shear_displacement", 0.002);
@@ -59,19 +65,25 @@ Sheared shear(const std::string& shape)
 }
 } // namespace
 
-TEST(ClumpDirectShear, ElongatedGrainsAreStrongerAndDilateMoreThanSpheresOfTheSameVolume)
+TEST(ClumpDirectShear, ElongatedGrainsPackDenserAndDilateMoreThanSpheresOfTheSameVolume)
 {
-  const Sheared spheres = shear("sphere");
-  const Sheared clumps = shear("clump");
-  std::cout << "mobilised tau/sigma_n 1-2 mm: spheres " << spheres.mobilised << " (n0 " << spheres.porosity
-            << "), clumps " << clumps.mobilised << " (n0 " << clumps.porosity << "); final dilation "
-            << spheres.final_dilation * 1e3 << " and " << clumps.final_dilation * 1e3 << " mm\n";
-  // Three seeds measured: +0.12 to +0.16 (spheres 1.08-1.16, clumps 1.19-1.31).
-  EXPECT_GT(clumps.mobilised, spheres.mobilised + 0.06);
-  EXPECT_GT(clumps.final_dilation, spheres.final_dilation);
-  // Clumps of the same volume pack denser in this box (0.40 against 0.44).
-  EXPECT_LT(clumps.porosity, spheres.porosity);
-  // Still a sand, and the servo still holds the stress.
-  EXPECT_LT(clumps.summary.peak_stress_ratio, 2.0);
-  EXPECT_NEAR(clumps.summary.mean_normal_stress, 160e3, 0.01 * 160e3);
+  double sphere_dilation = 0.0, clump_dilation = 0.0;
+  for (std::int64_t seed : {1, 2, 3})
+  {
+    const Sheared spheres = shear("sphere", seed);
+    const Sheared clumps = shear("clump", seed);
+    std::cout << "seed " << seed << ": mobilised tau/sigma_n 1-2 mm: spheres " << spheres.mobilised << " (n0 "
+              << spheres.porosity << "), clumps " << clumps.mobilised << " (n0 " << clumps.porosity
+              << "); final dilation " << spheres.final_dilation * 1e3 << " and " << clumps.final_dilation * 1e3
+              << " mm\n";
+    // 0.40 against 0.44 on every seed measured.
+    EXPECT_LT(clumps.porosity, spheres.porosity - 0.02) << "seed " << seed;
+    sphere_dilation += spheres.final_dilation / 3.0;
+    clump_dilation += clumps.final_dilation / 3.0;
+    // Still a sand, and the servo still holds the stress.
+    EXPECT_LT(clumps.summary.peak_stress_ratio, 2.0);
+    EXPECT_NEAR(clumps.summary.mean_normal_stress, 160e3, 0.01 * 160e3);
+  }
+  // Twelve pairs: +0.14 +- 0.12 mm per pair, so a mean of three is about two of its sd above zero.
+  EXPECT_GT(clump_dilation, sphere_dilation + 0.03e-3);
 }

@@ -32,11 +32,13 @@ key = "material.surface_tension"
 off = 0.0
 probes = [10.0, 30.0]
 lower = 0.0
-upper = 40.0
+upper = 60.0
 )";
 
-/// A lab folder made by the engine: the quick box with capillary cohesion (gamma = 25 N/m) on a
-/// packing seed the diagnosis does not use, one CSV per normal stress in the lab's columns.
+/// A lab folder made by the engine: the quick box with capillary cohesion (gamma = 35 N/m) on a
+/// packing seed the diagnosis does not use, one CSV per normal stress in the lab's columns. (At 25 N/m
+/// cohesion led the re-fit by 5.3 to 6.5 BIC with two or three seeds, on the margin of 6: a box of a
+/// few hundred grains needs a clear effect to be a deterministic test of the pipeline.)
 void make_lab(const TempDir& dir)
 {
   fs::create_directories(dir / "lab");
@@ -46,7 +48,7 @@ void make_lab(const TempDir& dir)
     const Outcome o = run_shearbox(dir.path(), {"run", "model.toml", "--out", run, "-q", "--set",
                                                 "test.normal_stress=" + std::to_string(s) + "e3", "--set",
                                                 "specimen.seed=101", "--set", "contact.cohesion=capillary", "--set",
-                                                "material.bridge_volume_ratio=0.05", "--set", "material.surface_tension=25"});
+                                                "material.bridge_volume_ratio=0.05", "--set", "material.surface_tension=35"});
     ASSERT_EQ(o.exit_code, 0) << shown(o);
     std::ifstream in(dir / run / "curves.csv");
     std::ofstream out(dir / "lab" / ("test_" + std::to_string(s) + ".csv"));
@@ -86,7 +88,7 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
   }
   make_lab(dir);
   const std::vector<std::string> args{"gap", "lab", "--model", "model.toml", "--candidates", "candidates.toml",
-                                      "--cache", "cache", "--seeds", "1,2", "--out", "diagnosis", "-q"};
+                                      "--cache", "cache", "--seeds", "1,2,3", "--out", "diagnosis", "-q"};
   const Outcome first = run_shearbox(dir.path(), args);
   ASSERT_EQ(first.exit_code, 0) << shown(first);
   EXPECT_TRUE(mentions(first.out, {"attributed to cohesion"})) << shown(first);
@@ -96,22 +98,23 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
     << json.substr(0, 2000);
   EXPECT_TRUE(std::regex_search(json, std::regex("\"held_out_stresses_kPa\" : \\[\\s*80\\.0\\s*\\]")))
     << "the middle stress is the check";
-  EXPECT_EQ(json_number(json, "probe_replicates"), 2.0) << "the probes ran on both seeds by default";
+  EXPECT_EQ(json_number(json, "probe_replicates"), 3.0) << "the probes ran on every seed by default";
   EXPECT_TRUE(mentions(json, {"\"signature_noise_measured\" : true", "\"change_sd\"", "\"run_sd\""}));
   // The re-run is at the values fitted without 80 kPa, a prediction there.
   std::string check = json.substr(json.find("\"check_fit\""));
   check = check.substr(check.find("\"parameters\"")); // after its parameter_sd
   const double check_gamma = json_number(check, "material.surface_tension");
-  EXPECT_GT(check_gamma, 15.0);
-  EXPECT_LT(check_gamma, 40.0);
+  EXPECT_GT(check_gamma, 25.0);
+  EXPECT_LT(check_gamma, 50.0);
   const double before = json_number(json, "gap_before"), after = json_number(json, "gap_after");
-  // (two seeds give the scatter 3 degrees of freedom, so sigma is sqrt(3) times their spread)
-  EXPECT_GT(before, 1.2) << "a gap there to shrink";
+  // (three seeds give the scatter 6 degrees of freedom, so sigma is sqrt(1.5) times their spread;
+  // measured 0.96 -> 0.45 on 2026-12-23)
+  EXPECT_GT(before, 0.8) << "a gap there to shrink";
   EXPECT_LT(after, 0.6 * before);
   const std::string verdict = json.substr(json.find("\"effects\"")); // the verdict is the first effect
   const double gamma = json_number(verdict.substr(verdict.find("\"parameters\"")), "material.surface_tension");
-  EXPECT_GT(gamma, 15.0);
-  EXPECT_LT(gamma, 40.0);
+  EXPECT_GT(gamma, 25.0);
+  EXPECT_LT(gamma, 50.0);
   EXPECT_TRUE(fs::exists(dir / "diagnosis/index.html"));
 
   // A re-run that warned says so in the notes: its record is what the diagnosis reads (here one

@@ -49,10 +49,18 @@ Prepared prepare(const Parameters& p)
 }
 } // namespace
 
-TEST(ProtocolPace, AtTheDefaultStepThePaceIsOne)
+TEST(ProtocolPace, AtTheReferenceStepThePaceIsOne)
 {
   DirectShearProtocol test(pace_box(0.5));
-  EXPECT_EQ(test.progress().protocol_pace, 1.0); // exactly: the default runs step for step as before
+  EXPECT_EQ(test.progress().protocol_pace, 1.0); // exactly: 0.5 runs step for step as before the pace
+}
+
+TEST(ProtocolPace, AtTheDefaultStepThePaceIsTwoThirds)
+{
+  // The default 0.75 keeps the physical pace the counts were chosen with at 0.5.
+  DirectShearProtocol test(shearbox::testing::packing_box_160kPa());
+  EXPECT_EQ(Parameters().real("solver.safety_factor"), 0.75);
+  EXPECT_NEAR(test.progress().protocol_pace, 0.5 / 0.75, 1e-12);
 }
 
 TEST(ProtocolPace, AtAQuarterOfTheStepTheSpecimenGrowsAsLongAndPacksAlike)
@@ -62,7 +70,7 @@ TEST(ProtocolPace, AtAQuarterOfTheStepTheSpecimenGrowsAsLongAndPacksAlike)
   EXPECT_NEAR(fine.pace, 4.0, 1e-12);
   EXPECT_EQ(fine.growth_steps, 4 * reference.growth_steps);
   EXPECT_NEAR(fine.growth_time, reference.growth_time, 1e-3 * reference.growth_time);
-  // The porosities of three seeds at the default step spread by about 0.004 in this box.
+  // The porosities of three seeds at 0.5 spread by about 0.004 in this box.
   EXPECT_NEAR(fine.porosity, reference.porosity, 0.006)
     << "porosity " << fine.porosity << " at 0.125 against " << reference.porosity << " at 0.5";
 }

@@ -227,11 +227,11 @@ std::vector<ParameterSpec> make_table()
   // --- solver ---
   t.push_back(real("solver.time_step", 0.0, "s", "Time step; 0 = automatic (safety * critical)", 0.0,
                    1.0, 0.0, 1e-3));
-  t.push_back(real("solver.safety_factor", 0.5, "-",
+  t.push_back(real("solver.safety_factor", 0.75, "-",
                    "Automatic time step = factor * the single-contact critical step of the lightest "
                    "grain at a wall, min(sqrt(m / k_n), sqrt(I / 2 k_s R^2)); a shaken packing at "
-                   "160 kPa stays stable to 1.5; 0.75 runs 1.5 x faster with the same peak and "
-                   "dilation, but every documented number is at 0.5 (docs/time_step.md)",
+                   "160 kPa stays stable to 1.5 and not at 1.7; 0.75 and 0.5 give the same curves "
+                   "within the scatter of packings, 0.5 is 1.5 x slower (docs/time_step.md)",
                    1e-4, 1.0));
   t.push_back(real("solver.density_scale", 1.0, "-",
                    "Inertial mass multiplier (density scaling, 1 = off); gravity uses real mass",

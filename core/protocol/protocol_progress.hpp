@@ -27,8 +27,8 @@ struct ProtocolProgress
   bool converged = false;      ///< equilibration and consolidation: the stage's goal was reached
   /// The reference step over the time step: the protocol's step counts (growth, holds, step
   /// limits) and the servo's integral steps are multiplied by it and its relaxation per step
-  /// divided, so that the test runs at the same physical pace at any step (1 at the default
-  /// automatic step of a model without dashpots).
+  /// divided, so that the test runs at the same physical pace at any step (1 at 0.5 x the
+  /// undamped critical step, 2/3 at the default 0.75 of a model without dashpots).
   double protocol_pace = 1.0;
   int in_tolerance = 0;        ///< consolidation: checks in a row with sigma_n within tolerance
   double servo_integral_velocity = 0.0; ///< m/s, the cap servo's integral part
