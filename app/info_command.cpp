@@ -1,7 +1,9 @@
-// shearbox info RESULTS.h5: what a finished (or interrupted) run found and how it was run.
+// shearbox info RESULTS.h5: what a finished (or interrupted) run found and how it was run. Given
+// a checkpoint.h5 instead, it shows what the stopped run recorded so far and how to continue it.
 #include "commands.hpp"
 #include "error_exit_code.hpp"
 
+#include "io/checkpoint_file.hpp"
 #include "io/results_file.hpp"
 #include "io/summary_json.hpp"
 #include "measure/curve_summary.hpp"
@@ -11,7 +13,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <optional>
 
 namespace shearbox::app
 {
@@ -20,9 +24,18 @@ namespace
 int print_info(const std::string& path, bool all_parameters, bool json)
 {
   RunResult r;
+  std::optional<ProtocolProgress> checkpoint; // where a checkpoint's run stopped
   try
   {
-    r = read_results(path);
+    if (is_checkpoint_file(path))
+    {
+      RunCheckpoint c = read_checkpoint(path);
+      r = std::move(c.result);
+      r.parameters = std::move(c.parameters);
+      checkpoint = c.progress;
+    }
+    else
+      r = read_results(path);
   }
   catch (...)
   {
@@ -36,7 +49,15 @@ int print_info(const std::string& path, bool all_parameters, bool json)
   const RunInfo& i = r.info;
   const Parameters& p = r.parameters;
   fmt::print("{}\n", path);
-  fmt::print("  status            {}\n", i.status);
+  if (checkpoint)
+    fmt::print("  CHECKPOINT        of a stopped run, in its {} stage at step {}: what it recorded so far "
+               "is below; continue it with `shearbox run CONFIG --out {} --resume` (CONFIG: the "
+               "configuration it was started with)\n",
+               stage_name(checkpoint->stage), i.steps,
+               std::filesystem::path(path).parent_path().empty() ? std::string(".")
+                                                                 : std::filesystem::path(path).parent_path().string());
+  else
+    fmt::print("  status            {}\n", i.status);
   fmt::print("  written           {} by shearbox {}\n", i.created, i.shearbox_version);
   fmt::print("  particles         {} (solid volume {:.4g} mm^3)\n", i.particle_count, i.solid_volume * 1e9);
   fmt::print("  time step         {:.4g} s ({:.2f} x critical {:.4g} s), {} steps, {:.1f} s wall, {} threads\n",
@@ -121,7 +142,7 @@ void add_info_command(CLI::App& app, int& exit_code)
   auto all = std::make_shared<bool>(false);
   auto json = std::make_shared<bool>(false);
   CLI::App* cmd = app.add_subcommand("info", "Summarize a results file: peak and residual stress, dilation, run parameters");
-  cmd->add_option("RESULTS", *path, "results.h5 written by shearbox run")->required();
+  cmd->add_option("RESULTS", *path, "results.h5 written by shearbox run (or its checkpoint.h5)")->required();
   cmd->add_flag("-a,--all", *all, "Also list every parameter");
   cmd->add_flag("--json", *json,
                 "Print the status, every parameter and the curve features as one JSON object (SI units)");

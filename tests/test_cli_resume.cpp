@@ -62,6 +62,11 @@ TEST(CliResume, ARunKilledAtARandomMomentContinuesBitIdentically)
   ASSERT_TRUE(killed_with_checkpoint);
   EXPECT_FALSE(fs::exists(dir / "killed/results.h5"));
 
+  // `info` on the checkpoint shows what was recorded and how to continue (not "not a results file").
+  const Outcome info = run_shearbox(dir.path(), {"info", "killed/checkpoint.h5"});
+  EXPECT_EQ(info.exit_code, 0) << shown(info);
+  EXPECT_TRUE(mentions(info.out, {"CHECKPOINT", "--out killed --resume", "particles", "curve points"})) << shown(info);
+
   // A new run must not silently replace the unfinished one.
   const Outcome fresh = run_shearbox(dir.path(), demo_run("killed"));
   EXPECT_EQ(fresh.exit_code, 3) << shown(fresh);
