@@ -24,15 +24,13 @@ namespace
 int print_info(const std::string& path, bool all_parameters, bool json)
 {
   RunResult r;
-  std::optional<ProtocolProgress> checkpoint; // where a checkpoint's run stopped
+  std::optional<CheckpointRecord> checkpoint; // where a checkpoint's run stopped (its results moved to r)
   try
   {
     if (is_checkpoint_file(path))
     {
-      RunCheckpoint c = read_checkpoint(path);
-      r = std::move(c.result);
-      r.parameters = std::move(c.parameters);
-      checkpoint = c.progress;
+      checkpoint = read_checkpoint_record(path);
+      r = std::move(checkpoint->recorded);
     }
     else
       r = read_results(path);
@@ -49,13 +47,17 @@ int print_info(const std::string& path, bool all_parameters, bool json)
   const RunInfo& i = r.info;
   const Parameters& p = r.parameters;
   fmt::print("{}\n", path);
-  if (checkpoint)
+  if (checkpoint && checkpoint->other_build.empty())
     fmt::print("  CHECKPOINT        of a stopped run, in its {} stage at step {}: what it recorded so far "
                "is below; continue it with `shearbox run CONFIG --out {} --resume` (CONFIG: the "
                "configuration it was started with)\n",
-               stage_name(checkpoint->stage), i.steps,
+               stage_name(checkpoint->progress.stage), i.steps,
                std::filesystem::path(path).parent_path().empty() ? std::string(".")
                                                                  : std::filesystem::path(path).parent_path().string());
+  else if (checkpoint)
+    fmt::print("  CHECKPOINT        of a stopped run, in its {} stage at step {}: what it recorded so far is "
+               "below; this build cannot continue it: {}\n",
+               stage_name(checkpoint->progress.stage), i.steps, checkpoint->other_build);
   else
     fmt::print("  status            {}\n", i.status);
   fmt::print("  written           {} by shearbox {}\n", i.created, i.shearbox_version);

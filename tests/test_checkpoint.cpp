@@ -362,6 +362,12 @@ TEST_F(CheckpointTest, ACheckpointOfAnotherBuildIsRefused)
     EXPECT_NE(std::string(e.what()).find("another build"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("0123456789ab"), std::string::npos) << e.what();
   }
+  // What it recorded can still be read (shearbox info), with the reason it cannot be continued.
+  const CheckpointRecord record = read_checkpoint_record(file);
+  EXPECT_NE(record.other_build.find("0123456789ab"), std::string::npos) << record.other_build;
+  EXPECT_EQ(record.recorded.curve.size(), test.checkpoint().result.curve.size());
+  EXPECT_EQ(record.progress.stage, test.progress().stage);
+  EXPECT_TRUE(differing_parameters(record.recorded.parameters, test.checkpoint().parameters).empty());
 }
 
 TEST_F(CheckpointTest, DamagedOrForeignFilesAreRefusedWithTheReason)

@@ -108,7 +108,9 @@ void write_file(const fs::path& path, const RunCheckpoint& c)
   }
 }
 
-RunCheckpoint read_file(const H5::H5File& file)
+/// Checks the format and its version; returns why this build cannot continue the file's run
+/// (empty when it can).
+std::string check_format(const H5::H5File& file)
 {
   if (!file.attrExists("format") || read_text_attr(file, "format") != format_name)
     throw FileProblem("not a shearbox checkpoint");
@@ -117,23 +119,77 @@ RunCheckpoint read_file(const H5::H5File& file)
     throw FileProblem(fmt::format("checkpoint format version {} is not the {} this shearbox reads",
                                   version, format_version));
   const std::string digest = read_text_attr(file, "engine_digest");
-  if (digest != SHEARBOX_ENGINE_DIGEST)
-    throw FileProblem(fmt::format(
-      "written by another build of shearbox (version {}, engine digest {}; this build is {}, {}). "
-      "Only the build that started a run can continue it bit for bit; run it again from the "
-      "start, or continue it with that build",
-      read_text_attr(file, "shearbox_version"), digest.substr(0, 12), SHEARBOX_VERSION,
-      std::string(SHEARBOX_ENGINE_DIGEST).substr(0, 12)));
+  if (digest == SHEARBOX_ENGINE_DIGEST)
+    return {};
+  return fmt::format("written by another build of shearbox (version {}, engine digest {}; this build is {}, {}). "
+                     "Only the build that started a run can continue it bit for bit; run it again from the "
+                     "start, or continue it with that build",
+                     read_text_attr(file, "shearbox_version"), digest.substr(0, 12), SHEARBOX_VERSION,
+                     std::string(SHEARBOX_ENGINE_DIGEST).substr(0, 12));
+}
+
+RunResult read_recorded(const H5::H5File& file)
+{
+  const H5::Group result = open_group(file, "result");
+  return results_content::read(result, read_int_attr(result, "format_version"));
+}
+
+RunCheckpoint read_file(const H5::H5File& file)
+{
+  if (const std::string other_build = check_format(file); !other_build.empty())
+    throw FileProblem(other_build);
   RunCheckpoint c;
   c.state = read_state(open_group(file, "state"));
   c.progress = read_progress(open_group(file, "progress"));
-  const H5::Group result = open_group(file, "result");
-  c.result = results_content::read(result, read_int_attr(result, "format_version"));
+  c.result = read_recorded(file);
   c.parameters = c.result.parameters;
   if (c.progress.full_radius_by_id.size() != c.state.next_sphere_id)
     throw FileProblem(fmt::format("progress holds {} full radii for {} sphere ids",
                                   c.progress.full_radius_by_id.size(), c.state.next_sphere_id));
   return c;
+}
+
+/// Opens `path` read-only and applies `read`, turning every failure into a ResultsFileError
+/// that names the file and the problem.
+template <class Read>
+auto read_checkpoint_with(const fs::path& path, Read read)
+{
+  const QuietHdf5 quiet;
+  const std::string name = path.string();
+  std::error_code ignored;
+  if (!fs::exists(path, ignored))
+    throw ResultsFileError(fmt::format("{}: no such file", name));
+  try
+  {
+    if (!H5::H5File::isHdf5(name))
+      throw FileProblem("not an HDF5 file (shearbox checkpoints are HDF5)");
+    H5::H5File file;
+    try
+    {
+      file.openFile(name, H5F_ACC_RDONLY);
+    }
+    catch (const H5::Exception& error)
+    {
+      throw FileProblem("damaged or truncated HDF5 file (" + describe(error) + ")");
+    }
+    return read(file);
+  }
+  catch (const FileProblem& error)
+  {
+    throw ResultsFileError(fmt::format("{}: {}", name, error.what()));
+  }
+  catch (const ConfigError& error)
+  {
+    throw ResultsFileError(fmt::format("{}: {}", name, error.what()));
+  }
+  catch (const H5::Exception& error)
+  {
+    throw ResultsFileError(fmt::format("{}: cannot read the HDF5 file ({})", name, describe(error)));
+  }
+  catch (const std::bad_alloc&)
+  {
+    throw ResultsFileError(fmt::format("{}: damaged file (an array is too large to read)", name));
+  }
 }
 } // namespace
 
@@ -167,42 +223,18 @@ void write_checkpoint(const fs::path& path, const RunCheckpoint& checkpoint)
 
 RunCheckpoint read_checkpoint(const fs::path& path)
 {
-  const QuietHdf5 quiet;
-  const std::string name = path.string();
-  std::error_code ignored;
-  if (!fs::exists(path, ignored))
-    throw ResultsFileError(fmt::format("{}: no such file", name));
-  try
-  {
-    if (!H5::H5File::isHdf5(name))
-      throw FileProblem("not an HDF5 file (shearbox checkpoints are HDF5)");
-    H5::H5File file;
-    try
-    {
-      file.openFile(name, H5F_ACC_RDONLY);
-    }
-    catch (const H5::Exception& error)
-    {
-      throw FileProblem("damaged or truncated HDF5 file (" + describe(error) + ")");
-    }
-    return read_file(file);
-  }
-  catch (const FileProblem& error)
-  {
-    throw ResultsFileError(fmt::format("{}: {}", name, error.what()));
-  }
-  catch (const ConfigError& error)
-  {
-    throw ResultsFileError(fmt::format("{}: {}", name, error.what()));
-  }
-  catch (const H5::Exception& error)
-  {
-    throw ResultsFileError(fmt::format("{}: cannot read the HDF5 file ({})", name, describe(error)));
-  }
-  catch (const std::bad_alloc&)
-  {
-    throw ResultsFileError(fmt::format("{}: damaged file (an array is too large to read)", name));
-  }
+  return read_checkpoint_with(path, [](const H5::H5File& file) { return read_file(file); });
+}
+
+CheckpointRecord read_checkpoint_record(const fs::path& path)
+{
+  return read_checkpoint_with(path, [](const H5::H5File& file) {
+    CheckpointRecord r;
+    r.other_build = check_format(file);
+    r.progress = read_progress(open_group(file, "progress"));
+    r.recorded = read_recorded(file);
+    return r;
+  });
 }
 
 std::vector<std::string> differing_parameters(const Parameters& a, const Parameters& b)

@@ -26,6 +26,19 @@ bool is_checkpoint_file(const std::filesystem::path& path);
 /// checkpoint, damaged, another format version, or written by another engine build.
 RunCheckpoint read_checkpoint(const std::filesystem::path& path);
 
+/// What a checkpoint holds for a reader that does not continue it (`shearbox info`): the results
+/// recorded so far and where the run stood, from a checkpoint of any build.
+struct CheckpointRecord
+{
+  RunResult recorded;       ///< with the run's parameters
+  ProtocolProgress progress;
+  std::string other_build;  ///< why this build cannot continue it; empty when it can
+};
+
+/// Reads a checkpoint's record. Throws ResultsFileError naming the file and the problem: missing,
+/// not a checkpoint, damaged, or another format version (another build's is read).
+CheckpointRecord read_checkpoint_record(const std::filesystem::path& path);
+
 /// The parameters whose values differ between a checkpoint's and a requested run's, except the
 /// ones that change no result (solver.threads, output.checkpoint_interval); as "key: a -> b".
 std::vector<std::string> differing_parameters(const Parameters& checkpoint, const Parameters& requested);

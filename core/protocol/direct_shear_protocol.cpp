@@ -30,7 +30,7 @@ constexpr double secant_share = 0.7;
 constexpr int tolerance_hold = 20;
 /// The protocol's step counts (specimen.growth_steps, the holds, the step limits) and the servo's
 /// gains are per step of this fraction of the undamped critical step (the default automatic step
-/// until 2026-12-23, when the default became 0.75 and ran at pace 2/3 in the surveys that chose it):
+/// until 2026-12-23; the default 0.75 runs at pace 2/3, as the surveys that chose it did):
 /// a run at another step (a dashpot's lower limit, another safety factor) grows, presses and
 /// shears its specimen at the same physical pace. In plain steps, radius expansion at a smaller
 /// step grew the grains faster and packed them looser (x3, 160 kPa: porosity 0.474 at a sixth of
