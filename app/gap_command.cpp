@@ -233,9 +233,20 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
                    env(g.envelopes.model_residual));
   p << "<h2>Which effect</h2>\n<p>Each candidate's parameters fitted to the features at every normal stress through its "
        "signature; ranked by BIC = &chi;&sup2; + k ln n (k parameters, n observations). An effect is diagnosed only "
-       "when its BIC is at least 6 below that of <code>recalibration</code> (re-fitting the model's own parameters: "
-       "the best by BIC of re-fitting one of them or all, so that a one-parameter effect meets a one-parameter "
-       "re-fit on equal terms) and it fits neither curve worse. The verdict comes first.</p>\n<table><tr><th class=l>candidate</th>"
+       "when its BIC is at least the verdict's margin below that of <code>recalibration</code> (re-fitting the model's "
+       "own parameters: the best by BIC of re-fitting one of them or all, so that a one-parameter effect meets a "
+       "one-parameter re-fit on equal terms) and it fits neither curve worse. The verdict comes first.</p>\n";
+  {
+    std::vector<std::string> draws;
+    for (const OwnPackingDraw& d : g.own_packing_draws)
+      draws.push_back(d.best.empty() ? fmt::format("seed {}: none", d.seed)
+                                     : fmt::format("seed {}: {} by {:.1f}", d.seed, html(d.best), -d.delta_bic));
+    p << fmt::format("<p>The margin: {:.1f} BIC units, the strong-evidence 6 or, if larger, the most by which an "
+                     "effect beat the re-fit when each of the model's own packings was diagnosed as if it were the "
+                     "lab against the others ({}).</p>\n",
+                     g.verdict_margin, draws.empty() ? std::string("one packing only: not measured") : fmt::format("{}", fmt::join(draws, "; ")));
+  }
+  p << "<table><tr><th class=l>candidate</th>"
        "<th class=l>fitted parameters (&plusmn; 1 sd)</th><th>explained</th><th>on &tau;</th><th>on dilation</th>"
        "<th>&chi;&sup2;</th><th>BIC</th><th>&Delta;BIC vs recalibration</th></tr>\n";
   for (const RankedEffect& e : g.effects)
@@ -411,6 +422,11 @@ int gap(const GapCommandOptions& c)
   for (std::size_t i = 0; i < std::min<std::size_t>(g.effects.size(), 5); ++i)
     fmt::print("  {}. {:<28} explains {:>4.0f} %  dBIC {:+7.1f}\n", i + 1, g.effects[i].fit.name,
                100 * g.effects[i].explained_fraction, g.effects[i].delta_bic);
+  for (const OwnPackingDraw& d : g.own_packing_draws)
+    if (!d.best.empty())
+      fmt::print("  the model's own seed {} as the lab: {} by {:.1f}\n", d.seed, d.best, -d.delta_bic);
+  if (g.verdict_margin > 6.0)
+    fmt::print("  so an effect had to win by {:.1f}, not 6\n", g.verdict_margin);
   if (std::isfinite(g.gap_before))
     fmt::print("held-out gap {:.2f} -> {:.2f}{}\n", g.gap_before, g.gap_after, g.reran ? "" : " (not re-run)");
   for (const auto& n : g.notes)

@@ -6,7 +6,7 @@
 // volumes). Their higher strength is measured where it stands out of the scatter (x3, 5 mm at
 // 0.01 m/s, three seeds: docs/effects.md, "Signature"); in this box it does not: twelve pairs
 // (seeds 1-6 at steps 0.5 and 0.75) gave +0.07 +- 0.14 in tau/sigma_n over 1-2 mm, one pair in
-// four weaker, while the clumps packed denser in all twelve and dilated more in eleven.
+// three weaker, while the clumps packed denser in all twelve and dilated more in eleven.
 #include "io/config.hpp"
 #include "measure/curve_summary.hpp"
 #include "protocol/direct_shear_protocol.hpp"

@@ -380,6 +380,57 @@ TEST(GapScatter, ANewPackingIsJudgedByTheStudentTOfTheScattersDegreesOfFreedom)
   EXPECT_LT(new_packing_variance_factor(1000), 1.01) << "a well measured scatter is its own variance";
 }
 
+TEST(GapNullCalibration, ASeedOfTheModelIsTheLabAgainstTheMeanOfTheOthers)
+{
+  const std::size_t nf = feature_specs().size();
+  // Two stresses, three seeds; every feature of seed j at stress i is 10 i + j, seed 2 failed at
+  // the second stress.
+  std::vector<std::vector<FeatureValues>> by_seed(2, std::vector<FeatureValues>(3, FeatureValues(nf)));
+  for (std::size_t i = 0; i < 2; ++i)
+    for (std::size_t j = 0; j < 3; ++j)
+      for (std::size_t f = 0; f < nf; ++f)
+        by_seed[i][j][f] = 10.0 * double(i) + double(j);
+  by_seed[1][2] = FeatureValues(nf, std::nan(""));
+  const FeatureValues scatter(nf, 0.5), factor(nf, 1.5);
+  std::size_t fitted = 0;
+  for (const FeatureSpec& spec : feature_specs())
+    fitted += spec.fitted ? 1 : 0;
+
+  const std::vector<Observation> first = own_packing_observations(by_seed, 0, scatter, factor);
+  ASSERT_EQ(first.size(), 2 * fitted) << "every fitted feature at both stresses, nothing unfitted";
+  for (const Observation& o : first)
+  {
+    EXPECT_TRUE(feature_specs()[o.feature].fitted);
+    EXPECT_DOUBLE_EQ(o.lab, 10.0 * double(o.stress));
+    // The others' mean: seeds 1 and 2 at the first stress, seed 1 alone where seed 2 failed.
+    const double others = o.stress == 0 ? 2.0 : 1.0;
+    EXPECT_DOUBLE_EQ(o.model, o.stress == 0 ? 1.5 : 11.0);
+    EXPECT_DOUBLE_EQ(o.sigma, std::sqrt(1.5 * 0.25 * (1.0 + 1.0 / others)));
+  }
+  // The failed seed is a lab only where it ran.
+  const std::vector<Observation> failed = own_packing_observations(by_seed, 2, scatter, factor);
+  ASSERT_EQ(failed.size(), fitted);
+  EXPECT_EQ(failed.front().stress, 0u);
+  EXPECT_DOUBLE_EQ(failed.front().model, 0.5);
+}
+
+TEST(GapNullCalibration, APackingOfTheModelThatFavouredAnEffectRaisesTheMargin)
+{
+  EXPECT_DOUBLE_EQ(verdict_margin({}), 6.0) << "no draws: the strong-evidence margin";
+  EXPECT_DOUBLE_EQ(verdict_margin({{0, "", std::nan("")}, {1, "shape", -2.5}}), 6.0) << "a draw inside it changes nothing";
+  EXPECT_DOUBLE_EQ(verdict_margin({{0, "shape", -8.5}, {1, "box_gap", -3.0}, {2, "", std::nan("")}}), 8.5);
+
+  // An effect 7 units ahead of the re-fit is the verdict at the margin of 6, not at 8.5.
+  CandidateFit refit;
+  refit.name = "recalibration";
+  refit.bic = 50.0;
+  refit.chi2_stress = refit.chi2_dilation = 20.0;
+  const std::vector<RankedEffect> list{ranked({"shape"}, 43.0)};
+  ASSERT_NE(choose_verdict(list, refit, true, 6.0), nullptr);
+  EXPECT_EQ(choose_verdict(list, refit, true, 6.0)->fit.name, "shape");
+  EXPECT_EQ(choose_verdict(list, refit, true, 8.5), nullptr);
+}
+
 TEST(GapVerdict, AFitAtTheEndOfItsRangeIsCalledABound)
 {
   SignatureAxis porosity;

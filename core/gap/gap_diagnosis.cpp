@@ -358,10 +358,10 @@ std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vect
 }
 
 const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
-                                   bool has_dilation)
+                                   bool has_dilation, double margin)
 {
   const auto stands_out = [&](const RankedEffect& e) {
-    const bool clearly = e.delta_bic <= -strong_evidence;
+    const bool clearly = e.delta_bic <= -margin;
     const bool both = e.fit.chi2_stress <= recalibration.chi2_stress + 2.0 &&
                       (!has_dilation || e.fit.chi2_dilation <= recalibration.chi2_dilation + 2.0);
     return e.fit.name != "recalibration" && clearly && both;
@@ -377,6 +377,45 @@ const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, cons
           std::find(best->fit.members.begin(), best->fit.members.end(), e.fit.name) != best->fit.members.end())
         return &e;
   return &*best;
+}
+
+std::vector<Observation> own_packing_observations(const std::vector<std::vector<FeatureValues>>& by_seed,
+                                                  std::size_t k, const FeatureValues& scatter,
+                                                  const FeatureValues& factor)
+{
+  const auto& specs = feature_specs();
+  std::vector<Observation> out;
+  for (std::size_t i = 0; i < by_seed.size(); ++i)
+  {
+    if (k >= by_seed[i].size())
+      continue;
+    for (std::size_t f = 0; f < specs.size(); ++f)
+    {
+      const double lab = by_seed[i][k][f];
+      double sum = 0.0;
+      std::size_t others = 0;
+      for (std::size_t j = 0; j < by_seed[i].size(); ++j)
+        if (j != k && std::isfinite(by_seed[i][j][f]))
+        {
+          sum += by_seed[i][j][f];
+          ++others;
+        }
+      if (!specs[f].fitted || !std::isfinite(lab) || others == 0 || !(scatter[f] > 0.0))
+        continue;
+      const double sigma = std::sqrt(factor[f] * scatter[f] * scatter[f] * (1.0 + 1.0 / double(others)));
+      out.push_back({i, f, lab, sum / double(others), sigma});
+    }
+  }
+  return out;
+}
+
+double verdict_margin(const std::vector<OwnPackingDraw>& draws)
+{
+  double margin = strong_evidence;
+  for (const OwnPackingDraw& d : draws)
+    if (std::isfinite(d.delta_bic))
+      margin = std::max(margin, -d.delta_bic);
+  return margin;
 }
 
 double new_packing_variance_factor(std::size_t dof)
@@ -716,9 +755,46 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const CandidateFit recal =
     std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; })->fit;
 
+  // The null calibration: each of the model's own seeds taken for the lab. A packing of the model
+  // itself that one effect fits clearly better than a re-fit does says that the signature reads
+  // packing scatter as that effect, so a lab's verdict must beat the re-fit by more than that.
+  // (The seed is part of the scatter and of the signature it is judged by, so the draws are
+  // milder than an unseen packing's: the margin is a lower bound of what would be needed.)
+  if (baseline_by_seed.front().size() >= 2)
+    for (std::size_t k = 0; k < baseline_by_seed.front().size(); ++k)
+    {
+      const std::vector<Observation> own = own_packing_observations(baseline_by_seed, k, scatter, packing_variance_factor);
+      if (own.empty())
+        continue;
+      // What the verdict's rule would name at no margin at all, and by how much it leads.
+      const std::vector<RankedEffect> ranked = rank_candidates(names, axes, own);
+      const auto null = std::find_if(ranked.begin(), ranked.end(),
+                                     [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
+      double own_dilation = 0.0;
+      (void)gap_chi2({}, {}, own, nullptr, &own_dilation);
+      const RankedEffect* named = choose_verdict(ranked, null->fit, own_dilation > 0.0, 0.0);
+      g.own_packing_draws.push_back(named ? OwnPackingDraw{o.seeds[k], named->fit.name, named->delta_bic}
+                                          : OwnPackingDraw{o.seeds[k], "", nan});
+    }
+  g.verdict_margin = verdict_margin(g.own_packing_draws);
+
   // The verdict: an effect only when it beats the re-fit clearly, and on both curves.
   const bool has_dilation = chi2_model_dilation > 0.0;
-  const RankedEffect* chosen = choose_verdict(g.effects, recal, has_dilation);
+  const RankedEffect* chosen = choose_verdict(g.effects, recal, has_dilation, g.verdict_margin);
+  const RankedEffect* usual = choose_verdict(g.effects, recal, has_dilation, strong_evidence);
+  g.verdict_at_usual_margin = !any_gap ? "none" : usual ? usual->fit.name : "recalibration";
+  if (any_gap && usual != chosen)
+  {
+    std::vector<std::string> draws;
+    for (const OwnPackingDraw& d : g.own_packing_draws)
+      if (!d.best.empty())
+        draws.push_back(fmt::format("seed {} favoured {} by {:.1f}", d.seed, d.best, -d.delta_bic));
+    g.notes.push_back(fmt::format("At the usual margin of {} BIC units the verdict would have been {} ({:.1f}); but "
+                                  "diagnosed as if it were the lab, the model's own packings ({}) show that packing "
+                                  "scatter alone goes that far, so the margin was {:.1f}.",
+                                  strong_evidence, usual->fit.name, usual->delta_bic, fmt::join(draws, ", "),
+                                  g.verdict_margin));
+  }
   if (!chosen)
     chosen = &*std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
   if (!any_gap)
@@ -741,8 +817,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     g.verdict_text =
       g.verdict == "recalibration"
         ? fmt::format("Re-calibration suffices: re-fitting the model's own parameters ({}) explains the gap as well "
-                      "as any unmodelled effect (no effect wins by a BIC margin of {}, on both curves).",
-                      fmt::join(values, ", "), strong_evidence)
+                      "as any unmodelled effect (no effect wins by a BIC margin of {:.3g}, on both curves).",
+                      fmt::join(values, ", "), g.verdict_margin)
         : fmt::format("The gap is attributed to {} ({}): it explains {:.0f} % of the gap, "
                       "{:.1f} BIC units better than re-fitting the model's own parameters.",
                       g.verdict, fmt::join(values, ", "), 100.0 * chosen->explained_fraction, -chosen->delta_bic);

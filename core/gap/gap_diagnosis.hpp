@@ -92,11 +92,35 @@ std::vector<RankedEffect> rank_candidates(const std::vector<std::string>& names,
                                           const std::map<std::string, std::vector<SignatureAxis>>& axes,
                                           const std::vector<Observation>& observations);
 
-/// The verdict among `ranked` (best BIC first): the first effect that beats the re-fit by the
-/// strong-evidence margin (6 BIC units) and is no worse than it on either curve, or null (the
+/// The verdict among `ranked` (best BIC first): the first effect that beats the re-fit by
+/// `margin` BIC units (verdict_margin) and is no worse than it on either curve, or null (the
 /// re-fit suffices); a pair gives way to one of its effects alone that does as well within 2 BIC.
 const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
-                                   bool has_dilation);
+                                   bool has_dilation, double margin = 6.0);
+
+/// One draw of the null calibration: a seed of the model's own baseline diagnosed as if it were
+/// the lab, against the mean of the other seeds. It has no effect and no reading noise, so any
+/// effect it favours over the re-fit is what the packing alone makes of the signature.
+struct OwnPackingDraw
+{
+  std::int64_t seed = 0;      ///< the packing seed (specimen.seed) taken for the lab
+  /// The effect (or pair) the verdict's rule would name at a margin of zero; empty: none, the
+  /// re-fit does as well as every effect
+  std::string best;
+  double delta_bic = 0.0;     ///< its BIC against the re-fit's (<= 0); NaN when none
+};
+
+/// The observations of seed `k` of `by_seed` ([stress][seed], NaN where a run failed) as the lab,
+/// against the mean of the other seeds, for the fitted features: sigma^2 = factor * scatter^2 *
+/// (1 + 1 / the other seeds), the comparison's variance for one packing with no reading noise.
+/// Empty when seed k or all the others failed at every stress.
+std::vector<Observation> own_packing_observations(const std::vector<std::vector<FeatureValues>>& by_seed,
+                                                  std::size_t k, const FeatureValues& scatter,
+                                                  const FeatureValues& factor);
+
+/// The margin an effect must beat the re-fit by: the strong-evidence margin (6 BIC units, Kass &
+/// Raftery 1995), or more where a packing of the model itself favoured an effect by more.
+double verdict_margin(const std::vector<OwnPackingDraw>& draws);
 
 /// A note for each fitted value of `fit` (its parameters in the order of `axes`) that sits at the
 /// end of its axis' range other than the effect-off end: there the fit is a bound, not an estimate.
@@ -135,6 +159,9 @@ struct GapDiagnosis
   std::vector<FeatureGap> features;       ///< lab against the model as it is (mean over the seeds)
   GapEnvelopes envelopes;
   std::vector<RankedEffect> effects;      ///< best first: the verdict, then by BIC
+  std::vector<OwnPackingDraw> own_packing_draws; ///< the null calibration (one per baseline seed)
+  double verdict_margin = 6.0;            ///< the BIC margin the verdict had to win by
+  std::string verdict_at_usual_margin;    ///< the effect (or recalibration) the margin of 6 alone names
   std::vector<SignatureAxis> signature;   ///< each candidate parameter's measured changes
   FeatureValues scatter;                  ///< the model's replicate scatter of each feature (pooled)
   /// The signature axes' run_sd come from the probes' own spread over seeds (else from the scatter).

@@ -122,6 +122,13 @@ std::string gap_json(const GapDiagnosis& g)
   toml::table scatter;
   for (std::size_t k = 0; k < g.scatter.size(); ++k)
     put(scatter, feature_specs()[k].name, g.scatter[k]);
+  toml::array own_packings;
+  for (const OwnPackingDraw& d : g.own_packing_draws)
+  {
+    toml::table t{{"seed", d.seed}, {"best_effect", d.best}};
+    put(t, "delta_bic", d.delta_bic);
+    own_packings.push_back(std::move(t));
+  }
   toml::array unexplained, notes;
   for (const auto& u : g.unexplained)
     unexplained.push_back(u);
@@ -145,8 +152,12 @@ std::string gap_json(const GapDiagnosis& g)
     {"held_out_stresses_kPa", stresses_kpa(g, 2)},
     {"criterion", "BIC = chi2 + k ln n over the fitted features at every normal stress (chi2 with the signature's own "
                   "variance: sum of r^2/(sigma^2+v) + ln(1+v/sigma^2)); recalibration is the best by BIC of re-fitting "
-                  "mu, mu_r or both; an effect is diagnosed when its BIC is at least 6 below that of recalibration "
-                  "and it fits neither curve worse"},
+                  "mu, mu_r or both; an effect is diagnosed when its BIC is below that of recalibration by the "
+                  "verdict_margin (6, or more where one of the model's own seeds diagnosed as the lab favoured an "
+                  "effect by more: own_packing_draws) and it fits neither curve worse"},
+    {"verdict_margin", g.verdict_margin},
+    {"verdict_at_usual_margin", g.verdict_at_usual_margin},
+    {"own_packing_draws", std::move(own_packings)},
     {"features", per_stress(g, g.features, false)},
     {"envelopes", toml::table{{"lab_peak", envelope(g.envelopes.lab_peak)},
                               {"model_peak", envelope(g.envelopes.model_peak)},
