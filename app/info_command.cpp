@@ -47,17 +47,19 @@ int print_info(const std::string& path, bool all_parameters, bool json)
   const RunInfo& i = r.info;
   const Parameters& p = r.parameters;
   fmt::print("{}\n", path);
-  if (checkpoint && checkpoint->other_build.empty())
-    fmt::print("  CHECKPOINT        of a stopped run, in its {} stage at step {}: what it recorded so far "
-               "is below; continue it with `shearbox run CONFIG --out {} --resume` (CONFIG: the "
-               "configuration it was started with)\n",
-               stage_name(checkpoint->progress.stage), i.steps,
-               std::filesystem::path(path).parent_path().empty() ? std::string(".")
-                                                                 : std::filesystem::path(path).parent_path().string());
-  else if (checkpoint)
+  if (checkpoint)
+  {
+    const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+    const std::string next =
+      checkpoint->other_build.empty()
+        ? fmt::format("continue it with `shearbox run CONFIG --out {} --resume` (CONFIG: the configuration it "
+                      "was started with)",
+                      dir.empty() ? std::string(".") : dir.string())
+        : "this build cannot continue it: " + checkpoint->other_build;
     fmt::print("  CHECKPOINT        of a stopped run, in its {} stage at step {}: what it recorded so far is "
-               "below; this build cannot continue it: {}\n",
-               stage_name(checkpoint->progress.stage), i.steps, checkpoint->other_build);
+               "below; {}\n",
+               stage_name(checkpoint->progress.stage), i.steps, next);
+  }
   else
     fmt::print("  status            {}\n", i.status);
   fmt::print("  written           {} by shearbox {}\n", i.created, i.shearbox_version);
