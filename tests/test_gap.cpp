@@ -452,6 +452,15 @@ TEST(GapVerdict, AFitAtTheEndOfItsRangeIsCalledABound)
   // Inside the range, or at the end where the effect is off (no effect needed): nothing to say.
   fit.values = {0.444, 0.31};
   EXPECT_TRUE(notes_on_range(fit, {&porosity, &friction}).empty());
+  // Inside the range but beyond the probes: the signature is extrapolated there.
+  friction.values = {0.2, 0.3, 0.45};
+  fit.values = {0.444, 0.6};
+  notes = notes_on_range(fit, {&porosity, &friction});
+  ASSERT_EQ(notes.size(), 1u);
+  EXPECT_TRUE(mentions(notes[0], {"material.friction = 0.6", "beyond the probes (0.2 to 0.45)", "extrapolated"}))
+    << notes[0];
+  fit.values = {0.444, 0.45};
+  EXPECT_TRUE(notes_on_range(fit, {&porosity, &friction}).empty()) << "at the last probe: measured";
 }
 
 TEST(GapLab, ReadsAFolderOfTestsAndItsDatasetFile)

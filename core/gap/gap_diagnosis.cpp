@@ -353,6 +353,11 @@ std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vect
                                   "{:.4g}]): the lab lies beyond what the signature covers, so the value is a "
                                   "bound, not an estimate, and the fit's linear picture is stretched.",
                                   x.key, v, x.lower, x.upper));
+    else if (x.values.size() >= 2 && (v > x.values.back() + tolerance || v < x.values.front() - tolerance))
+      notes.push_back(fmt::format("The fitted {} = {:.4g} lies beyond the probes ({:.4g} to {:.4g}): there the "
+                                  "signature is extrapolated linearly, so the value is rough and the fit may owe "
+                                  "part of its lead to the extrapolation.",
+                                  x.key, v, x.values.front(), x.values.back()));
   }
   return notes;
 }

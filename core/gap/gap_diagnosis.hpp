@@ -123,7 +123,8 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
 double verdict_margin(const std::vector<OwnPackingDraw>& draws);
 
 /// A note for each fitted value of `fit` (its parameters in the order of `axes`) that sits at the
-/// end of its axis' range other than the effect-off end: there the fit is a bound, not an estimate.
+/// end of its axis' range other than the effect-off end (there the fit is a bound, not an
+/// estimate), or else beyond the axis' probes (there the signature is extrapolated).
 std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vector<const SignatureAxis*>& axes);
 
 /// tau = c + sigma_n tan(phi), least squares through the per-stress means (NaN with fewer than two).
