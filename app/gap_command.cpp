@@ -241,10 +241,10 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
     for (const OwnPackingDraw& d : g.own_packing_draws)
       draws.push_back(d.best.empty() ? fmt::format("seed {}: none", d.seed)
                                      : fmt::format("seed {}: {} by {:.1f}", d.seed, html(d.best), -d.delta_bic));
-    p << fmt::format("<p>The margin: {:.1f} BIC units, the strong-evidence 6 or, if larger, the most by which an "
+    p << fmt::format("<p>The margin: {:.1f} BIC units, the strong-evidence {:g} or, if larger, the most by which an "
                      "effect beat the re-fit when each of the model's own packings was diagnosed as if it were the "
                      "lab against the others ({}).</p>\n",
-                     g.verdict_margin, draws.empty() ? std::string("one packing only: not measured") : fmt::format("{}", fmt::join(draws, "; ")));
+                     g.verdict_margin, strong_evidence, draws.empty() ? std::string("one packing only: not measured") : fmt::format("{}", fmt::join(draws, "; ")));
   }
   p << "<table><tr><th class=l>candidate</th>"
        "<th class=l>fitted parameters (&plusmn; 1 sd)</th><th>explained</th><th>on &tau;</th><th>on dilation</th>"
@@ -425,8 +425,8 @@ int gap(const GapCommandOptions& c)
   for (const OwnPackingDraw& d : g.own_packing_draws)
     if (!d.best.empty())
       fmt::print("  the model's own seed {} as the lab: {} by {:.1f}\n", d.seed, d.best, -d.delta_bic);
-  if (g.verdict_margin > 6.0)
-    fmt::print("  so an effect had to win by {:.1f}, not 6\n", g.verdict_margin);
+  if (g.verdict_margin > strong_evidence)
+    fmt::print("  so an effect had to win by {:.1f}, not {:g}\n", g.verdict_margin, strong_evidence);
   if (std::isfinite(g.gap_before))
     fmt::print("held-out gap {:.2f} -> {:.2f}{}\n", g.gap_before, g.gap_after, g.reran ? "" : " (not re-run)");
   for (const auto& n : g.notes)

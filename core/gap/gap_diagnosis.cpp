@@ -28,9 +28,14 @@ namespace
 {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr double significance = 2.0;    // |difference| / sigma beyond which a gap is reported
-constexpr double strong_evidence = 6.0; // BIC difference an effect must win by over a re-fit
 constexpr double parsimony = 2.0;       // BIC difference a pair must win by over its effect alone
 constexpr double envelope_shear = 0.005; // m: the shear an envelope-only diagnosis runs
+
+/// The null candidate among ranked effects (rank_candidates always fits it).
+const RankedEffect& null_candidate(const std::vector<RankedEffect>& ranked)
+{
+  return *std::find_if(ranked.begin(), ranked.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
+}
 
 void say(const GapOptions& o, const std::string& text)
 {
@@ -757,8 +762,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const auto axes_of_fit = [&](const CandidateFit& f) { return axes_of_fitted(axes, f); };
   say(o, fmt::format("fitting {} candidates and their pairs to {} observations", names.size(), observations.size()));
   g.effects = rank_candidates(names, axes, observations);
-  const CandidateFit recal =
-    std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; })->fit;
+  const CandidateFit recal = null_candidate(g.effects).fit;
 
   // The null calibration: each of the model's own seeds taken for the lab. A packing of the model
   // itself that one effect fits clearly better than a re-fit does says that the signature reads
@@ -773,11 +777,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         continue;
       // What the verdict's rule would name at no margin at all, and by how much it leads.
       const std::vector<RankedEffect> ranked = rank_candidates(names, axes, own);
-      const auto null = std::find_if(ranked.begin(), ranked.end(),
-                                     [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
       double own_dilation = 0.0;
       (void)gap_chi2({}, {}, own, nullptr, &own_dilation);
-      const RankedEffect* named = choose_verdict(ranked, null->fit, own_dilation > 0.0, 0.0);
+      const RankedEffect* named = choose_verdict(ranked, null_candidate(ranked).fit, own_dilation > 0.0, 0.0);
       g.own_packing_draws.push_back(named ? OwnPackingDraw{o.seeds[k], named->fit.name, named->delta_bic}
                                           : OwnPackingDraw{o.seeds[k], "", nan});
     }
@@ -801,7 +803,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                                   g.verdict_margin));
   }
   if (!chosen)
-    chosen = &*std::find_if(g.effects.begin(), g.effects.end(), [](const RankedEffect& e) { return e.fit.name == "recalibration"; });
+    chosen = &null_candidate(g.effects);
   if (!any_gap)
   {
     g.verdict = "none";

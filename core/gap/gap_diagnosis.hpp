@@ -92,11 +92,15 @@ std::vector<RankedEffect> rank_candidates(const std::vector<std::string>& names,
                                           const std::map<std::string, std::vector<SignatureAxis>>& axes,
                                           const std::vector<Observation>& observations);
 
+/// The BIC difference an effect must at least win by over a re-fit: strong evidence on Kass and
+/// Raftery's (1995) scale.
+inline constexpr double strong_evidence = 6.0;
+
 /// The verdict among `ranked` (best BIC first): the first effect that beats the re-fit by
 /// `margin` BIC units (verdict_margin) and is no worse than it on either curve, or null (the
 /// re-fit suffices); a pair gives way to one of its effects alone that does as well within 2 BIC.
 const RankedEffect* choose_verdict(const std::vector<RankedEffect>& ranked, const CandidateFit& recalibration,
-                                   bool has_dilation, double margin = 6.0);
+                                   bool has_dilation, double margin = strong_evidence);
 
 /// One draw of the null calibration: a seed of the model's own baseline diagnosed as if it were
 /// the lab, against the mean of the other seeds. It has no effect and no reading noise, so any
@@ -118,8 +122,8 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
                                                   std::size_t k, const FeatureValues& scatter,
                                                   const FeatureValues& factor);
 
-/// The margin an effect must beat the re-fit by: the strong-evidence margin (6 BIC units, Kass &
-/// Raftery 1995), or more where a packing of the model itself favoured an effect by more.
+/// The margin an effect must beat the re-fit by: strong_evidence, or more where a packing of the
+/// model itself favoured an effect by more.
 double verdict_margin(const std::vector<OwnPackingDraw>& draws);
 
 /// A note for each fitted value of `fit` (its parameters in the order of `axes`) that sits at the
