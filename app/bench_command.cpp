@@ -63,26 +63,35 @@ Timing time_steps(DirectShearProtocol& test, std::int64_t steps, F&& advance)
   return t;
 }
 
-/// The scalar and the AVX2 kernels timed against each other on one packing (their results are the same bits):
-/// in each phase, `steps` steps with each in the order scalar, AVX2, AVX2, scalar, so that a
-/// steady drift of the machine's speed falls on both alike.
+/// The scalar and the vector kernels timed against each other on one packing (their results are
+/// the same bits): in each phase, `steps` steps with each in the order scalar, AVX2, AVX-512,
+/// AVX-512, AVX2, scalar (AVX-512 where the CPU has it), so that a steady drift of the machine's
+/// speed falls on all alike.
 int compare_kernels(DirectShearProtocol& test, const BenchOptions& o)
 {
   Simulation& sim = test.simulation();
   if (!sweep_avx2::available())
     throw std::runtime_error("--compare-kernels: no AVX2 kernels on this CPU or in this build");
+  sim.set_kernels(KernelSet::avx512);
+  const KernelSet widest = sim.kernels();
+  std::vector<KernelSet> order{KernelSet::scalar, KernelSet::avx2};
+  if (widest == KernelSet::avx512)
+    order.push_back(KernelSet::avx512);
+  for (std::size_t k = order.size(); k-- > 0;)
+    order.push_back(order[k]);
   std::string phases;
   for (const bool shearing : {false, true})
   {
     if (shearing)
       test.begin_shear();
-    double seconds[2] = {0.0, 0.0};
+    double seconds[3] = {0.0, 0.0, 0.0};
     Timing last;
-    for (const bool vector : {false, true, true, false})
+    for (const KernelSet k : order)
     {
-      sim.set_vector_kernels(vector);
-      if (sim.vector_kernels() != vector)
-        throw std::runtime_error("--compare-kernels: SHEARBOX_KERNELS=scalar keeps the AVX2 kernels off");
+      sim.set_kernels(k);
+      if (sim.kernels() != k)
+        throw std::runtime_error(fmt::format("--compare-kernels: SHEARBOX_KERNELS keeps the {} kernels off",
+                                             kernel_set_name(k)));
       last = time_steps(test, o.steps,
                         [&](std::int64_t n)
                         {
@@ -91,14 +100,19 @@ int compare_kernels(DirectShearProtocol& test, const BenchOptions& o)
                           else
                             sim.run(n);
                         });
-      seconds[vector] += last.seconds;
+      seconds[int(k)] += last.seconds;
     }
     const double particle_steps = 2.0 * double(sim.spheres().size()) * double(o.steps);
-    phases += fmt::format(R"({}"{}": {{"scalar": {:.6g}, "avx2": {:.6g}, "ratio": {:.4f}, "contacts_per_particle": {:.4f}}})",
+    std::string avx512;
+    if (widest == KernelSet::avx512)
+      avx512 = fmt::format(R"(, "avx512": {:.6g}, "ratio_avx512_avx2": {:.4f})", particle_steps / seconds[2],
+                           seconds[1] / seconds[2]);
+    phases += fmt::format(R"({}"{}": {{"scalar": {:.6g}, "avx2": {:.6g}, "ratio": {:.4f}{}, "contacts_per_particle": {:.4f}}})",
                           shearing ? ", " : "", shearing ? "shear" : "static",
                           particle_steps / seconds[0], particle_steps / seconds[1],
-                          seconds[0] / seconds[1], last.contacts_per_particle);
+                          seconds[0] / seconds[1], avx512, last.contacts_per_particle);
   }
+  sim.set_kernels(widest);
   fmt::print(R"({{"particles": {}, "steps": {}, "threads": {}, "unit": "particle-steps/s", {}}})"
              "\n",
              sim.spheres().size(), o.steps, sim.thread_count(), phases);
@@ -160,14 +174,14 @@ int run_bench(const BenchOptions& o)
                "\n",
                particles.size(), o.steps, sim.thread_count(), o.time_step * o.scale, porosity,
                still.contacts_per_particle, still.rate, double(sim.memory_bytes()) / n,
-               double(resident_bytes()) / n, prep, prep_steps, sim.vector_kernels() ? "avx2" : "scalar",
+               double(resident_bytes()) / n, prep, prep_steps, kernel_set_name(sim.kernels()),
                part(still), part(shear));
   }
   else
   {
     fmt::print("{} particles, porosity {:.3f}, dt {:.3g} s, {} threads, {} kernels, prepared in {:.1f} s ({} steps)\n",
                particles.size(), porosity, o.time_step * o.scale, sim.thread_count(),
-               sim.vector_kernels() ? "AVX2" : "scalar", prep, prep_steps);
+               kernel_set_name(sim.kernels()), prep, prep_steps);
     fmt::print("static cap : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
                still.rate, o.steps, still.seconds, still.contacts_per_particle);
     fmt::print("shearing   : {:.3g} particle-steps/s ({} steps in {:.2f} s, {:.2f} contacts/particle)\n",
@@ -189,7 +203,7 @@ void add_bench_command(CLI::App& app, int& exit_code)
   cmd->add_option("--scale", o->scale, "Particle scale factor (1 = real size, ~19 000 spheres)")->check(CLI::Range(1.0, 5.0));
   cmd->add_option("--dt", o->time_step, "Time step at real size, s (scaled with --scale)")->check(CLI::PositiveNumber);
   cmd->add_flag("--compare-kernels", o->compare_kernels,
-                "Time the scalar and the AVX2 kernels on one packing, alternating (JSON)");
+                "Time the scalar and the vector kernels (AVX2, AVX-512 where the CPU has it) on one packing, alternating (JSON)");
   cmd->callback(
     [o, &exit_code]
     {

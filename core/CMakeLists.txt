@@ -43,21 +43,26 @@ target_link_libraries(shearbox_core
   PRIVATE PkgConfig::TOMLPLUSPLUS ${HDF5_CXX_LIBRARIES} ${HDF5_C_LIBRARIES})
 target_compile_options(shearbox_core PRIVATE ${SHEARBOX_WARNINGS})
 
-# The AVX2 kernels (engine/sweep_avx2.hpp): their one file is built for AVX2, without
-# fused multiply-add so that it computes what the scalar loops do bit for bit; the engine calls
-# it only on a CPU that has AVX2. Without xsimd or off x86-64 the engine keeps the scalar loops.
+# The vector kernels (engine/sweep_avx2.hpp, engine/sweep_avx512.hpp): each in one file built
+# for its instructions, without fused multiply-add so that it computes what the scalar loops do
+# bit for bit; the engine calls each only on a CPU that has its instructions. Without xsimd or
+# off x86-64 the engine keeps the scalar loops.
 find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
 if(XSIMD_INCLUDE_DIR AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
   set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/sweep_avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-ffp-contract=off"
     COMPILE_DEFINITIONS SHEARBOX_SWEEP_AVX2)
+  set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/engine/sweep_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx512f;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized"
+    COMPILE_DEFINITIONS SHEARBOX_SWEEP_AVX512) # GCC 12 mistakes its own _mm512_undefined_pd for a bug
   if(NOT XSIMD_INCLUDE_DIR STREQUAL "/usr/include") # a -I /usr/include breaks the C++ headers
-    set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/engine/sweep_avx2.cpp APPEND PROPERTY
+    set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/engine/sweep_avx2.cpp
+      ${CMAKE_CURRENT_SOURCE_DIR}/engine/sweep_avx512.cpp APPEND PROPERTY
       INCLUDE_DIRECTORIES ${XSIMD_INCLUDE_DIR})
   endif()
-  message(STATUS "AVX2 kernels: on (xsimd in ${XSIMD_INCLUDE_DIR})")
+  message(STATUS "Vector kernels: AVX2 and AVX-512 (xsimd in ${XSIMD_INCLUDE_DIR})")
 else()
-  message(STATUS "AVX2 kernels: off (needs x86-64 and xsimd, Debian libxsimd-dev)")
+  message(STATUS "Vector kernels: off (needs x86-64 and xsimd, Debian libxsimd-dev)")
 endif()
 target_compile_definitions(shearbox_core PUBLIC SHEARBOX_VERSION="${PROJECT_VERSION}"
   SHEARBOX_RESOURCE_DIR="${PROJECT_SOURCE_DIR}/resources")

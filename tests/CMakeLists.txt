@@ -25,10 +25,15 @@ gtest_discover_tests(shearbox_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${SH
 add_test(NAME EngineDigest.SimulationDigestIgnoresTheGapSources
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/simulation_digest_test.sh ${PROJECT_SOURCE_DIR})
 
-# The AVX2 kernels' object shares no inline function with the rest (engine/sweep_avx2.hpp).
+# The vector kernels' objects share no inline function with the rest (engine/sweep_lanes.hpp).
 add_test(NAME SweepAvx2.ItsObjectDefinesNoWeakSymbol
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_avx2_object_test.sh
-                 ${CMAKE_BINARY_DIR}/core/CMakeFiles/shearbox_core.dir/engine/sweep_avx2.cpp.o)
+                 ${CMAKE_BINARY_DIR}/core/CMakeFiles/shearbox_core.dir/engine/sweep_avx2.cpp.o
+                 shearbox::sweep_avx2::sum_own_pairs)
+add_test(NAME SweepAvx512.ItsObjectDefinesNoWeakSymbol
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_avx2_object_test.sh
+                 ${CMAKE_BINARY_DIR}/core/CMakeFiles/shearbox_core.dir/engine/sweep_avx512.cpp.o
+                 shearbox::sweep_avx512::sum_own_pairs)
 
 # The layout benchmark's kernels do the same arithmetic in both layouts (bench/layout).
 add_test(NAME LayoutBench.BothLayoutsGiveTheSameSums COMMAND shearbox_layout_bench --check --particles 2000)

@@ -1,4 +1,5 @@
-// The AVX2 kernels (engine/sweep_avx2.hpp) against the engine's scalar loop: a crowded,
+// The AVX2 and AVX-512 kernels (engine/sweep_avx2.hpp, sweep_avx512.hpp) against the engine's
+// scalar loop: a crowded,
 // violently moving cloud of unequal spheres under the reference law, run with each, must end in
 // the same bits (positions, velocities, spins, every contact's history), for one and two
 // threads, and for lone spheres and clumps alike. The cloud is made to take every branch the
@@ -6,6 +7,7 @@
 // into a tilted plane, and turns about the normal large enough for the library's cos and sin;
 // and the spheres' update under gravity and local damping, four at a time.
 #include "engine/sweep_avx2.hpp"
+#include "engine/sweep_avx512.hpp"
 #include "engine_fixture.hpp"
 #include "model/clump_shape.hpp"
 
@@ -32,7 +34,7 @@ ContactLaw reference_law()
 /// neighbour pair in five overlaps (by up to 40 um), with random velocities up to 2 m/s and spins
 /// up to 12 000 rad/s (turns of up to 2.4 mrad a step about a contact normal). With `clumps`,
 /// every third body is a two-sphere clump of the same reach, turned at random.
-Simulation cloud(bool vector_kernels, unsigned threads, bool clumps,
+Simulation cloud(KernelSet kernels, unsigned threads, bool clumps,
                  const ContactLaw& law = reference_law())
 {
   std::mt19937_64 rng(7);
@@ -61,8 +63,11 @@ Simulation cloud(bool vector_kernels, unsigned threads, bool clumps,
       }
   SimulationSettings s = settings(dt, 9.81, threads);
   s.local_damping = 0.5; // the reference's: the sphere update's branches on the sign of v
-  s.vector_kernels = vector_kernels;
+  s.vector_kernels = kernels != KernelSet::scalar;
   Simulation sim(std::move(state), law, law, s);
+  sim.set_kernels(kernels);
+  if (sim.kernels() != kernels)
+    ADD_FAILURE() << "the " << kernel_set_name(kernels) << " kernels do not run (SHEARBOX_KERNELS?)";
   Bodies& bodies = sim.bodies();
   for (std::size_t b = 0; b < bodies.size(); ++b)
   {
@@ -121,39 +126,46 @@ Branches run_and_compare(Simulation& scalar, Simulation& vector, int steps)
         !same_bits(scalar.bodies().spin, vector.bodies().spin) ||
         !same_contacts(scalar.state().contacts.pairs, vector.state().contacts.pairs))
     {
-      ADD_FAILURE() << "the AVX2 kernels' state differs from the scalar loop's after step " << k + 1;
+      ADD_FAILURE() << "the " << kernel_set_name(vector.kernels())
+                    << " kernels' state differs from the scalar loop's after step " << k + 1;
       return seen;
     }
   }
   return seen;
 }
-} // namespace
-
-TEST(SweepAvx2, GivesTheScalarLoopsBitsForLoneSpheres)
+/// The cloud of lone spheres, then of clumps on two threads, with the given kernels.
+void expect_the_scalar_loops_bits(KernelSet kernels)
 {
-  if (!sweep_avx2::available())
-    GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
-  Simulation scalar = cloud(false, 1, false);
-  Simulation vector = cloud(true, 1, false);
-  const Branches seen = run_and_compare(scalar, vector, 300);
+  Simulation scalar = cloud(KernelSet::scalar, 1, false);
+  Simulation vector = cloud(kernels, 1, false);
+  Branches seen = run_and_compare(scalar, vector, 300);
   EXPECT_GT(seen.opened, 50);
   EXPECT_GT(seen.sliding, 1000);
   EXPECT_GT(seen.rolling_at_limit, 1000);
-}
-
-TEST(SweepAvx2, GivesTheScalarLoopsBitsOnTwoThreadsAndForClumps)
-{
-  if (!sweep_avx2::available())
-    GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
-  Simulation scalar = cloud(false, 1, false);
-  Simulation vector = cloud(true, 2, false);
-  run_and_compare(scalar, vector, 100);
-  Simulation scalar_clumps = cloud(false, 1, true);
-  Simulation vector_clumps = cloud(true, 2, true);
-  const Branches seen = run_and_compare(scalar_clumps, vector_clumps, 100);
+  Simulation scalar_two = cloud(KernelSet::scalar, 1, false);
+  Simulation vector_two = cloud(kernels, 2, false);
+  run_and_compare(scalar_two, vector_two, 100);
+  Simulation scalar_clumps = cloud(KernelSet::scalar, 1, true);
+  Simulation vector_clumps = cloud(kernels, 2, true);
+  seen = run_and_compare(scalar_clumps, vector_clumps, 100);
   EXPECT_TRUE(vector_clumps.has_clumps());
   EXPECT_GT(seen.opened, 50);
   EXPECT_GT(seen.sliding, 1000);
+}
+} // namespace
+
+TEST(SweepAvx2, GivesTheScalarLoopsBitsForLoneSpheresClumpsAndTwoThreads)
+{
+  if (!sweep_avx2::available())
+    GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
+  expect_the_scalar_loops_bits(KernelSet::avx2);
+}
+
+TEST(SweepAvx512, GivesTheScalarLoopsBitsForLoneSpheresClumpsAndTwoThreads)
+{
+  if (!sweep_avx512::available())
+    GTEST_SKIP() << "no AVX-512 on this CPU or in this build: the engine runs the AVX2 kernel";
+  expect_the_scalar_loops_bits(KernelSet::avx512);
 }
 
 TEST(SweepAvx2, MovesTheSpheresOfAnotherLawToTheScalarLoopsBits)
@@ -162,8 +174,8 @@ TEST(SweepAvx2, MovesTheSpheresOfAnotherLawToTheScalarLoopsBits)
     GTEST_SKIP() << "no AVX2 on this CPU or in this build: the engine runs its scalar loop";
   // Dashpots and no rolling resistance: the scalar pair loop, the motion kernel.
   const ContactLaw dashpots{NormalLinear{}, ViscousDamping{0.3, 0.3}, TangentialCoulomb{mu}, NoRolling{}};
-  Simulation scalar = cloud(false, 1, false, dashpots);
-  Simulation vector = cloud(true, 2, false, dashpots);
+  Simulation scalar = cloud(KernelSet::scalar, 1, false, dashpots);
+  Simulation vector = cloud(KernelSet::avx2, 2, false, dashpots);
   const Branches seen = run_and_compare(scalar, vector, 200);
   EXPECT_GT(seen.sliding, 1000);
 }

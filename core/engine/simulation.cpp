@@ -1,5 +1,6 @@
 #include "engine/simulation.hpp"
 
+#include "engine/sweep_avx512.hpp"
 #include "engine/wall_seams.hpp"
 #include "integrate/rigid_rotation.hpp"
 
@@ -56,11 +57,26 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
   update_neighbours(); // so measurements are valid before the first step
 }
 
-void Simulation::set_vector_kernels(bool on)
+const char* kernel_set_name(KernelSet k)
 {
-  settings_.vector_kernels = on;
-  const char* kernel = std::getenv("SHEARBOX_KERNELS");
-  vector_kernels_ = on && sweep_avx2::available() && !(kernel && std::string_view(kernel) == "scalar");
+  return k == KernelSet::avx512 ? "avx512" : k == KernelSet::avx2 ? "avx2" : "scalar";
+}
+
+void Simulation::set_kernels(KernelSet widest)
+{
+  settings_.vector_kernels = widest != KernelSet::scalar;
+  if (const char* cap = std::getenv("SHEARBOX_KERNELS"))
+  {
+    if (std::string_view(cap) == "scalar")
+      widest = KernelSet::scalar;
+    else if (std::string_view(cap) == "avx2")
+      widest = std::min(widest, KernelSet::avx2);
+  }
+  if (widest == KernelSet::avx512 && !sweep_avx512::available())
+    widest = KernelSet::avx2;
+  if (widest == KernelSet::avx2 && !sweep_avx2::available())
+    widest = KernelSet::scalar;
+  kernels_ = widest;
 }
 
 void Simulation::adopt_bodies()
@@ -345,7 +361,7 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
         // after its own pairs and before any later pair could read it (their owners are beyond
         // the block).
         const std::size_t block_end = sum_own_pairs_block(i, end, pair_law, sv, arrays);
-        if (block_end - i >= 4 && vector_kernels_ &&
+        if (block_end - i >= 4 && vector_kernels() &&
             std::none_of(&deferred_[i], &deferred_[i] + (block_end - i), [](auto d) { return d; }))
         {
           // The block's forces, then its motion four spheres at a time (the rest one by one).
@@ -493,7 +509,7 @@ template <class PairLaw>
 std::size_t Simulation::sum_own_pairs_block(std::size_t first, std::size_t end, const PairLaw& law,
                                             const SphereView& sv, const sweep_avx2::Arrays& arrays)
 {
-  if (!vector_kernels_)
+  if (!vector_kernels())
   {
     sum_own_pairs(first, law, sv);
     return first + 1;
@@ -514,7 +530,10 @@ std::size_t Simulation::sum_own_pairs_block(std::size_t first, std::size_t end, 
       const sweep_avx2::RollingLinearLaw numbers{
         settings_.stiffness.emod, settings_.stiffness.stiffness_ratio, law.tangential.friction,
         law.rolling.rolling_friction, settings_.time_step};
-      sweep_avx2::sum_own_pairs(arrays, numbers, first, last);
+      if (kernels_ == KernelSet::avx512)
+        sweep_avx512::sum_own_pairs(arrays, numbers, first, last);
+      else
+        sweep_avx2::sum_own_pairs(arrays, numbers, first, last);
       return last;
     }
   }

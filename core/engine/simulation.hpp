@@ -26,6 +26,18 @@
 
 namespace shearbox
 {
+/// The engine's vector kernels, narrowest first: none (the scalar loops), AVX2 (pairs and motion
+/// four at a time), AVX-512 (pairs eight at a time, motion four).
+enum class KernelSet
+{
+  scalar,
+  avx2,
+  avx512
+};
+
+/// The name of a kernel set, as the bench reports it: "scalar", "avx2", "avx512".
+[[nodiscard]] const char* kernel_set_name(KernelSet k);
+
 struct SimulationSettings
 {
   double time_step = 1e-7;       ///< s
@@ -38,8 +50,9 @@ struct SimulationSettings
   /// missed). Changes no result; for checking exactly that.
   std::int64_t neighbour_rebuild_interval = 0;
   /// Where the CPU has AVX2, compute the reference law's pairs and move lone spheres four at a
-  /// time (engine/sweep_avx2.hpp); false keeps the scalar loops. The results are bit-identical
-  /// either way; the environment variable SHEARBOX_KERNELS=scalar also turns them off.
+  /// time (engine/sweep_avx2.hpp), and where it has AVX-512 the pairs eight at a time
+  /// (engine/sweep_avx512.hpp); false keeps the scalar loops. The results are bit-identical
+  /// either way; the environment variable SHEARBOX_KERNELS=scalar (or =avx2) caps them.
   bool vector_kernels = true;
 };
 
@@ -95,9 +108,13 @@ public:
   void set_gravity(const Vec3& g) { settings_.gravity = g; }
   /// Chooses the kernels (SimulationSettings::vector_kernels) from the next step on: the
   /// results are the same bits either way, so a benchmark may time both on one packing.
-  void set_vector_kernels(bool on);
-  /// Whether the AVX2 kernels run (the pairs' only for the reference law).
-  [[nodiscard]] bool vector_kernels() const { return vector_kernels_; }
+  void set_vector_kernels(bool on) { set_kernels(on ? KernelSet::avx512 : KernelSet::scalar); }
+  /// The widest kernels to run from the next step on; narrower where the CPU, the build or
+  /// SHEARBOX_KERNELS do not allow them (kernels() says which run).
+  void set_kernels(KernelSet widest);
+  [[nodiscard]] KernelSet kernels() const { return kernels_; }
+  /// Whether vector kernels run (the pairs' only for the reference law).
+  [[nodiscard]] bool vector_kernels() const { return kernels_ != KernelSet::scalar; }
   /// A law that acts further beyond touching than the old one makes the lists rebuild.
   void set_particle_law(ContactLaw law)
   {
@@ -263,7 +280,7 @@ private:
     std::atomic<bool> flag{false};
   };
   std::unique_ptr<SweepDone[]> sweep_done_;
-  bool vector_kernels_ = false; ///< settings_.vector_kernels, and the CPU and build have them
+  KernelSet kernels_ = KernelSet::scalar; ///< settings_.vector_kernels, as far as the CPU and build have them
   bool clumps_ = false;
   std::vector<std::uint32_t> body_first_; ///< members of body b: [body_first_[b], [b + 1])
   // Clumps only: per sphere, derived from its body (derive_member_kinematics).
