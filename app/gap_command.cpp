@@ -36,8 +36,8 @@ extern "C" void on_gap_interrupt(int) { stop_gap.store(true); }
 struct GapCommandOptions
 {
   std::string lab, model, out, candidates, cache;
-  std::vector<std::int64_t> seeds{1, 2, 3};
-  std::size_t probe_seeds = 0;
+  std::vector<std::int64_t> seeds{1, 2, 3, 4, 5, 6, 7, 8};
+  std::size_t probe_seeds = 3;
   double scale = 0.0;
   double max_shear_mm = 8.0;
   int jobs = 0, threads = 0;
@@ -448,9 +448,9 @@ void add_gap_command(CLI::App& app, int& exit_code)
   cmd->add_option("--model", o->model, "Model configuration (default: the reference calibration at x3 grains)");
   cmd->add_option("--candidates", o->candidates, "Candidates file (default: resources/gap/candidates.toml)");
   cmd->add_option("--cache", o->cache, "Where signatures are kept (default: $SHEARBOX_CACHE/gap or ~/.cache/shearbox/gap)");
-  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates")->delimiter(',');
+  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates (default: 1-8)")->delimiter(',');
   cmd->add_option("--probe-seeds", o->probe_seeds,
-                  "The probes run on the first N of the seeds (default: all; 1 is a third of the cost, and noisier)")
+                  "The probes run on the first N of the seeds (default: 3; 1 is a third of the cost, and noisier)")
     ->check(CLI::PositiveNumber);
   cmd->add_option("--scale", o->scale, "Grain up-scaling factor of the model (default: the model's)")->check(CLI::Range(1.0, 10.0));
   cmd->add_option("--max-shear", o->max_shear_mm, "Longest shear the model runs, mm")->check(CLI::Range(0.5, 20.0));

@@ -243,6 +243,33 @@ TEST(GapFit, TheDevianceWeighsAResidualAgainstBothUncertainties)
   EXPECT_NEAR(gap_chi2({&a}, {0.0}, o), 0.25 / s2, 1e-9) << "the model as it is: the plain chi2";
 }
 
+TEST(GapFit, ALabWithAnEffectIsJudgedByTheScatterOfTheModelWithIt)
+{
+  // Probes at 0.5 and 1 (of 0..2) where packings scatter more than at the model's value: the
+  // excess is linear from the model's value to the first probe, between the probes, and held
+  // beyond the last (a variance is not extrapolated).
+  SignatureAxis a = linear_axis("a", 0.2, 0.0);
+  const std::size_t nf = feature_specs().size();
+  a.scatter_excess = {FeatureValues(nf, 0.0), FeatureValues(nf, 4e-4), FeatureValues(nf, 1e-3)};
+  EXPECT_DOUBLE_EQ(a.scatter_excess_at(0.0, 0)[1], 0.0);
+  EXPECT_NEAR(a.scatter_excess_at(0.25, 1)[1], 2e-4, 1e-15) << "halfway to the first probe";
+  EXPECT_NEAR(a.scatter_excess_at(0.75, 0)[1], 7e-4, 1e-15) << "between the probes";
+  EXPECT_NEAR(a.scatter_excess_at(2.0, 0)[1], 1e-3, 1e-15) << "held beyond the last probe";
+
+  // A lab at theta = 1 that departs from the mean change by 0.05 (5 sigma of the model's own
+  // scatter): with the excess its packing weight carries, the departure costs less; the same
+  // variance around a lab that does not depart costs its log term.
+  const std::vector<Observation> departs{{0, 1, 1.25, 1.0, 0.01, 1.5}}; // change 0.2, residual 0.05
+  const std::vector<Observation> on_the_mean{{0, 1, 1.2, 1.0, 0.01, 1.5}};
+  const double s2 = 1e-4, e = 1.5 * 1e-3;
+  EXPECT_NEAR(gap_chi2({&a}, {1.0}, departs), 0.0025 / (s2 + e) + std::log(1.0 + e / s2), 1e-9);
+  EXPECT_NEAR(gap_chi2({&a}, {1.0}, on_the_mean), std::log(1.0 + e / s2), 1e-9);
+  Observation no_weight = departs.front();
+  no_weight.packing_weight = 0.0;
+  EXPECT_NEAR(gap_chi2({&a}, {1.0}, {no_weight}), 0.0025 / s2, 1e-9) << "no packing weight: the excess is not the lab's";
+  EXPECT_LT(gap_chi2({&a}, {1.0}, departs), gap_chi2({&a}, {1.0}, {no_weight}));
+}
+
 TEST(GapFit, ANoisySignatureExplainsLessThanAnExactOneOfTheSameChange)
 {
   // Two candidates that predict the same change; one's probes are uncertain. It must not win by

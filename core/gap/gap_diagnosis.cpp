@@ -232,8 +232,9 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
     double at = 0.0;
     std::vector<FeatureValues> change;
     std::vector<std::vector<double>> runs; // [stress][feature]: how many seeds gave the change
+    FeatureValues scatter_excess;          // the packings' variance there less the baseline's
   };
-  std::vector<Point> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0)), {}}};
+  std::vector<Point> points{{axis.off, std::vector<FeatureValues>(ns, FeatureValues(nf, 0.0)), {}, FeatureValues(nf, 0.0)}};
   // The spread of single seeds' changes about their mean, pooled over this axis' probes and stresses.
   FeatureValues spread_sum(nf, 0.0), spread_dof(nf, 0.0);
   for (const ProbeRuns& probe : in.runs.probes)
@@ -241,12 +242,14 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
     if (probe.candidate != ci || probe.parameter != pi)
       continue;
     Point point{0.0, std::vector<FeatureValues>(ns, FeatureValues(nf, nan)),
-                std::vector<std::vector<double>>(ns, std::vector<double>(nf, 0.0))};
+                std::vector<std::vector<double>>(ns, std::vector<double>(nf, 0.0)), FeatureValues(nf, 0.0)};
     double porosity = 0.0;
     std::size_t completed = 0;
+    // The probe runs' own replicate variance, pooled over the stresses as the baseline's is.
+    FeatureValues level_sum(nf, 0.0), level_dof(nf, 0.0);
     for (std::size_t i = 0; i < ns; ++i)
     {
-      std::vector<FeatureValues> changes;
+      std::vector<FeatureValues> changes, levels;
       for (std::size_t j = 0; j < probe.tests[i].size(); ++j)
       {
         const SimulatedTest& t = probe.tests[i][j];
@@ -266,6 +269,7 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
         for (std::size_t k = 0; k < nf; ++k)
           d[k] = f[k] - in.baseline_by_seed[i][j][k];
         changes.push_back(std::move(d));
+        levels.push_back(f);
         porosity += t.initial_porosity;
         ++completed;
       }
@@ -286,7 +290,22 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
           spread_dof[k] += n - 1.0;
         }
       }
+      const FeatureValues level_mean = mean_of(levels);
+      for (std::size_t k = 0; k < nf; ++k)
+      {
+        double n = 0.0;
+        for (const FeatureValues& f : levels)
+          if (std::isfinite(f[k]) && std::isfinite(level_mean[k]))
+          {
+            n += 1.0;
+            level_sum[k] += (f[k] - level_mean[k]) * (f[k] - level_mean[k]);
+          }
+        level_dof[k] += n > 1.0 ? n - 1.0 : 0.0;
+      }
     }
+    for (std::size_t k = 0; k < nf; ++k)
+      if (level_dof[k] > 0.0)
+        point.scatter_excess[k] = std::max(level_sum[k] / level_dof[k] - in.scatter[k] * in.scatter[k], 0.0);
     if (completed == 0)
       continue;
     // A porosity target is reached within a tolerance: the axis takes the porosity reached.
@@ -321,6 +340,7 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
     axis.values.push_back(point.at);
     axis.change.push_back(std::move(point.change));
     axis.change_variance.push_back(std::move(variance));
+    axis.scatter_excess.push_back(std::move(point.scatter_excess));
   }
   axis.run_sd = std::move(noise);
   return axis;
@@ -413,7 +433,7 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
       if (!specs[f].fitted || !std::isfinite(lab) || others == 0 || !(scatter[f] > 0.0))
         continue;
       const double sigma = std::sqrt(factor[f] * scatter[f] * scatter[f] * (1.0 + 1.0 / double(others)));
-      out.push_back({i, f, lab, sum / double(others), sigma});
+      out.push_back({i, f, lab, sum / double(others), sigma, factor[f]});
     }
   }
   return out;
@@ -700,7 +720,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       g.features.push_back(f);
       if (!specs[k].fitted)
         continue;
-      observations.push_back({i, k, f.lab, f.sim, f.sigma});
+      const double n_lab = double(std::max<std::size_t>(lab_at[i].size(), 1));
+      observations.push_back({i, k, f.lab, f.sim, f.sigma, packing_variance_factor[k] / n_lab});
       if (!g.held_out[i])
         check_observations.push_back(observations.back());
     }

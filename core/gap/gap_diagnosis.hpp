@@ -34,8 +34,10 @@ struct GapOptions
   std::filesystem::path candidates; ///< default resources/gap/candidates.toml
   std::filesystem::path cache;      ///< signatures, one folder per model key
   std::filesystem::path out;        ///< this diagnosis' folder (the re-runs go to out/rerun)
-  std::vector<std::int64_t> seeds{1, 2, 3}; ///< replicate packings of the baseline
-  std::size_t probe_seeds = 0;      ///< the probes run on the first this many of them (0: all)
+  /// Replicate packings of the baseline. Eight: three seeds gave half the scatter of eight in
+  /// the peak ratio and the late strength (docs/gap.md, "What counts as a gap").
+  std::vector<std::int64_t> seeds{1, 2, 3, 4, 5, 6, 7, 8};
+  std::size_t probe_seeds = 3; ///< the probes run on the first this many of them (0: all)
   double scale = 0.0;               ///< grain up-scaling of the model; 0: the model's own
   double max_shear = 0.008;         ///< m, the longest shear the model runs
   bool rerun = true;                ///< re-run the best candidate (false: the linearised answer only)

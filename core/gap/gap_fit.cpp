@@ -68,13 +68,28 @@ FeatureValues SignatureAxis::variance_at(double x, std::size_t stress) const
   return out;
 }
 
+FeatureValues SignatureAxis::scatter_excess_at(double x, std::size_t stress) const
+{
+  const std::size_t features = change.front()[stress].size();
+  FeatureValues out(features, 0.0);
+  if (scatter_excess.empty())
+    return out;
+  for (std::size_t k = 0; k < features; ++k)
+    if (const Segment g = segment_of(*this, x, stress, k); g.known)
+    {
+      const double t = std::clamp(g.t, 0.0, 1.0);
+      out[k] = (1.0 - t) * scatter_excess[g.first][k] + t * scatter_excess[g.second][k];
+    }
+  return out;
+}
+
 double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector<double>& theta,
                 const std::vector<Observation>& observations, double* stress_part, double* dilation_part)
 {
   const auto& specs = feature_specs();
   double total = 0.0;
   // Changes and their variances per stress, computed once per stress for all its observations.
-  std::vector<FeatureValues> change, variance;
+  std::vector<FeatureValues> change, variance, excess;
   std::vector<bool> have;
   for (const Observation& o : observations)
   {
@@ -82,23 +97,27 @@ double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector
     {
       change.resize(o.stress + 1);
       variance.resize(o.stress + 1);
+      excess.resize(o.stress + 1);
       have.resize(o.stress + 1, false);
     }
     if (!have[o.stress])
     {
-      FeatureValues sum(specs.size(), 0.0), var(specs.size(), 0.0);
+      FeatureValues sum(specs.size(), 0.0), var(specs.size(), 0.0), more(specs.size(), 0.0);
       for (std::size_t a = 0; a < axes.size(); ++a)
       {
         const FeatureValues d = axes[a]->at(theta[a], o.stress);
         const FeatureValues v = axes[a]->variance_at(theta[a], o.stress);
+        const FeatureValues e = axes[a]->scatter_excess_at(theta[a], o.stress);
         for (std::size_t k = 0; k < sum.size(); ++k)
         {
           sum[k] += d[k];
           var[k] += v[k];
+          more[k] += e[k];
         }
       }
       change[o.stress] = std::move(sum);
       variance[o.stress] = std::move(var);
+      excess[o.stress] = std::move(more);
       have[o.stress] = true;
     }
     double d = change[o.stress][o.feature];
@@ -106,8 +125,10 @@ double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector
       d = 0.0; // a probe that did not give this feature: no change measured, none predicted
     const double r = o.lab - o.model - d;
     const double v = std::isfinite(variance[o.stress][o.feature]) ? variance[o.stress][o.feature] : 0.0;
+    const double e = std::isfinite(excess[o.stress][o.feature]) ? excess[o.stress][o.feature] : 0.0;
+    const double a = v + o.packing_weight * e;
     const double s2 = o.sigma * o.sigma;
-    const double term = r * r / (s2 + v) + std::log1p(v / s2);
+    const double term = r * r / (s2 + a) + std::log1p(a / s2);
     total += term;
     if (specs[o.feature].curve == FeatureCurve::Stress && stress_part)
       *stress_part += term;

@@ -4,12 +4,14 @@
 // and interpolated piecewise linearly through the model's own value (extrapolated linearly to
 // the axis' bounds); a candidate of several axes adds their changes. The probes are simulations
 // too, so a change is known only to within its own variance v(theta), carried through the
-// interpolation; the fit minimises the Gaussian deviance
-//   chi2 = sum over observations (r^2 / (sigma^2 + v) + ln(1 + v / sigma^2)),  r = lab - model - change(theta)
-// (the plain chi2 where the signature is exact; the log term keeps a fit from seeking out the
-// most uncertain stretch of an axis) over the bounded box (a grid, then a shrinking pattern
-// search) and scores the result by the Bayesian information criterion BIC = chi2 + k ln n
-// (k parameters, n observations).
+// interpolation, and the lab is one packing of the model at theta, whose scatter there may exceed
+// the model's own by e(theta) (measured at the probes). The fit minimises the Gaussian deviance
+//   chi2 = sum over observations (r^2 / (sigma^2 + a) + ln(1 + a / sigma^2)),  r = lab - model - change(theta),
+//   a = v(theta) + w e(theta)  (w: the observation's packing weight),
+// (the plain chi2 where the signature is exact and packings scatter alike everywhere; the log term
+// keeps a fit from seeking out the most uncertain stretch of an axis) over the bounded box (a grid,
+// then a shrinking pattern search) and scores the result by the Bayesian information criterion
+// BIC = chi2 + k ln n (k parameters, n observations).
 #include "gap/curve_features.hpp"
 
 #include <string>
@@ -29,11 +31,18 @@ struct SignatureAxis
   /// The standard deviation of one probe run's change from its seed's baseline (what the variances
   /// are made of: run_sd^2 / the runs averaged at a point); empty when not known.
   FeatureValues run_sd;
+  /// [value]: how much more a packing scatters there than at the model's own value (the replicate
+  /// variance of the probe runs' features, pooled over the stresses, less the baseline's; zero at
+  /// `off` and never below zero); empty: not measured (one probe seed).
+  std::vector<FeatureValues> scatter_excess;
   /// The change of every feature at stress index `stress` for the parameter at `x` (clamped to
   /// the bounds); NaN where a probe did not give the feature.
   [[nodiscard]] FeatureValues at(double x, std::size_t stress) const;
   /// The variance of at(x, stress), from the probes' variances and the interpolation's weights.
   [[nodiscard]] FeatureValues variance_at(double x, std::size_t stress) const;
+  /// The scatter excess at x, linear between the points around it and held beyond the outermost
+  /// probe (a variance is not extrapolated).
+  [[nodiscard]] FeatureValues scatter_excess_at(double x, std::size_t stress) const;
 };
 
 /// One compared number: a feature at a normal stress.
@@ -42,6 +51,10 @@ struct Observation
   std::size_t stress = 0;  ///< index into the diagnosis' stresses
   std::size_t feature = 0; ///< index into feature_specs()
   double lab = 0.0, model = 0.0, sigma = 1.0;
+  /// What one packing's variance adds to sigma^2 for this observation's lab (the Student t's
+  /// factor over the lab's tests): the lab is a packing of the model at the fitted parameters, so
+  /// where the signature shows packings scatter more than at the model's value, so may the lab.
+  double packing_weight = 0.0;
 };
 
 struct CandidateFit

@@ -112,11 +112,15 @@ std::string gap_json(const GapDiagnosis& g)
         per_stress_changes.push_back(toml::table{{"normal_stress_kPa", g.stresses[i] / 1e3}, {"change", std::move(change)},
                                                  {"change_sd", std::move(change_sd)}});
       }
-      toml::table run_sd;
+      toml::table run_sd, scatter_excess_sd;
       for (std::size_t k = 0; k < a.run_sd.size(); ++k)
         put(run_sd, feature_specs()[k].name, a.run_sd[k]);
+      if (!a.scatter_excess.empty())
+        for (std::size_t k = 0; k < a.scatter_excess[v].size(); ++k)
+          put(scatter_excess_sd, feature_specs()[k].name, std::sqrt(a.scatter_excess[v][k]));
       signature.push_back(toml::table{{"candidate", a.candidate}, {"key", a.key}, {"value", a.values[v]},
                                       {"off", a.off}, {"run_sd", std::move(run_sd)},
+                                      {"scatter_excess_sd", std::move(scatter_excess_sd)},
                                       {"stresses", std::move(per_stress_changes)}});
     }
   toml::table scatter;
