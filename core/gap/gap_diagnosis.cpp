@@ -103,6 +103,32 @@ FeatureValues mean_of(const std::vector<FeatureValues>& rows)
   return m;
 }
 
+/// Adds, feature by feature, the squared deviations of `rows` about `mean` to `sum` and their
+/// degrees of freedom (the rows that give the feature, less one) to `dof`; returns how many rows
+/// gave each feature.
+FeatureValues add_spread(const std::vector<FeatureValues>& rows, const FeatureValues& mean, FeatureValues& sum,
+                         FeatureValues& dof)
+{
+  FeatureValues counted(mean.size(), 0.0);
+  for (std::size_t k = 0; k < mean.size(); ++k)
+  {
+    double n = 0.0, squares = 0.0;
+    for (const FeatureValues& r : rows)
+      if (std::isfinite(r[k]) && std::isfinite(mean[k]))
+      {
+        n += 1.0;
+        squares += (r[k] - mean[k]) * (r[k] - mean[k]);
+      }
+    counted[k] = n;
+    if (n > 1.0)
+    {
+      sum[k] += squares;
+      dof[k] += n - 1.0;
+    }
+  }
+  return counted;
+}
+
 /// The re-run's case name: the verdict and a digest of its values, so that a later fit with other
 /// values gets a case of its own instead of meeting this one.
 std::string rerun_case_name(std::string name, const Overrides& overrides)
@@ -274,34 +300,8 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
         ++completed;
       }
       point.change[i] = mean_of(changes);
-      for (std::size_t k = 0; k < nf; ++k)
-      {
-        double n = 0.0, sum = 0.0;
-        for (const FeatureValues& d : changes)
-          if (std::isfinite(d[k]) && std::isfinite(point.change[i][k]))
-          {
-            n += 1.0;
-            sum += (d[k] - point.change[i][k]) * (d[k] - point.change[i][k]);
-          }
-        point.runs[i][k] = n;
-        if (n > 1.0)
-        {
-          spread_sum[k] += sum;
-          spread_dof[k] += n - 1.0;
-        }
-      }
-      const FeatureValues level_mean = mean_of(levels);
-      for (std::size_t k = 0; k < nf; ++k)
-      {
-        double n = 0.0;
-        for (const FeatureValues& f : levels)
-          if (std::isfinite(f[k]) && std::isfinite(level_mean[k]))
-          {
-            n += 1.0;
-            level_sum[k] += (f[k] - level_mean[k]) * (f[k] - level_mean[k]);
-          }
-        level_dof[k] += n > 1.0 ? n - 1.0 : 0.0;
-      }
+      point.runs[i] = add_spread(changes, point.change[i], spread_sum, spread_dof);
+      add_spread(levels, mean_of(levels), level_sum, level_dof);
     }
     for (std::size_t k = 0; k < nf; ++k)
       if (level_dof[k] > 0.0)
