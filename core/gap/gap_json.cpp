@@ -1,5 +1,6 @@
 #include "gap/gap_json.hpp"
 
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -154,11 +155,14 @@ std::string gap_json(const GapDiagnosis& g)
     {"fitted_stresses_kPa", stresses_kpa(g, 0)},
     {"check_fitted_stresses_kPa", stresses_kpa(g, 1)},
     {"held_out_stresses_kPa", stresses_kpa(g, 2)},
-    {"criterion", "BIC = chi2 + k ln n over the fitted features at every normal stress (chi2 with the signature's own "
-                  "variance: sum of r^2/(sigma^2+v) + ln(1+v/sigma^2)); recalibration is the best by BIC of re-fitting "
-                  "mu, mu_r or both; an effect is diagnosed when its BIC is below that of recalibration by the "
-                  "verdict_margin (6, or more where one of the model's own seeds diagnosed as the lab favoured an "
-                  "effect by more: own_packing_draws) and it fits neither curve worse"},
+    {"criterion", fmt::format("BIC = chi2 + k ln n over the fitted features at every normal stress (chi2 with the "
+                              "signature's own variance v and the lab packing's scatter excess e at the fitted values: sum "
+                              "of r^2/(sigma^2+a) + ln(1+a/sigma^2), a = v + f e / n_lab); recalibration is the best by BIC "
+                              "of re-fitting mu, mu_r or both; an effect is diagnosed when its BIC is below that of "
+                              "recalibration by the verdict_margin ({:g}, or more where one of the model's own seeds "
+                              "diagnosed as the lab favoured an effect by more: own_packing_draws) and it fits neither "
+                              "curve worse",
+                              strong_evidence)},
     {"verdict_margin", g.verdict_margin},
     {"verdict_at_usual_margin", g.verdict_at_usual_margin},
     {"own_packing_draws", std::move(own_packings)},
