@@ -53,7 +53,7 @@ Simulation::Simulation(SimulationState state, ContactLaw particle_law, ContactLa
                                             state_.walls.size(), max_wall_touches));
   for (const Wall& w : state_.walls)
     wall_normals_.push_back(w.edge_u.cross(w.edge_v).normalized());
-  sweep_done_ = std::make_unique<SweepDone[]>(pool_->size());
+  tail_done_ = std::make_unique<TailDone[]>(pool_->size());
   update_neighbours(); // so measurements are valid before the first step
 }
 
@@ -281,58 +281,65 @@ void Simulation::split_work()
   const ContactTable& wall_table = state_.contacts.walls;
   const std::size_t n = state_.spheres.size();
   const unsigned threads = pool_->size();
-  // Rough costs in units of one listed pair: a particle's pairs, and its move (its incoming
-  // pairs, wall candidates at ~6, its own update at ~8).
-  auto pair_cost = [&](std::size_t i) { return std::size_t(pairs.begin[i + 1] - pairs.begin[i]) + 2; };
-  auto move_cost = [&](std::size_t i)
+  // Whether particle i is the partner of a pair owned before particle `start`: pairs are stored
+  // by owner and i's incoming pairs ascend, so its first one tells.
+  auto partners_before = [&](std::size_t i, std::size_t start)
   {
-    return std::size_t(nl.incoming_begin[i + 1] - nl.incoming_begin[i]) +
-           6 * std::size_t(wall_table.begin[i + 1] - wall_table.begin[i]) + 8;
+    return nl.incoming_begin[i] < nl.incoming_begin[i + 1] &&
+           nl.incoming_pair[nl.incoming_begin[i]] < pairs.begin[start];
   };
-  auto serial = [&]
+  auto find_waiting = [&]
   {
-    motion_split_.assign(threads + 1, n);
-    motion_split_[0] = 0;
-    deferred_.assign(n, 0);
+    waiting_.assign(n, 0);
+    for (unsigned t = 1; t < threads; ++t)
+      for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
+        waiting_[i] = partners_before(i, motion_split_[t]);
   };
-  serial();
+  motion_split_.assign(threads + 1, n);
+  motion_split_[0] = 0;
+  waiting_.assign(n, 0);
   if (threads > 1 && n >= ThreadPool::min_parallel)
   {
-    // Whether particle i is the partner of a pair owned before particle `start`: pairs are
-    // stored by owner and i's incoming pairs ascend, so its first one tells.
-    auto partners_before = [&](std::size_t i, std::size_t start)
-    {
-      return nl.incoming_begin[i] < nl.incoming_begin[i + 1] &&
-             nl.incoming_pair[nl.incoming_begin[i]] < pairs.begin[start];
-    };
-    // Which particles wait depends on the split, and the split on what waits: the sweeps are
-    // balanced (the waiting moves come after every sweep has ended); a few rounds settle both,
-    // the last one fixing the waiting set for the split in use.
+    // Rough costs in units of one listed pair: a particle's pairs, and its move (its incoming
+    // pairs, wall candidates at ~6, its own update at ~8; a waiting particle's, moved alone and
+    // out of cache, at ~7 more). Which particles wait depends on the split: two rounds settle it.
     std::vector<std::size_t> before(n + 1, 0);
-    for (int round = 0; round < 3; ++round)
+    for (int round = 0; round < 2; ++round)
     {
       for (std::size_t i = 0; i < n; ++i)
-        before[i + 1] = before[i] + pair_cost(i) + (deferred_[i] ? 0 : move_cost(i));
+        before[i + 1] = before[i] + std::size_t(pairs.begin[i + 1] - pairs.begin[i]) + 2 +
+                        std::size_t(nl.incoming_begin[i + 1] - nl.incoming_begin[i]) +
+                        6 * std::size_t(wall_table.begin[i + 1] - wall_table.begin[i]) + 8 +
+                        (waiting_[i] ? 7 : 0);
       motion_split_ = pool_->balanced_split(n, [&](std::size_t i) { return before[i]; });
-      for (unsigned t = 0; t < threads; ++t)
-        for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
-          deferred_[i] = partners_before(i, motion_split_[t]);
+      find_waiting();
     }
-    // An empty range is skipped by the pool and never reports its sweep done.
-    for (unsigned t = 0; t < threads; ++t)
-      if (motion_split_[t] == motion_split_[t + 1])
-        serial();
+    // An empty range is skipped by the pool and never reports its tail done.
+    if (std::adjacent_find(motion_split_.begin(), motion_split_.end()) != motion_split_.end())
+    {
+      motion_split_.assign(threads + 1, n);
+      motion_split_[0] = 0;
+      waiting_.assign(n, 0);
+    }
   }
-  deferred_list_.clear();
-  deferred_begin_.assign(threads + 1, 0);
+  waiting_list_.clear();
+  waiting_begin_.assign(threads + 1, 0);
+  tail_start_.assign(threads, n);
   for (unsigned t = 0; t < threads; ++t)
   {
-    deferred_begin_[t] = deferred_list_.size();
-    for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
-      if (deferred_[i])
-        deferred_list_.push_back(std::uint32_t(i));
+    const std::size_t start = motion_split_[t], stop = motion_split_[t + 1];
+    waiting_begin_[t] = waiting_list_.size();
+    for (std::size_t i = start; i < stop; ++i)
+      if (waiting_[i])
+        waiting_list_.push_back(std::uint32_t(i));
+    // The range's tail from its first particle that owns a pair beyond the range.
+    tail_start_[t] = stop;
+    for (std::size_t i = start; i < stop && tail_start_[t] == stop; ++i)
+      if (std::any_of(&pairs.other[pairs.begin[i]], &pairs.other[pairs.begin[i + 1]],
+                      [stop](std::uint32_t j) { return j >= stop; }))
+        tail_start_[t] = i;
   }
-  deferred_begin_[threads] = deferred_list_.size();
+  waiting_begin_[threads] = waiting_list_.size();
 }
 
 template <class PairLaw, class WallLaw>
@@ -340,29 +347,67 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
 {
   // One sweep in particle order: a particle's own pairs (partners j > i), then its move. By the
   // time the sweep reaches i, every pair of i has been computed, and no later pair reads i, so i
-  // can move at once, while its data is still in cache. With several threads, a particle that is
-  // also the partner of a pair owned in an earlier thread's range waits (deferred_): its thread
-  // moves it once the earlier sweeps have ended. Nothing in the sweep may throw: a later thread
-  // would wait for this one's flag forever.
+  // can move at once, while its data is still in cache.
+  //
+  // With several threads each sweeps its own range, and the pairs across a boundary are computed
+  // first: a thread begins with the pairs of its range's tail, from the first particle that owns
+  // a pair whose partner lies in a later range, then says so. A later thread's particles that
+  // are such partners move only after that word (the earlier threads' pairs have read their
+  // state by then); until it comes they are passed over, and moved as soon as it has. The tail's
+  // own sums are kept in memory (sum_own_pairs writes them) until the sweep reaches it and
+  // completes its forces. Nothing in the sweep may throw: a later thread would wait for this
+  // one's word forever.
   const unsigned threads = pool_->size();
   const SphereView sv = sphere_view();
   const sweep_avx2::Arrays arrays = sweep_pair_arrays(sv);
   const sweep_avx2::MotionArrays motion = sweep_motion_arrays();
   for (unsigned t = 0; t < threads; ++t)
-    sweep_done_[t].flag.store(false, std::memory_order_relaxed);
+    tail_done_[t].flag.store(false, std::memory_order_relaxed);
   pool_->parallel_for_split(
     motion_split_,
     [&](std::size_t begin, std::size_t end, unsigned thread)
     {
+      const std::size_t tail_start = tail_start_[thread];
+      for (std::size_t i = tail_start; i < end;)
+        i = sum_own_pairs_block(i, end, pair_law, sv, arrays);
+      tail_done_[thread].flag.store(true, std::memory_order_release);
+      const std::uint32_t* waiting = waiting_list_.data() + waiting_begin_[thread];
+      std::size_t passed = 0; // waiting[0, passed) were passed over
+      bool clear = waiting_begin_[thread] == waiting_begin_[thread + 1];
       double max_move2 = 0.0;
+      auto earlier_done = [&]
+      {
+        for (unsigned t = 0; t < thread; ++t)
+          if (!tail_done_[t].flag.load(std::memory_order_acquire))
+            return false;
+        return true;
+      };
+      auto move_passed = [&]
+      {
+        for (std::size_t q = 0; q < passed; ++q)
+          move_particle(waiting[q], wall_law, sv, max_move2);
+        clear = true;
+      };
       for (std::size_t i = begin; i < end;)
       {
         // A block's pairs are all computed before its spheres move: each sphere still moves
         // after its own pairs and before any later pair could read it (their owners are beyond
-        // the block).
-        const std::size_t block_end = sum_own_pairs_block(i, end, pair_law, sv, arrays);
-        if (block_end - i >= 4 && vector_kernels() &&
-            std::none_of(&deferred_[i], &deferred_[i] + (block_end - i), [](auto d) { return d; }))
+        // the block, or in the tail and computed).
+        const std::size_t block_end = i < tail_start
+                                        ? sum_own_pairs_block(i, tail_start, pair_law, sv, arrays)
+                                        : std::min(end, i + 16);
+        if (!clear && earlier_done())
+          move_passed();
+        if (!clear)
+        {
+          for (; i < block_end; ++i)
+            if (waiting_[i])
+              ++passed;
+            else
+              move_particle(i, wall_law, sv, max_move2);
+          continue;
+        }
+        if (block_end - i >= 4 && vector_kernels())
         {
           // The block's forces, then its motion four spheres at a time (the rest one by one).
           for (std::size_t k = i; k < block_end; ++k)
@@ -376,20 +421,18 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
           continue;
         }
         for (; i < block_end; ++i)
-          if (!deferred_[i])
-            move_particle(i, wall_law, sv, max_move2);
+          move_particle(i, wall_law, sv, max_move2);
       }
-      sweep_done_[thread].flag.store(true, std::memory_order_release);
-      if (deferred_begin_[thread] < deferred_begin_[thread + 1])
+      if (!clear)
       {
-        for (unsigned t = 0; t < thread; ++t)
-          for (int spin = 0; !sweep_done_[t].flag.load(std::memory_order_acquire); ++spin)
-            if (spin < 4000)
-              ThreadPool::relax_cpu(); // the earlier sweep ends within microseconds
-            else
-              std::this_thread::yield(); // or its thread lost its core: let it have ours
-        for (std::size_t q = deferred_begin_[thread]; q < deferred_begin_[thread + 1]; ++q)
-          move_particle(deferred_list_[q], wall_law, sv, max_move2);
+        for (int spin = 0; !earlier_done(); ++spin)
+        {
+          if (spin < 4000)
+            ThreadPool::relax_cpu(); // the earlier tails end within a fraction of a step
+          else
+            std::this_thread::yield(); // or a thread lost its core: let it have ours
+        }
+        move_passed();
       }
       thread_max_displacement2_[thread] = max_move2;
     });
@@ -888,7 +931,7 @@ std::size_t Simulation::memory_bytes() const
     total += bytes(*a);
   total += bytes(sphere_inv_mass_) + bytes(sphere_rolling_inertia_) + bytes(body_first_);
   return total + neighbours_.memory_bytes() + bytes(pair_results_) + bytes(wall_results_) +
-         bytes(deferred_) + bytes(deferred_list_);
+         bytes(waiting_) + bytes(waiting_list_);
 }
 
 double Simulation::max_speed() const

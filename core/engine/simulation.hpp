@@ -271,15 +271,16 @@ private:
   std::vector<WallResult> wall_results_; ///< per entry of the wall table
   std::vector<double> thread_max_displacement2_;
   std::vector<std::size_t> motion_split_;    ///< per-thread particle ranges of the sweep
-  std::vector<std::uint8_t> deferred_;        ///< per particle: moves after the earlier sweeps
-  std::vector<std::uint32_t> deferred_list_;  ///< those particles, by range, ascending
-  std::vector<std::size_t> deferred_begin_;   ///< range t's are deferred_list_[begin[t], begin[t+1])
-  /// Per thread: its sweep of this step has ended (one cache line each).
-  struct alignas(64) SweepDone
+  std::vector<std::size_t> tail_start_;       ///< per range: its tail, whose pairs come first
+  std::vector<std::uint8_t> waiting_;         ///< per particle: partner of a pair an earlier range owns
+  std::vector<std::uint32_t> waiting_list_;   ///< those particles, by range, ascending
+  std::vector<std::size_t> waiting_begin_;    ///< range t's are waiting_list_[begin[t], begin[t+1])
+  /// Per thread: the pairs of its range's tail are computed this step (one cache line each).
+  struct alignas(64) TailDone
   {
     std::atomic<bool> flag{false};
   };
-  std::unique_ptr<SweepDone[]> sweep_done_;
+  std::unique_ptr<TailDone[]> tail_done_;
   KernelSet kernels_ = KernelSet::scalar; ///< settings_.vector_kernels, as far as the CPU and build have them
   bool clumps_ = false;
   std::vector<std::uint32_t> body_first_; ///< members of body b: [body_first_[b], [b + 1])
