@@ -295,9 +295,13 @@ void Simulation::split_work()
       for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
         waiting_[i] = partners_before(i, motion_split_[t]);
   };
-  motion_split_.assign(threads + 1, n);
-  motion_split_[0] = 0;
-  waiting_.assign(n, 0);
+  auto serial = [&]
+  {
+    motion_split_.assign(threads + 1, n);
+    motion_split_[0] = 0;
+    waiting_.assign(n, 0);
+  };
+  serial();
   if (threads > 1 && n >= ThreadPool::min_parallel)
   {
     // Rough costs in units of one listed pair: a particle's pairs, and its move (its incoming
@@ -316,11 +320,7 @@ void Simulation::split_work()
     }
     // An empty range is skipped by the pool and never reports its tail done.
     if (std::adjacent_find(motion_split_.begin(), motion_split_.end()) != motion_split_.end())
-    {
-      motion_split_.assign(threads + 1, n);
-      motion_split_[0] = 0;
-      waiting_.assign(n, 0);
-    }
+      serial();
   }
   waiting_list_.clear();
   waiting_begin_.assign(threads + 1, 0);
