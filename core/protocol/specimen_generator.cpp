@@ -162,13 +162,21 @@ SimulationState generate_specimen(const SpecimenSpec& spec, double density, doub
     grid[(c[2] * ny + c[1]) * nx + c[0]].push_back(std::uint32_t(placed.size()));
     placed.push_back({x, r, q});
   }
-  // Order by (z, y, x) cell of the full-size spheres so that neighbours are near in memory.
+  // Order by cell of the full-size spheres, so that neighbours are near in memory, in slabs across
+  // the longer of y and z: the smaller a slab's face, the fewer spheres a sweep keeps in cache
+  // and the fewer pairs a thread's range shares with the next (its boundary is such a face; in
+  // the reference box 60 x 24 mm across y against 60 x 60 across z). Never across x: the shear
+  // carries grains along x, and the order is made only here.
   const double sort_cell = spec.diameter_max;
-  const auto sx = std::uint64_t(size.x() / sort_cell) + 1, sy = std::uint64_t(size.y() / sort_cell) + 1;
+  auto cells = [&](double extent) { return std::uint64_t(extent / sort_cell) + 1; };
+  const bool slabs_across_y = size.y() >= size.z();
+  const std::uint64_t sx = cells(size.x()), s_mid = cells(slabs_across_y ? size.z() : size.y());
   auto key = [&](const Placed& p)
   {
     const Vec3 c = (p.x - spec.lower) / sort_cell;
-    return (std::uint64_t(c.z()) * sy + std::uint64_t(c.y())) * sx + std::uint64_t(c.x());
+    const auto slab = std::uint64_t(slabs_across_y ? c.y() : c.z());
+    const auto mid = std::uint64_t(slabs_across_y ? c.z() : c.y());
+    return (slab * s_mid + mid) * sx + std::uint64_t(c.x());
   };
   std::stable_sort(placed.begin(), placed.end(),
                    [&](const Placed& p, const Placed& q) { return key(p) < key(q); });
