@@ -395,7 +395,7 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
         // the block, or in the tail and computed).
         const std::size_t block_end = i < tail_start
                                         ? sum_own_pairs_block(i, tail_start, pair_law, sv, arrays)
-                                        : std::min(end, i + 16);
+                                        : std::min(end, i + block_spheres);
         if (!clear && earlier_done())
           move_passed();
         if (!clear)
@@ -557,10 +557,6 @@ std::size_t Simulation::sum_own_pairs_block(std::size_t first, std::size_t end, 
     sum_own_pairs(first, law, sv);
     return first + 1;
   }
-  // Blocks of a few spheres: long enough to fill the lanes across spheres (about three listed
-  // partners each) and to move four at a time, short enough that a block's data is still in
-  // cache when it moves.
-  constexpr std::size_t block_spheres = 16;
   if constexpr (vector_kernel_law<PairLaw>)
   {
     const auto& begin = state_.contacts.pairs.begin;

@@ -223,6 +223,10 @@ private:
   [[nodiscard]] sweep_avx2::Arrays sweep_pair_arrays(const SphereView& sv);
   /// The motion kernel's view of the lone spheres' arrays (Bodies).
   [[nodiscard]] sweep_avx2::MotionArrays sweep_motion_arrays();
+  /// The sweep's blocks of spheres: long enough to fill the lanes across spheres (about three
+  /// listed partners each) and to move four at a time, short enough that a block's data is still
+  /// in cache when it moves.
+  static constexpr std::size_t block_spheres = 16;
   /// The own pairs of spheres [first, k) for some k <= end, k > first: with the AVX2 kernels a
   /// block of them (through the pair kernel where it serves the law), else sphere first alone.
   /// Returns k.
