@@ -4,6 +4,7 @@
 // that continues without recomputing what was complete and gives the same curves as one that
 // never stopped, and the same study over two MPI ranks.
 #include "cli_process.hpp"
+#include "study/case_record.hpp"
 #include "study/study_cases.hpp"
 #include "util/error.hpp"
 
@@ -34,6 +35,15 @@ std::string study_text(const std::string& name, const std::string& rest)
 /// Half a millimetre of shear, no snapshots: a case takes a second or two.
 const std::string short_cases = "[set]\ntest.shear_displacement = 0.0005\ntest.snapshot_displacements = []\n"
                                 "output.checkpoint_interval = 0.2\n";
+
+/// A case's status record (written after all its other files) that says it is complete.
+bool is_complete_record(const fs::path& file)
+{
+  if (file.filename() != "status.toml")
+    return false;
+  const std::optional<CaseRecord> r = read_case_record(file);
+  return r && r->status == "complete";
+}
 
 std::string error_of(const fs::path& file)
 {
@@ -246,16 +256,20 @@ TEST(StudyCli, AStudyKilledAtARandomMomentContinuesWithoutRecomputingAndGivesThe
     int complete = 0, checkpoints = 0;
     for (const auto& c : fs::recursive_directory_iterator(dir / "killed"))
     {
-      complete += c.path().filename() == "summary.json";
+      complete += is_complete_record(c.path());
       checkpoints += c.path().filename() == "checkpoint.h5";
     }
     mixed = k.exit_code == 137 && complete >= 1 && checkpoints >= 1;
   }
   ASSERT_TRUE(mixed) << "no kill left both a complete case and a checkpoint";
+  // A case is finished once its status record says so: that record is written last, so a kill
+  // between its curves.csv and its record leaves a case that is rightly run again.
   std::map<fs::path, fs::file_time_type> finished;
   for (const auto& c : fs::recursive_directory_iterator(dir / "killed"))
-    if (c.path().filename() == "curves.csv")
-      finished[c.path()] = fs::last_write_time(c.path());
+    if (is_complete_record(c.path()))
+      for (const char* file : {"curves.csv", "summary.json", "results.h5"})
+        if (const fs::path p = c.path().parent_path() / file; fs::exists(p))
+          finished[p] = fs::last_write_time(p);
 
   const Outcome resumed = run_shearbox(dir.path(), {"study", "s.toml", "--out", "killed", "--jobs", "2"});
   ASSERT_EQ(resumed.exit_code, 0) << shown(resumed);
