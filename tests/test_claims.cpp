@@ -205,6 +205,76 @@ TEST(Claims, SnapshotMeasuresReadChainDirectionAndHalfMotions)
   EXPECT_NEAR(m.upper_dz, 0.0005, 1e-12);
 }
 
+/// A snapshot of the shear at `mm` whose loaded contacts make the x-z fabric [[xx, xz], [xz, zz]]
+/// (force-weighted; xx + zz = 1): `copies` times one contact along x, one along z and a pair at
+/// +-45 deg, so that the strong force is the largest of their forces whatever `copies`.
+Snapshot fabric_snapshot(double mm, double xx, double zz, double xz, int copies = 1)
+{
+  Snapshot s;
+  s.stage = "shear";
+  s.shear_displacement = 1e-3 * mm;
+  const double r = std::sqrt(0.5);
+  // Weights of x, z, (x+z)/sqrt2 and (x-z)/sqrt2: xx = a + (c + d)/2, zz = b + (c + d)/2, xz = (c - d)/2.
+  const double c = std::max(0.0, 2.0 * xz) + 0.1, d = c - 2.0 * xz;
+  const double a = xx - 0.5 * (c + d), b = zz - 0.5 * (c + d);
+  const std::vector<std::pair<Vec3, double>> contacts{
+    {Vec3(1, 0, 0), a}, {Vec3(0, 0, 1), b}, {Vec3(r, 0, r), c}, {Vec3(r, 0, -r), d}};
+  for (int k = 0; k < copies; ++k)
+    for (const auto& [n, f] : contacts)
+    {
+      s.contact_pair.push_back({0, 1});
+      s.contact_normal.push_back(n);
+      s.normal_force.push_back(100.0 * f);
+    }
+  return s;
+}
+
+/// A 160 kPa calibration run's snapshots: the fabric at 0 mm, one at 2, 4 and 6 mm, and at 8 mm
+/// the same with 40 of its 200 contacts gone (so the strong force stays, the loaded contacts fall).
+RunResult chains_run(PlaneFabric at0, PlaneFabric shearing)
+{
+  RunResult r;
+  r.snapshots.push_back(fabric_snapshot(0, at0.xx, at0.zz, at0.xz, 50));
+  for (double mm : {2.0, 4.0, 6.0})
+    r.snapshots.push_back(fabric_snapshot(mm, shearing.xx, shearing.zz, shearing.xz, 50));
+  r.snapshots.push_back(fabric_snapshot(8, shearing.xx, shearing.zz, shearing.xz, 40));
+  return r;
+}
+
+TEST(Claims, ForceChainsAverageTheFabricAsATensorAndTheirChangesMustExceedTheScatter)
+{
+  // The fabric measure itself: a known tensor gives its direction.
+  EXPECT_NEAR(major_force_direction(fabric_snapshot(0, 0.3, 0.7, 0.2)), 22.5, 1e-9);
+  EXPECT_NEAR(major_direction(force_fabric(fabric_snapshot(0, 0.7, 0.3, -0.2))), -67.5, 1e-9);
+
+  // One packing clearly vertical at 0 mm (4 deg), one nearly isotropic there, whose direction is
+  // noise (35 deg): as a tensor their mean is vertical within 15 deg; the mean of the two angles
+  // (19.5 deg) is not. The strong force does not change from 2-6 mm to 8 mm.
+  const RunResult vertical = chains_run({0.30, 0.70, 0.03}, {0.65, 0.35, 0.12});
+  const RunResult isotropic = chains_run({0.497, 0.503, 0.008}, {0.67, 0.33, 0.10});
+  ASSERT_NEAR(major_force_direction(vertical.snapshots[0]), 4.3, 0.1);
+  ASSERT_NEAR(major_force_direction(isotropic.snapshots[0]), 34.7, 0.1);
+  const ClaimVerdict both = judge_force_chains({&vertical, &isotropic});
+  EXPECT_EQ(both.verdict, "does not hold") << "the strong force does not fall";
+  ASSERT_GE(both.findings.size(), 5u);
+  EXPECT_EQ(both.findings[0].rfind("yes:", 0), 0u) << both.findings[0];
+  EXPECT_EQ(both.findings[1].rfind("yes:", 0), 0u) << both.findings[1];
+  EXPECT_EQ(both.findings[2].rfind("yes:", 0), 0u) << both.findings[2];
+  EXPECT_EQ(both.findings[3].rfind("no:", 0), 0u) << both.findings[3];
+  EXPECT_EQ(both.findings[4].rfind("yes:", 0), 0u) << both.findings[4];
+
+  // A tilt inside its scatter: one packing tilts by 60 deg, the other the other way.
+  const RunResult forward = chains_run({0.2, 0.8, 0.0}, {0.6, 0.4, 0.2});
+  const RunResult back = chains_run({0.2, 0.8, 0.0}, {0.3, 0.7, -0.15});
+  const ClaimVerdict scattered = judge_force_chains({&forward, &back});
+  EXPECT_EQ(scattered.verdict, "does not hold");
+  EXPECT_EQ(scattered.findings[2].rfind("no:", 0), 0u) << scattered.findings[2];
+
+  // Nothing to judge without snapshots.
+  const RunResult bare;
+  EXPECT_EQ(judge_force_chains({&bare}).verdict, "not run");
+}
+
 TEST(Claims, DilationNeedsContractionFirstAndLessOfItAtLowStress)
 {
   const auto judge = [](double contraction_40, double contraction_160, double final_40, double final_160)

@@ -531,58 +531,87 @@ const Snapshot* at(const RunResult& r, double d)
   return best && std::abs(best->shear_displacement - d) < 0.6e-3 ? best : nullptr;
 }
 
-ClaimVerdict claim_9(const std::vector<std::pair<const CaseResult*, RunResult>>& runs)
+} // namespace
+
+ClaimVerdict judge_force_chains(const std::vector<const RunResult*>& runs)
 {
   Judge j;
   j.v.claim = 9;
   j.v.statement = "Force chains at 160 kPa: vertical and uniform at x = 0; a diagonal band from bottom-left to top-right "
                   "while shearing; smaller forces at 8 mm than at 2-6 mm (fewer contacts).";
-  j.v.criterion = "From the snapshots of the 160 kPa calibration cases (mean over the packings): the major direction of "
-                  "the force-weighted contact fabric is within 15 deg of vertical at 0 mm and tilted towards +x by more "
-                  "than 15 deg at 2-6 mm; the strong force (99th percentile) and the number of loaded contacts at 8 mm "
-                  "are below their largest values at 2-6 mm.";
+  j.v.criterion = "From the snapshots of the 160 kPa calibration cases: the major direction of the force-weighted "
+                  "contact fabric, averaged as a tensor over the packings, is within 15 deg of vertical at 0 mm and "
+                  "tilted towards +x by more than 15 deg at 2-6 mm; and, each as a change within a packing that must "
+                  "exceed twice its standard error over the packings: the direction tilts from 0 mm to 2-6 mm, and "
+                  "the strong force (99th percentile) and the number of loaded contacts fall from their largest values "
+                  "at 2-6 mm to 8 mm.";
   if (runs.empty())
     return j.not_run("no 160 kPa calibration case with snapshots at 0, 2-6 and 8 mm");
-  double angle0 = 0, angle_mid = 0, strong8 = 0, strong_mid = 0, contacts8 = 0, contacts_mid = 0;
-  int n = 0;
-  for (const auto& [c, r] : runs)
+  PlaneFabric fabric0, fabric_mid; // sums over the packings: their directions are the means'
+  const auto add = [](PlaneFabric& sum, const PlaneFabric& f, double weight)
   {
-    const Snapshot *s0 = at(r, 0.0), *s8 = at(r, 8e-3);
+    sum.xx += weight * f.xx, sum.zz += weight * f.zz, sum.xz += weight * f.xz;
+  };
+  // Per packing: the tilt from 0 mm to 2-6 mm, and the fall of the strong force and of the loaded
+  // contacts from 2-6 mm to 8 mm.
+  std::vector<double> tilt, strong_fall, contacts_fall;
+  for (const RunResult* r : runs)
+  {
+    const Snapshot *s0 = at(*r, 0.0), *s8 = at(*r, 8e-3);
     std::vector<const Snapshot*> mid;
     for (double d : {2e-3, 4e-3, 6e-3})
-      if (const Snapshot* s = at(r, d))
+      if (const Snapshot* s = at(*r, d))
         mid.push_back(s);
     if (!s0 || !s8 || mid.empty())
       continue;
-    ++n;
-    angle0 += major_force_direction(*s0);
-    double a = 0, sm = 0, cm = 0;
+    const PlaneFabric f0 = force_fabric(*s0);
+    PlaneFabric fm;
+    double strong_mid = 0, contacts_mid = 0;
     for (const Snapshot* s : mid)
     {
-      a += major_force_direction(*s) / double(mid.size());
-      sm = std::max(sm, strong_force(*s));
-      cm = std::max(cm, double(loaded_contacts(*s)));
+      add(fm, force_fabric(*s), 1.0 / double(mid.size()));
+      strong_mid = std::max(strong_mid, strong_force(*s));
+      contacts_mid = std::max(contacts_mid, double(loaded_contacts(*s)));
     }
-    angle_mid += a, strong_mid += sm, contacts_mid += cm;
-    strong8 += strong_force(*s8), contacts8 += double(loaded_contacts(*s8));
+    add(fabric0, f0, 1.0);
+    add(fabric_mid, fm, 1.0);
+    tilt.push_back(major_direction(fm) - major_direction(f0));
+    strong_fall.push_back(strong_mid - strong_force(*s8));
+    contacts_fall.push_back(contacts_mid - double(loaded_contacts(*s8)));
   }
-  if (n == 0)
+  if (tilt.empty())
     return j.not_run("the 160 kPa calibration cases lack snapshots at 0, 2-6 and 8 mm");
-  for (double* v : {&angle0, &angle_mid, &strong8, &strong_mid, &contacts8, &contacts_mid})
-    *v /= n;
+  const double angle0 = major_direction(fabric0), angle_mid = major_direction(fabric_mid);
+  j.evidence("packings", double(tilt.size()));
   j.evidence("direction_0mm_deg", angle0);
   j.evidence("direction_2to6mm_deg", angle_mid);
-  j.evidence("strong_force_8mm_N", strong8);
-  j.evidence("strong_force_2to6mm_N", strong_mid);
-  j.evidence("loaded_contacts_8mm", contacts8);
-  j.evidence("loaded_contacts_2to6mm", contacts_mid);
   j.part(std::abs(angle0) <= 15.0, fmt::format("{:.1f} deg from vertical at 0 mm", angle0));
   j.part(angle_mid > 15.0, fmt::format("{:.1f} deg towards +x at 2-6 mm", angle_mid));
-  j.part(strong8 < strong_mid, fmt::format("strong force {:.1f} N at 8 mm against {:.1f} N at 2-6 mm", strong8, strong_mid));
-  j.part(contacts8 < contacts_mid, fmt::format("{:.0f} loaded contacts at 8 mm against {:.0f} at 2-6 mm", contacts8, contacts_mid));
+  const auto change = [&](const std::vector<double>& per_packing, const std::string& key, const std::string& what,
+                          const char* unit)
+  {
+    const std::size_t n = per_packing.size();
+    double mean = 0, variance = 0;
+    for (double v : per_packing)
+      mean += v / double(n);
+    for (double v : per_packing)
+      variance += (v - mean) * (v - mean) / double(std::max<std::size_t>(n - 1, 1));
+    const double error = n > 1 ? std::sqrt(variance / double(n)) : 0.0;
+    j.evidence(key, mean);
+    j.evidence(key + "_standard_error", error);
+    j.part(mean > 2.0 * error, n > 1 ? fmt::format("{} by {:.3g}{} (standard error {:.2g} over {} packings)", what, mean,
+                                                   unit, error, n)
+                                     : fmt::format("{} by {:.3g}{} (one packing: no scatter to weigh it against)",
+                                                   what, mean, unit));
+  };
+  change(tilt, "tilt_deg", "tilted from 0 mm to 2-6 mm", " deg");
+  change(strong_fall, "strong_force_fall_N", "strong force fell from 2-6 mm to 8 mm", " N");
+  change(contacts_fall, "loaded_contacts_fall", "loaded contacts fell from 2-6 mm to 8 mm", "");
   return j.done();
 }
 
+namespace
+{
 ClaimVerdict claim_10(const std::vector<std::pair<const CaseResult*, RunResult>>& runs)
 {
   Judge j;
@@ -633,8 +662,11 @@ std::vector<ClaimVerdict> judge_claims(const std::vector<CaseResult>& cases, con
 {
   const Scatter s = replicate_scatter(cases);
   const auto snapshots = calibration_snapshots(cases);
+  std::vector<const RunResult*> runs;
+  for (const auto& [c, r] : snapshots)
+    runs.push_back(&r);
   return {claim_1_2(1, cases, lab, s), claim_1_2(2, cases, lab, s), claim_3(cases, s), claim_4(cases, s),
           claim_5(cases, s),           claim_6(cases, s),           claim_7(cases, s), claim_8(cases, s),
-          claim_9(snapshots),          claim_10(snapshots)};
+          judge_force_chains(runs),          claim_10(snapshots)};
 }
 } // namespace shearbox

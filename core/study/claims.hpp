@@ -3,6 +3,7 @@
 // study's results by a stated criterion: "holds", "does not hold" or "not run" (the study lacks the
 // cases). Differences count only where they exceed the replicate scatter of the calibration cases.
 #include "io/lab_reference.hpp"
+#include "protocol/run_result.hpp"
 #include "study/study_results.hpp"
 
 #include <string>
@@ -46,6 +47,10 @@ struct EnvelopeFit
   int points = 0;
 };
 EnvelopeFit fit_envelope(const std::vector<std::pair<double, double>>& sigma_tau);
+
+/// Claim 9 (force chains) from the snapshots of 160 kPa calibration runs; judge_claims gives it
+/// those its cases kept in results.h5.
+ClaimVerdict judge_force_chains(const std::vector<const RunResult*>& runs);
 
 /// The verdicts on claims 1 to 10. Claims 9 and 10 read the snapshots of the 160 kPa calibration
 /// cases' results.h5.

@@ -6,22 +6,34 @@
 
 namespace shearbox
 {
-double major_force_direction(const Snapshot& s)
+PlaneFabric force_fabric(const Snapshot& s)
 {
-  double xx = 0.0, zz = 0.0, xz = 0.0;
+  PlaneFabric fabric;
+  double total = 0.0;
   for (std::size_t c = 0; c < s.contact_pair.size(); ++c)
   {
     const double f = s.normal_force[c];
     if (!(f > 0.0))
       continue;
     const Vec3& n = s.contact_normal[c];
-    xx += f * n.x() * n.x();
-    zz += f * n.z() * n.z();
-    xz += f * n.x() * n.z();
+    fabric.xx += f * n.x() * n.x();
+    fabric.zz += f * n.z() * n.z();
+    fabric.xz += f * n.x() * n.z();
+    total += f;
   }
-  // The eigenvector of [[xx, xz], [xz, zz]] of the larger eigenvalue, as an angle from z towards x.
-  return 0.5 * std::atan2(2.0 * xz, zz - xx) * 180.0 / std::numbers::pi;
+  if (total > 0.0)
+    for (double* v : {&fabric.xx, &fabric.zz, &fabric.xz})
+      *v /= total;
+  return fabric;
 }
+
+double major_direction(const PlaneFabric& f)
+{
+  // The eigenvector of [[xx, xz], [xz, zz]] of the larger eigenvalue, as an angle from z towards x.
+  return 0.5 * std::atan2(2.0 * f.xz, f.zz - f.xx) * 180.0 / std::numbers::pi;
+}
+
+double major_force_direction(const Snapshot& s) { return major_direction(force_fabric(s)); }
 
 double strong_force(const Snapshot& s)
 {

@@ -6,9 +6,21 @@
 
 namespace shearbox
 {
-/// Degrees from the vertical towards +x of the major principal direction, in the x-z plane, of the
-/// force-weighted fabric sum f n (x) n over the grain contacts: 0 = vertical chains, > 0 = chains
-/// from bottom-left to top-right (how a lower box moving in +x loads the specimen).
+/// The x-z part of the force-weighted fabric sum f n (x) n / sum f over the grain contacts that
+/// carry a compressive force. Fabrics of several packings are averaged as tensors: the direction
+/// of a nearly isotropic one is noise, and averaging its angle would weigh that noise fully.
+struct PlaneFabric
+{
+  double xx = 0.0, zz = 0.0, xz = 0.0;
+};
+PlaneFabric force_fabric(const Snapshot& snapshot);
+
+/// Degrees from the vertical towards +x of the fabric's major principal direction in the x-z
+/// plane: 0 = vertical chains, > 0 = chains from bottom-left to top-right (how a lower box moving
+/// in +x loads the specimen).
+double major_direction(const PlaneFabric& fabric);
+
+/// major_direction(force_fabric(snapshot)).
 double major_force_direction(const Snapshot& snapshot);
 
 /// The force that 1 % of the grain contacts exceed (N): the strong chains, robust to one outlier.
