@@ -179,3 +179,29 @@ TEST(SweepAvx2, MovesTheSpheresOfAnotherLawToTheScalarLoopsBits)
   const Branches seen = run_and_compare(scalar, vector, 200);
   EXPECT_GT(seen.sliding, 1000);
 }
+
+TEST(SweepAvx2, AFrictionlessLawWithoutRollingResistanceGivesTheScalarLoopsBitsAndZeroSprings)
+{
+  // The generation's law and the reference's smooth walls: the laws skip their springs at a zero
+  // coefficient (TangentialCoulomb::update, RollingLinear::update) and the kernels must store the
+  // same +0, not a limited spring's signed zeros.
+  const ContactLaw smooth{NormalLinear{}, NoDamping{}, TangentialCoulomb{0.0}, RollingLinear{0.0}};
+  for (const KernelSet kernels : {KernelSet::avx2, KernelSet::avx512})
+  {
+    if (!(kernels == KernelSet::avx2 ? sweep_avx2::available() : sweep_avx512::available()))
+      continue;
+    Simulation scalar = cloud(KernelSet::scalar, 1, false, smooth);
+    Simulation vector = cloud(kernels, 2, false, smooth);
+    run_and_compare(scalar, vector, 100);
+    const ContactTable& pairs = vector.state().contacts.pairs;
+    int touching = 0;
+    for (std::size_t p = 0; p < pairs.size(); ++p)
+    {
+      touching += pairs.touching[p];
+      for (const Vec3& v : {pairs.history[p].shear_force, pairs.history[p].rolling_moment})
+        for (int k = 0; k < 3; ++k)
+          ASSERT_TRUE(v[k] == 0.0 && !std::signbit(v[k])) << kernel_set_name(kernels) << " pair " << p;
+    }
+    EXPECT_GT(touching, 100) << "the cloud must hold contacts";
+  }
+}

@@ -31,6 +31,13 @@ struct RollingLinear
   /// Updates the spring moment in place; returns true while it is held at its limit.
   bool update(const ContactGeometry& g, double normal_force, Vec3& moment) const
   {
+    // Without rolling resistance the limit holds the moment at zero: skip the spring, as
+    // TangentialCoulomb::update does without friction.
+    if (rolling_friction == 0.0)
+    {
+      moment.setZero();
+      return true;
+    }
     TangentialCoulomb::follow_contact_frame(g, moment);
     moment -= stiffness(g) * g.dt * bend_rate(g);
     const double limit = rolling_friction * g.effective_radius * normal_force;

@@ -17,6 +17,14 @@ struct TangentialCoulomb
   bool update(const ContactGeometry& g, const Vec3& tangential_velocity, double normal_force,
               Vec3& shear_force) const
   {
+    // A frictionless contact (the reference's smooth walls) carries no shear: the limit would
+    // scale the spring to a zero vector, whose signed zeros the force sum drops, so skipping
+    // the spring gives the same force to the bit (sweep_lanes.hpp does the same).
+    if (friction == 0.0)
+    {
+      shear_force.setZero();
+      return true;
+    }
     follow_contact_frame(g, shear_force);
     shear_force -= g.shear_stiffness * g.dt * tangential_velocity;
     const double limit = friction * normal_force;

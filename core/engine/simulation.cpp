@@ -582,27 +582,44 @@ std::size_t Simulation::sum_own_pairs_block(std::size_t first, std::size_t end, 
   return last;
 }
 
+[[gnu::always_inline]] inline void Simulation::add_partner_pairs(std::size_t i, Vec3& force, Vec3& torque) const
+{
+  // sum_own_pairs left the sums over i's own pairs; add the pairs in which i is the partner
+  // (zero results for pairs apart: no branch to mispredict).
+  const NeighbourList& nl = neighbours_;
+  for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
+  {
+    const PairResult& r = pair_results_[nl.incoming_pair[q]];
+    force -= r.force;
+    torque += r.torque_j;
+  }
+}
+
 template <class WallLaw>
-[[gnu::flatten]] void Simulation::sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law,
-                                                                const SphereView& sv, Vec3& force,
-                                                                Vec3& torque)
+[[gnu::always_inline]] inline void Simulation::sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law,
+                                                                            const SphereView& sv, Vec3& force,
+                                                                            Vec3& torque)
+{
+  // Inlined into the sweeps, with the walls out of line: most spheres have no wall candidate,
+  // and the wall code's frame and branches cost them 3-4 % (docs/engine_loop.md).
+  Vec3 f = sv.force[i];
+  Vec3 t = sv.torque[i];
+  add_partner_pairs(i, f, t);
+  if (has_wall_candidates(i))
+    add_wall_contacts(i, law, sv, f, t);
+  force = f;
+  torque = t;
+}
+
+template <class WallLaw>
+[[gnu::flatten, gnu::noinline]] void Simulation::add_wall_contacts(std::size_t i, const WallLaw& law,
+                                                                   const SphereView& sv, Vec3& f, Vec3& t)
 {
   ContactTable& wall_table = state_.contacts.walls;
   const Vec3* x = sv.position;
   const Vec3* v = sv.velocity;
   const Vec3* w = sv.spin;
   const double dt = settings_.time_step;
-  const NeighbourList& nl = neighbours_;
-  // sum_own_pairs left the sums over i's own pairs; add the pairs in which i is the partner
-  // (zero results for pairs apart: no branch to mispredict).
-  Vec3 f = sv.force[i];
-  Vec3 t = sv.torque[i];
-  for (std::uint32_t q = nl.incoming_begin[i]; q < nl.incoming_begin[i + 1]; ++q)
-  {
-    const PairResult& r = pair_results_[nl.incoming_pair[q]];
-    f -= r.force;
-    t += r.torque_j;
-  }
   const double ri = state_.spheres.radius[i];
   // The walls the sphere overlaps, then the seams between walls sorted out (engine/wall_seams.hpp),
   // then their forces, in candidate order.
@@ -661,13 +678,11 @@ template <class WallLaw>
     f += c.force;
     t += arm.cross(c.force) + c.moment;
   }
-  force = f;
-  torque = t;
 }
 
 template <class WallLaw>
-[[gnu::flatten]] void Simulation::complete_forces(std::size_t i, const WallLaw& law,
-                                                  const SphereView& sv)
+[[gnu::always_inline]] inline void Simulation::complete_forces(std::size_t i, const WallLaw& law,
+                                                              const SphereView& sv)
 {
   // A lone sphere: sphere i is body i.
   Bodies& bodies = state_.bodies;

@@ -237,6 +237,16 @@ private:
   template <class WallLaw>
   void sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv,
                                      Vec3& force, Vec3& torque);
+  /// Adds the pairs in which sphere i is the partner to force and torque.
+  void add_partner_pairs(std::size_t i, Vec3& force, Vec3& torque) const;
+  /// Whether the last neighbour build listed a wall near sphere i.
+  [[nodiscard]] bool has_wall_candidates(std::size_t i) const
+  {
+    return state_.contacts.walls.begin[i] != state_.contacts.walls.begin[i + 1];
+  }
+  /// Adds sphere i's wall contacts to force and torque (and updates their histories).
+  template <class WallLaw>
+  void add_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv, Vec3& force, Vec3& torque);
   /// Lone sphere i's force and torque, complete: its own pairs' sums (already in them), the
   /// pairs in which it is the partner, its walls and gravity.
   template <class WallLaw>

@@ -378,12 +378,16 @@ template <class Arch>
       turn_about_normal(n, turn, shear);
       shear = shear - (ks * dt) * tangential_velocity;
       limit_magnitude(Lanes(law.friction) * normal_force, shear);
+      if (law.friction == 0.0) // as TangentialCoulomb::update: no shear, not a limited one's signed zeros
+        shear = Vec{zero, zero, zero};
       Vec moment{history[3], history[4], history[5]};
       rotate_into_plane(n, moment);
       turn_about_normal(n, turn, moment);
       const Vec bend_rate = relative_spin - dot(relative_spin, n) * n;
       moment = moment - (ks * effective_radius * effective_radius * dt) * bend_rate;
       limit_magnitude(Lanes(law.rolling_friction) * effective_radius * normal_force, moment);
+      if (law.rolling_friction == 0.0)
+        moment = Vec{zero, zero, zero};
       const Vec no_dashpot{zero, zero, zero}; // the law adds its zero dashpots: +0 turns -0 to +0
       const Vec force = normal_force * n + no_dashpot + shear + no_dashpot;
 
