@@ -263,7 +263,7 @@ TEST(Claims, ForceChainsAverageTheFabricAsATensorAndTheirChangesMustExceedTheSca
   EXPECT_EQ(both.findings[3].rfind("no:", 0), 0u) << both.findings[3];
   EXPECT_EQ(both.findings[4].rfind("yes:", 0), 0u) << both.findings[4];
 
-  // A tilt inside its scatter: one packing tilts by 60 deg, the other the other way.
+  // A tilt inside its scatter: one packing tilts by 58 deg, the other by 18 deg the other way.
   const RunResult forward = chains_run({0.2, 0.8, 0.0}, {0.6, 0.4, 0.2});
   const RunResult back = chains_run({0.2, 0.8, 0.0}, {0.3, 0.7, -0.15});
   const ClaimVerdict scattered = judge_force_chains({&forward, &back});

@@ -235,10 +235,10 @@ private:
                                   const SphereView& sv, const sweep_avx2::Arrays& arrays);
   /// Adds to sphere i's own sums the pairs in which i is the partner and i's wall contacts.
   template <class WallLaw>
-  void sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv,
-                                     Vec3& force, Vec3& torque);
+  inline void sum_partner_and_wall_contacts(std::size_t i, const WallLaw& law, const SphereView& sv,
+                                            Vec3& force, Vec3& torque);
   /// Adds the pairs in which sphere i is the partner to force and torque.
-  void add_partner_pairs(std::size_t i, Vec3& force, Vec3& torque) const;
+  inline void add_partner_pairs(std::size_t i, Vec3& force, Vec3& torque) const;
   /// Whether the last neighbour build listed a wall near sphere i.
   [[nodiscard]] bool has_wall_candidates(std::size_t i) const
   {
@@ -250,7 +250,7 @@ private:
   /// Lone sphere i's force and torque, complete: its own pairs' sums (already in them), the
   /// pairs in which it is the partner, its walls and gravity.
   template <class WallLaw>
-  void complete_forces(std::size_t i, const WallLaw& law, const SphereView& sv);
+  inline void complete_forces(std::size_t i, const WallLaw& law, const SphereView& sv);
   /// Completes lone sphere i's forces, then moves it.
   template <class WallLaw>
   void move_particle(std::size_t i, const WallLaw& law, const SphereView& sv, double& max_move2);

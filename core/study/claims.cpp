@@ -667,6 +667,6 @@ std::vector<ClaimVerdict> judge_claims(const std::vector<CaseResult>& cases, con
     runs.push_back(&r);
   return {claim_1_2(1, cases, lab, s), claim_1_2(2, cases, lab, s), claim_3(cases, s), claim_4(cases, s),
           claim_5(cases, s),           claim_6(cases, s),           claim_7(cases, s), claim_8(cases, s),
-          judge_force_chains(runs),          claim_10(snapshots)};
+          judge_force_chains(runs),    claim_10(snapshots)};
 }
 } // namespace shearbox
