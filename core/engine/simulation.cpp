@@ -229,6 +229,8 @@ void Simulation::run(std::int64_t n)
 void Simulation::step()
 {
   update_neighbours();
+  begin_wall_sums();
+  walls_summed_ = 0;
   // The wall law normally differs from the particles' only in its coefficients and its lack of
   // cohesion (walls are dry): one loop per particle law then serves both; any other pair of laws
   // runs with the wall law chosen at run time.
@@ -248,7 +250,7 @@ void Simulation::step()
       else
         compute_and_move(pair_law, RuntimeLaw{wall_law_});
     });
-  sum_wall_forces();
+  add_wall_results(walls_summed_, state_.contacts.walls.size());
   move_walls();
   state_.time += settings_.time_step;
   ++state_.step;
@@ -288,25 +290,29 @@ void Simulation::split_work()
     return nl.incoming_begin[i] < nl.incoming_begin[i + 1] &&
            nl.incoming_pair[nl.incoming_begin[i]] < pairs.begin[start];
   };
+  // waits[i]: particle i is the partner of a pair an earlier range owns.
+  std::vector<std::uint8_t> waits(n, 0);
   auto find_waiting = [&]
   {
-    waiting_.assign(n, 0);
+    waits.assign(n, 0);
     for (unsigned t = 1; t < threads; ++t)
       for (std::size_t i = motion_split_[t]; i < motion_split_[t + 1]; ++i)
-        waiting_[i] = partners_before(i, motion_split_[t]);
+        waits[i] = partners_before(i, motion_split_[t]);
   };
   auto serial = [&]
   {
     motion_split_.assign(threads + 1, n);
     motion_split_[0] = 0;
-    waiting_.assign(n, 0);
+    waits.assign(n, 0);
   };
   serial();
   if (threads > 1 && n >= ThreadPool::min_parallel)
   {
     // Rough costs in units of one listed pair: a particle's pairs, and its move (its incoming
-    // pairs, wall candidates at ~6, its own update at ~8; a waiting particle's, moved alone and
-    // out of cache, at ~7 more). Which particles wait depends on the split: two rounds settle it.
+    // pairs, wall candidates at ~6, its own update at ~8; a waiting particle's at ~3 more, for
+    // the head it makes, moved in a second pass out of cache). Which particles wait depends on
+    // the split: two rounds settle it. (The extra 3 was the best of 0, 3, 5 and 7 measured in
+    // one process at real size on 2 threads, by less than 1 %.)
     std::vector<std::size_t> before(n + 1, 0);
     for (int round = 0; round < 2; ++round)
     {
@@ -314,7 +320,7 @@ void Simulation::split_work()
         before[i + 1] = before[i] + std::size_t(pairs.begin[i + 1] - pairs.begin[i]) + 2 +
                         std::size_t(nl.incoming_begin[i + 1] - nl.incoming_begin[i]) +
                         6 * std::size_t(wall_table.begin[i + 1] - wall_table.begin[i]) + 8 +
-                        (waiting_[i] ? 7 : 0);
+                        (waits[i] ? 3 : 0);
       motion_split_ = pool_->balanced_split(n, [&](std::size_t i) { return before[i]; });
       find_waiting();
     }
@@ -322,16 +328,16 @@ void Simulation::split_work()
     if (std::adjacent_find(motion_split_.begin(), motion_split_.end()) != motion_split_.end())
       serial();
   }
-  waiting_list_.clear();
-  waiting_begin_.assign(threads + 1, 0);
   tail_start_.assign(threads, n);
+  head_end_.assign(threads, n);
   for (unsigned t = 0; t < threads; ++t)
   {
     const std::size_t start = motion_split_[t], stop = motion_split_[t + 1];
-    waiting_begin_[t] = waiting_list_.size();
+    // The range's head up to its last waiting particle.
+    head_end_[t] = start;
     for (std::size_t i = start; i < stop; ++i)
-      if (waiting_[i])
-        waiting_list_.push_back(std::uint32_t(i));
+      if (waits[i])
+        head_end_[t] = i + 1;
     // The range's tail from its first particle that owns a pair beyond the range.
     tail_start_[t] = stop;
     for (std::size_t i = start; i < stop && tail_start_[t] == stop; ++i)
@@ -339,7 +345,6 @@ void Simulation::split_work()
                       [stop](std::uint32_t j) { return j >= stop; }))
         tail_start_[t] = i;
   }
-  waiting_begin_[threads] = waiting_list_.size();
 }
 
 template <class PairLaw, class WallLaw>
@@ -352,10 +357,12 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
   // With several threads each sweeps its own range, and the pairs across a boundary are computed
   // first: a thread begins with the pairs of its range's tail, from the first particle that owns
   // a pair whose partner lies in a later range, then says so. A later thread's particles that
-  // are such partners move only after that word (the earlier threads' pairs have read their
-  // state by then); until it comes they are passed over, and moved as soon as it has. The tail's
-  // own sums are kept in memory (sum_own_pairs writes them) until the sweep reaches it and
-  // completes its forces. Nothing in the sweep may throw: a later thread would wait for this
+  // are such partners lie in the head of its range and move only after that word (the earlier
+  // threads' pairs have read their state by then). So a thread computes its head's pairs next,
+  // sweeps the rest of its range, and moves the head, in blocks like the sweep's, as soon as the
+  // word has come. Nothing then depends on when it comes, unless it comes after the sweep. The
+  // tail's and the head's own sums are kept in memory (sum_own_pairs writes them) until their
+  // forces are completed. Nothing in the sweep may throw: a later thread would wait for this
   // one's word forever.
   const unsigned threads = pool_->size();
   const SphereView sv = sphere_view();
@@ -368,12 +375,13 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
     [&](std::size_t begin, std::size_t end, unsigned thread)
     {
       const std::size_t tail_start = tail_start_[thread];
+      const std::size_t head_end = head_end_[thread];
       for (std::size_t i = tail_start; i < end;)
         i = sum_own_pairs_block(i, end, pair_law, sv, arrays);
       tail_done_[thread].flag.store(true, std::memory_order_release);
-      const std::uint32_t* waiting = waiting_list_.data() + waiting_begin_[thread];
-      std::size_t passed = 0; // waiting[0, passed) were passed over
-      bool clear = waiting_begin_[thread] == waiting_begin_[thread + 1];
+      const std::size_t head_pairs_end = std::min(head_end, tail_start); // the tail's are done
+      for (std::size_t i = begin; i < head_pairs_end;)
+        i = sum_own_pairs_block(i, head_pairs_end, pair_law, sv, arrays);
       double max_move2 = 0.0;
       auto earlier_done = [&]
       {
@@ -382,31 +390,11 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
             return false;
         return true;
       };
-      auto move_passed = [&]
+      // A block's pairs are all computed before its spheres move: each sphere still moves after
+      // its own pairs and before any later pair could read it (their owners are beyond the
+      // block, or in the tail or the head and computed).
+      auto move_block = [&](std::size_t i, std::size_t block_end)
       {
-        for (std::size_t q = 0; q < passed; ++q)
-          move_particle(waiting[q], wall_law, sv, max_move2);
-        clear = true;
-      };
-      for (std::size_t i = begin; i < end;)
-      {
-        // A block's pairs are all computed before its spheres move: each sphere still moves
-        // after its own pairs and before any later pair could read it (their owners are beyond
-        // the block, or in the tail and computed).
-        const std::size_t block_end = i < tail_start
-                                        ? sum_own_pairs_block(i, tail_start, pair_law, sv, arrays)
-                                        : std::min(end, i + block_spheres);
-        if (!clear && earlier_done())
-          move_passed();
-        if (!clear)
-        {
-          for (; i < block_end; ++i)
-            if (waiting_[i])
-              ++passed;
-            else
-              move_particle(i, wall_law, sv, max_move2);
-          continue;
-        }
         if (block_end - i >= 4 && vector_kernels())
         {
           // The block's forces, then its motion four spheres at a time (the rest one by one).
@@ -418,12 +406,33 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
             track_move(i, max_move2);
           for (; i < block_end; ++i)
             move_sphere(i, max_move2);
-          continue;
+          return;
         }
         for (; i < block_end; ++i)
           move_particle(i, wall_law, sv, max_move2);
+      };
+      bool head_moved = head_end == begin;
+      auto move_head = [&]
+      {
+        for (std::size_t i = begin; i < head_end;)
+        {
+          const std::size_t block_end = std::min(head_end, i + block_spheres);
+          move_block(i, block_end);
+          i = block_end;
+        }
+        head_moved = true;
+      };
+      for (std::size_t i = head_end; i < end;)
+      {
+        const std::size_t block_end = i < tail_start
+                                        ? sum_own_pairs_block(i, tail_start, pair_law, sv, arrays)
+                                        : std::min(end, i + block_spheres);
+        if (!head_moved && earlier_done())
+          move_head();
+        move_block(i, block_end);
+        i = block_end;
       }
-      if (!clear)
+      if (!head_moved)
       {
         for (int spin = 0; !earlier_done(); ++spin)
         {
@@ -432,9 +441,16 @@ void Simulation::compute_and_move(const PairLaw& pair_law, const WallLaw& wall_l
           else
             std::this_thread::yield(); // or a thread lost its core: let it have ours
         }
-        move_passed();
+        move_head();
       }
       thread_max_displacement2_[thread] = max_move2;
+      // The first range's wall contacts are the first entries of the wall table: their sum, in
+      // table order, begins while later threads still sweep, and step() adds the rest.
+      if (thread == 0)
+      {
+        walls_summed_ = state_.contacts.walls.begin[end];
+        add_wall_results(0, walls_summed_);
+      }
     });
   double m = 0.0;
   for (double& d : thread_max_displacement2_)
@@ -814,7 +830,7 @@ double Simulation::rolling_inertia(std::size_t i) const
   return 1.0 / b.inv_inertial_moment[i].x() + r * r / b.inv_inertial_mass[i];
 }
 
-void Simulation::sum_wall_forces()
+void Simulation::begin_wall_sums()
 {
   for (Wall& w : state_.walls)
   {
@@ -822,8 +838,12 @@ void Simulation::sum_wall_forces()
     w.stiffness_sum = 0.0;
     w.contact_count = 0;
   }
+}
+
+void Simulation::add_wall_results(std::size_t first, std::size_t last)
+{
   const ContactTable& wall_table = state_.contacts.walls;
-  for (std::size_t e = 0; e < wall_table.size(); ++e)
+  for (std::size_t e = first; e < last; ++e)
   {
     const WallResult& r = wall_results_[e];
     if (r.normal_stiffness == 0.0)
@@ -942,7 +962,7 @@ std::size_t Simulation::memory_bytes() const
     total += bytes(*a);
   total += bytes(sphere_inv_mass_) + bytes(sphere_rolling_inertia_) + bytes(body_first_);
   return total + neighbours_.memory_bytes() + bytes(pair_results_) + bytes(wall_results_) +
-         bytes(waiting_) + bytes(waiting_list_);
+         bytes(tail_start_) + bytes(head_end_);
 }
 
 double Simulation::max_speed() const

@@ -271,7 +271,11 @@ private:
   /// The cohesion slot's pull (N) on the listed pair (i, j) at `overlap` (< 0: a gap).
   [[nodiscard]] double bridge_pull(std::size_t i, std::size_t j, double overlap,
                                    ContactHistory history) const;
-  void sum_wall_forces();
+  /// Zeroes the walls' force, stiffness and contact sums for this step's contacts.
+  void begin_wall_sums();
+  /// Adds wall-table entries [first, last) to their walls' sums (in table order, so the sums have
+  /// the same bits however they are cut).
+  void add_wall_results(std::size_t first, std::size_t last);
   void move_walls();
 
   SimulationState state_;
@@ -286,9 +290,10 @@ private:
   std::vector<double> thread_max_displacement2_;
   std::vector<std::size_t> motion_split_;    ///< per-thread particle ranges of the sweep
   std::vector<std::size_t> tail_start_;       ///< per range: its tail, whose pairs come first
-  std::vector<std::uint8_t> waiting_;         ///< per particle: partner of a pair an earlier range owns
-  std::vector<std::uint32_t> waiting_list_;   ///< those particles, by range, ascending
-  std::vector<std::size_t> waiting_begin_;    ///< range t's are waiting_list_[begin[t], begin[t+1])
+  /// Per range: the end of its head, which holds every particle that is the partner of a pair an
+  /// earlier range owns; the head moves once the earlier ranges' tails are computed.
+  std::vector<std::size_t> head_end_;
+  std::size_t walls_summed_ = 0; ///< wall-table entries already added to the walls this step
   /// Per thread: the pairs of its range's tail are computed this step (one cache line each).
   struct alignas(64) TailDone
   {
