@@ -376,7 +376,8 @@ TEST(Claims, LargerGrainsFluctuateAndDilateMore)
   };
   const ClaimVerdict holds = judge(0.05, 1.5);
   EXPECT_EQ(holds.verdict, "holds");
-  EXPECT_NE(holds.findings.back().find("proxy"), std::string::npos) << "no x1 case: said to be a proxy";
+  EXPECT_NE(holds.findings.back().find("proxy: the scales run are x3, x4"), std::string::npos)
+      << "no x1 case: said to be a proxy, naming the scales it had";
   EXPECT_EQ(judge(0.01, 1.5).verdict, "does not hold") << "x4 steadier than x3";
   EXPECT_EQ(judge(0.05, 1.1).verdict, "does not hold") << "dilation within the scatter";
 }

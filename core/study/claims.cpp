@@ -492,12 +492,19 @@ ClaimVerdict claim_8(const std::vector<CaseResult>& cases, const Scatter& s)
     rising = rising && fluctuation[k] > fluctuation[k - 1];
   j.part(rising, "fluctuation grows with scale");
   const double last = final_dilation(g.back().second), before = final_dilation(g[g.size() - 2].second);
-  j.part(last - before > single(s.dilation), fmt::format("final dilation x{:g} {:.3f} mm against x{:g} {:.3f} mm", g.back().first,
-                                                         1e3 * last, g[g.size() - 2].first, 1e3 * before));
+  j.part(last - before > single(s.dilation),
+         fmt::format("final dilation x{:g} {:.3f} mm against x{:g} {:.3f} mm (must exceed it by a replicate difference, {:.3f} mm)",
+                     g.back().first, 1e3 * last, g[g.size() - 2].first, 1e3 * before, 1e3 * single(s.dilation)));
   if (g.front().first == 1.0 && g.size() >= 3 && g[1].first == 2.0)
     j.part(std::abs(final_dilation(g[0].second) - final_dilation(g[1].second)) <= single(s.dilation), "x2 dilates about as x1");
   else
-    j.v.findings.push_back("proxy: no x1 and x2 cases; the x2-as-unscaled part is not tested");
+  {
+    std::string scales;
+    for (const auto& [x, c] : g)
+      scales += fmt::format("{}x{:g}", scales.empty() ? "" : ", ", x);
+    j.v.findings.push_back("proxy: the scales run are " + scales +
+                           "; the x2-as-unscaled part needs x1, x2 and x3 and is not tested");
+  }
   return j.done();
 }
 
