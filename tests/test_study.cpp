@@ -4,6 +4,7 @@
 // that continues without recomputing what was complete and gives the same curves as one that
 // never stopped, and the same study over two MPI ranks.
 #include "cli_process.hpp"
+#include "study/case_cost.hpp"
 #include "study/case_record.hpp"
 #include "study/study_cases.hpp"
 #include "util/error.hpp"
@@ -131,6 +132,38 @@ TEST(StudyFile, MistakesAreNamedWithTheirLine)
                        {"two included studies are named 'same'"}));
   EXPECT_TRUE(mentions(error_of(write(dir, "s.toml", "[study\nname = 1")), {"s.toml:1", "TOML syntax error"}));
   EXPECT_TRUE(mentions(error_of(dir / "missing.toml"), {"cannot open study file", "no such file"}));
+}
+
+TEST(CaseCost, FollowsTheRunTimesOfScaleAndSpeed)
+{
+  Parameters x3;
+  x3.set("specimen.scale", 3.0);
+  const double base = relative_cost(x3);
+  ASSERT_GT(base, 0.0);
+  Parameters x2 = x3, fast = x3, clumps = x3;
+  x2.set("specimen.scale", 2.0);
+  fast.set("test.shear_velocity", 0.02);
+  clumps.set("specimen.grain_shape", std::string("clump"));
+  // Measured in paper_quick (2026-12-24, one thread a case): x2 at 0.02 m/s 102.8 s, x3 20.4 s;
+  // x3 at 0.01 m/s 38-42 s against 0.02 m/s 18-22 s.
+  EXPECT_NEAR(relative_cost(x2) / base, 102.8 / 20.4, 0.3);
+  EXPECT_DOUBLE_EQ(relative_cost(fast) / base, 0.5);
+  EXPECT_DOUBLE_EQ(relative_cost(clumps) / base, 2.0) << "two spheres a grain";
+  // The automatic step is the engine's: 0.75 x its critical step of x3 grains (shearbox info:
+  // 3.533e-7 s at real size, three times that at x3).
+  Parameters fixed = x3;
+  fixed.set("solver.time_step", 0.75 * 3.0 * 3.533e-7);
+  EXPECT_NEAR(relative_cost(fixed) / base, 1.0, 1e-3);
+  fixed.set("solver.time_step", 0.5 * 3.0 * 3.533e-7);
+  EXPECT_NEAR(relative_cost(fixed) / base, 1.5, 2e-3) << "a smaller step costs more";
+}
+
+TEST(CaseCost, TheCostliestStartFirstAndTiesKeepTheirOrder)
+{
+  const std::vector<double> cost = {1.0, 5.0, 1.0, 2.0, 5.0};
+  const std::vector<std::size_t> order =
+    costliest_first({0, 1, 2, 3, 4}, [&](std::size_t k) { return cost[k]; });
+  EXPECT_EQ(order, (std::vector<std::size_t>{1, 4, 3, 0, 2}));
 }
 
 TEST(StudyCli, ListAndOneCaseOfABatchArray)

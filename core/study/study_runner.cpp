@@ -1,5 +1,6 @@
 #include "study/study_runner.hpp"
 
+#include "study/case_cost.hpp"
 #include "study/case_runner.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint_file.hpp"
@@ -199,6 +200,13 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     }
     queue = std::move(to_run);
   }
+  // On several cores the longest cases start first, so that the study does not end with one of
+  // them running alone (an x2 case beside x3 ones takes five times as long).
+  std::map<std::size_t, double> cost; // relative_cost of each case to run, for the order and the estimate
+  for (std::size_t k : queue)
+    cost[k] = resolved.at(k).parameters ? relative_cost(*resolved.at(k).parameters) : 0.0;
+  if (o.jobs > 1)
+    queue = costliest_first(std::move(queue), [&](std::size_t k) { return cost.at(k); });
 
   std::mutex mutex;
   std::condition_variable changed;
@@ -252,12 +260,12 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   for (int j = 0; j < std::max(1, o.jobs) && j < static_cast<int>(queue.size()); ++j)
     workers.emplace_back(worker);
 
-  std::size_t finished_now = 0;
-  double finished_seconds = 0.0;
+  double finished_cost = 0.0, finished_seconds = 0.0; // of the cases completed in this call
   for (;;)
   {
     std::vector<std::pair<std::size_t, CaseRecord>> to_report;
     bool done;
+    double cost_left = 0.0, longest_left = 0.0; // of the cases not started and the rest of the running ones
     {
       std::unique_lock lock(mutex);
       changed.wait_for(lock, std::chrono::seconds(1));
@@ -265,13 +273,23 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       done = running.empty() && (next >= queue.size() || (o.stop && o.stop->load()));
       progress.running.clear();
       for (const Slot& s : running)
+      {
         progress.running.push_back(s.observer->running(cases[s.index].name));
+        const double rest = cost.at(s.index) * (1.0 - progress.running.back().fraction);
+        cost_left += rest;
+        longest_left = std::max(longest_left, rest);
+      }
+      for (std::size_t i = next; i < queue.size(); ++i)
+      {
+        cost_left += cost.at(queue[i]);
+        longest_left = std::max(longest_left, cost.at(queue[i]));
+      }
     }
     for (auto& [k, record] : to_report)
     {
       if (record.status == "complete")
       {
-        ++finished_now;
+        finished_cost += cost.at(k);
         finished_seconds += record.wall_seconds;
       }
       ended_now(k, record);
@@ -293,15 +311,12 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       }
     }
     progress.elapsed_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-    const std::size_t left = progress.total - progress.complete - progress.failed;
-    if (finished_now > 0)
-    {
-      double in_flight = 0.0;
-      for (const RunningCase& r : progress.running)
-        in_flight += r.fraction;
-      const double per_case = finished_seconds / double(finished_now); // wall time of one case
-      progress.eta_seconds = std::max(0.0, (double(left) - in_flight) * per_case / double(std::max(1, o.jobs)));
-    }
+    // The seconds a unit of cost took in the cases finished so far, times the cost left (copies of
+    // a test the study holds twice cost nothing), shared by the jobs but no less than the longest
+    // case left, which one job runs alone.
+    if (finished_cost > 0.0)
+      progress.eta_seconds = (finished_seconds / finished_cost) *
+                             std::max(cost_left / double(std::max(1, o.jobs)), longest_left);
     if (o.on_progress)
       o.on_progress(progress);
     if (done)
