@@ -277,15 +277,28 @@ TEST(StudyCli, AStudyKilledAtARandomMomentContinuesWithoutRecomputingAndGivesThe
   const Outcome whole = run_shearbox(dir.path(), {"study", "s.toml", "--out", "whole", "--jobs", "2", "-q"});
   ASSERT_EQ(whole.exit_code, 0) << shown(whole);
 
-  // Kill while some cases are complete and others have a checkpoint.
+  // Kill while some cases are complete and others have a checkpoint: at a random moment up to a
+  // tenth of a second after a case's status record says complete while another case's checkpoint
+  // exists. (A delay drawn as a share of the whole run's time missed that state on a loaded CI
+  // machine, where the killed run went slower than the timed one.)
+  write(dir, "kill_when_mixed.sh",
+        "\"$@\" &\npid=$!\n"
+        "while kill -0 $pid 2>/dev/null; do\n"
+        "  if grep -qs \"^status = 'complete'\" killed/cases/s/*/status.toml &&\n"
+        "     [ -n \"$(find killed -name checkpoint.h5 2>/dev/null)\" ]; then\n"
+        "    sleep \"$KILL_DELAY\"; kill -9 $pid; break\n"
+        "  fi\n"
+        "  sleep 0.01\n"
+        "done\n"
+        "wait $pid\n");
   std::mt19937 random(std::random_device{}());
   bool mixed = false;
   for (int attempt = 0; attempt < 8 && !mixed; ++attempt)
   {
     fs::remove_all(dir / "killed");
-    const double delay = std::uniform_real_distribution<double>(0.35, 0.75)(random) * whole.seconds;
+    const double delay = std::uniform_real_distribution<double>(0.0, 0.1)(random);
     const Outcome k = run_shearbox(dir.path(), {"study", "s.toml", "--out", "killed", "--jobs", "2", "-q"},
-                                   "timeout -s KILL " + std::to_string(delay) + " ");
+                                   "KILL_DELAY=" + std::to_string(delay) + " sh kill_when_mixed.sh ");
     int complete = 0, checkpoints = 0;
     for (const auto& c : fs::recursive_directory_iterator(dir / "killed"))
     {
