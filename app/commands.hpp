@@ -12,6 +12,7 @@ enum ExitCode
   config_error = 1,
   simulation_error = 2,
   file_error = 3,
+  internal_error = 4, // a fault of shearbox itself, never of its input
   interrupted = 130
 };
 

@@ -30,5 +30,11 @@ int main(int argc, char** argv)
   {
     return app.exit(e);
   }
+  catch (const std::exception& e) // a fault of shearbox's, not of its input: say so, do not abort
+  {
+    fmt::print(stderr, "error: {} (an internal error of shearbox; please report it with the command that "
+                       "caused it)\n", e.what());
+    return shearbox::app::internal_error;
+  }
   return exit_code;
 }

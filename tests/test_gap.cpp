@@ -22,6 +22,7 @@
 #include <map>
 #include <random>
 #include <regex>
+#include <variant>
 
 namespace
 {
@@ -123,6 +124,29 @@ TEST(GapFeatures, AComparedRangeShorterThanTheCurveCutsIt)
   EXPECT_NEAR(feature(f, "residual_stress_ratio"), 0.93, 0.01) << "the mean over 1.2-1.5 mm";
 }
 
+TEST(GapFeatures, ACoarselySampledCurveIsReadAsAPolylineNotAsSteps)
+{
+  const ShearCurve fine = known_curve(0.0, 0.0, 1);
+  ShearCurve coarse = fine; // 21 readings, 0.25 mm apart: fewer than three in any smoothing window
+  coarse.shear_displacement.clear();
+  coarse.shear_stress.clear();
+  coarse.vertical_displacement.clear();
+  for (std::size_t k = 0; k < fine.shear_displacement.size(); k += 50)
+  {
+    coarse.shear_displacement.push_back(fine.shear_displacement[k]);
+    coarse.shear_stress.push_back(fine.shear_stress[k]);
+    coarse.vertical_displacement.push_back(fine.vertical_displacement[k]);
+  }
+  const FeatureValues a = curve_features(fine), b = curve_features(coarse);
+  // Read as steps, the stiffness came out 25 % high: the readings alone made a gap.
+  EXPECT_NEAR(feature(b, "initial_stiffness"), feature(a, "initial_stiffness"), 0.03 * feature(a, "initial_stiffness"));
+  EXPECT_NEAR(feature(b, "peak_stress_ratio"), feature(a, "peak_stress_ratio"), 0.02);
+  EXPECT_NEAR(feature(b, "residual_stress_ratio"), feature(a, "residual_stress_ratio"), 0.005);
+  EXPECT_NEAR(feature(b, "dilation_rate"), feature(a, "dilation_rate"), 0.01);
+  EXPECT_NEAR(feature(b, "final_vertical_displacement"), feature(a, "final_vertical_displacement"), 0.01);
+  EXPECT_NEAR(feature(b, "max_contraction"), feature(a, "max_contraction"), 0.01);
+}
+
 TEST(GapFeatures, AnEnvelopePointGivesOnlyItsRatios)
 {
   const FeatureValues f = envelope_point_features(40e3, 36e3, -1.0);
@@ -197,6 +221,27 @@ TEST(GapFit, TheInformationCriterionChargesForTheExtraParameter)
   const CandidateFit two = fit_candidate("a+b", {"a", "b"}, {&a, &b}, o);
   EXPECT_LE(two.chi2, one.chi2 + 1e-9);
   EXPECT_NEAR(two.bic - one.bic, std::log(double(o.size())), 1e-6) << "the pair gains nothing but pays ln n";
+}
+
+TEST(GapFit, TwoPointsOfAnAxisAtOneValueMakeNoSegmentOfZeroWidth)
+{
+  // A probe at the model's own value (a --model whose value is a probe's), at either end.
+  for (const std::vector<double>& values : {std::vector<double>{0.0, 0.0, 0.5}, std::vector<double>{0.0, 0.5, 0.5}})
+  {
+    SignatureAxis a;
+    a.candidate = "a";
+    a.key = "material.a";
+    a.lower = 0.0;
+    a.upper = 2.0;
+    for (double v : values)
+    {
+      a.values.push_back(v);
+      a.change.emplace_back(1, FeatureValues(feature_specs().size(), 0.2 * v));
+    }
+    EXPECT_DOUBLE_EQ(a.at(0.0, 0)[1], 0.0);
+    EXPECT_NEAR(a.at(0.25, 0)[1], 0.05, 1e-12);
+    EXPECT_NEAR(a.at(1.0, 0)[1], 0.2, 1e-12) << "extrapolated from the last segment of some width";
+  }
 }
 
 TEST(GapFit, AWrongCandidateLeavesTheGap)
@@ -441,6 +486,43 @@ TEST(GapNullCalibration, ASeedOfTheModelIsTheLabAgainstTheMeanOfTheOthers)
   EXPECT_DOUBLE_EQ(failed.front().model, 0.5);
 }
 
+TEST(GapNullCalibration, ADrawIsJudgedOnlyOnWhatTheLabHas)
+{
+  // Peak points give the peak (and perhaps the residual) at each stress; a seed of the model
+  // taken for the lab has every feature, and must be judged on the lab's few.
+  std::vector<Observation> draw;
+  for (std::size_t s = 0; s < 3; ++s)
+    for (std::size_t f : {std::size_t(1), std::size_t(4), std::size_t(6)})
+      draw.push_back({s, f, 1.0, 1.0, 0.1});
+  const std::vector<Observation> lab{{0, 1, 0.9, 1.0, 0.1}, {2, 1, 0.75, 1.0, 0.1}, {2, 4, 0.6, 1.0, 0.1}};
+  const std::vector<Observation> kept = only_where_the_lab_is(draw, lab);
+  ASSERT_EQ(kept.size(), 3u);
+  for (const Observation& d : kept)
+    EXPECT_TRUE((d.stress == 0 && d.feature == 1) || (d.stress == 2 && (d.feature == 1 || d.feature == 4)));
+}
+
+TEST(GapLab, EachTestBelongsToTheNearestStressAndReplicatesShareTheShortestRange)
+{
+  LabDataset lab;
+  const auto test = [](double kpa, double mm)
+  {
+    LabTest t;
+    t.normal_stress = 1e3 * kpa;
+    for (int k = 0; k <= 10; ++k)
+      t.shear_displacement.push_back(1e-3 * mm * k / 10.0);
+    return t;
+  };
+  lab.tests = {test(40.0, 10.0), test(40.6, 3.0), test(80.0, 6.0), test(160.0, 12.0)};
+  const LabGroups g = group_lab_tests(lab, {40e3, 80e3, 160e3}, 8e-3);
+  ASSERT_EQ(g.tests.size(), 3u);
+  EXPECT_EQ(g.tests[0].size(), 2u);
+  EXPECT_EQ(g.tests[1].size(), 1u);
+  EXPECT_EQ(g.tests[2].size(), 1u);
+  EXPECT_DOUBLE_EQ(g.range[0], 3e-3) << "the longer replicate is read over the shorter one's range";
+  EXPECT_DOUBLE_EQ(g.range[1], 6e-3);
+  EXPECT_DOUBLE_EQ(g.range[2], 8e-3) << "at most what the model shears";
+}
+
 TEST(GapNullCalibration, APackingOfTheModelThatFavouredAnEffectRaisesTheMargin)
 {
   EXPECT_DOUBLE_EQ(verdict_margin({}), 6.0) << "no draws: the strong-evidence margin";
@@ -515,6 +597,19 @@ TEST(GapLab, ReadsAnEnvelopeFile)
   EXPECT_TRUE(lab.envelope_only);
   ASSERT_EQ(lab.tests.size(), 3u);
   EXPECT_DOUBLE_EQ(lab.tests[2].peak_shear_stress, 120e3);
+}
+
+TEST(GapLab, TakesWhatTheLabKnowsInTheParametersOwnTypesAndCsvInAnyCase)
+{
+  const TempDir dir;
+  write(dir / "lab/A.CSV", lab_csv(40));
+  write(dir / "lab/b.csv", lab_csv(80));
+  write(dir / "lab/dataset.toml", "[specimen]\nscale = 3\n[test]\nshear_velocity = 1\n");
+  const LabDataset lab = read_lab_dataset(dir / "lab");
+  EXPECT_EQ(lab.tests.size(), 2u) << "A.CSV is a test too";
+  ASSERT_EQ(lab.known.size(), 2u);
+  for (const auto& [key, value] : lab.known) // an integer in TOML is a number like any other
+    EXPECT_TRUE(std::holds_alternative<double>(value)) << key;
 }
 
 TEST(GapLab, NamesEveryProblemOfABadFolder)
@@ -631,6 +726,42 @@ TEST(GapSignature, ARunThatWarnedCarriesItsWarningsIntoTheSignature)
   const SignatureRuns runs = read_signature_runs(request, dir.path());
   ASSERT_TRUE(runs.baseline.at(0).at(0).ok()) << runs.baseline[0][0].error;
   EXPECT_EQ(runs.baseline[0][0].warnings, record.warnings);
+}
+
+TEST(GapSignature, ARunIsFoundByTheNameItsStudyGaveItAt1000KpaToo)
+{
+  // A study names 1000 kPa "normal_stress=1e+06": the signature must look for that name.
+  const TempDir dir;
+  SignatureRequest request;
+  request.stresses = {40e3, 1e6};
+  request.seeds = {1};
+  std::size_t made = 0;
+  for (const StudyCase& c : prepare_signature_study(request, dir.path()))
+  {
+    if (c.study != "baseline")
+      continue;
+    const fs::path d = dir / "cases" / c.name;
+    fs::create_directories(d);
+    std::ofstream(d / "case.toml") << "index = " << c.index << "\nname = '" << c.name << "'\nstudy = 'baseline'\n";
+    CaseRecord record;
+    record.status = "complete";
+    write_case_record(d / "status.toml", record);
+    std::vector<CurvePoint> curve(3);
+    for (std::size_t k = 0; k < curve.size(); ++k)
+    {
+      curve[k].stage = 3; // shear
+      curve[k].shear_displacement = 1e-3 * double(k);
+      curve[k].shear_stress = 30e3;
+      curve[k].normal_stress = 40e3;
+    }
+    write_curves_csv(d / "curves.csv", curve, false);
+    ++made;
+  }
+  ASSERT_EQ(made, 2u);
+  const SignatureRuns runs = read_signature_runs(request, dir.path());
+  ASSERT_EQ(runs.baseline.size(), 2u);
+  for (const auto& at_stress : runs.baseline)
+    EXPECT_TRUE(at_stress.at(0).ok()) << at_stress[0].error;
 }
 
 TEST(GapBlindBenchmark, NoSourceOfShearboxNamesTheAnswerKey)

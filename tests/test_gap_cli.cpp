@@ -103,7 +103,7 @@ TEST(GapCli, NamesTheWithheldCohesionAndShrinksTheHeldOutGap)
   EXPECT_TRUE(std::regex_search(json, std::regex("\"held_out_stresses_kPa\" : \\[\\s*80\\.[0-9]+\\s*\\]")))
     << "the middle stress is the check (a lab test's stress is its curve's mean, 80.0 or 80.1 here)";
   EXPECT_EQ(json_number(json, "probe_replicates"), 3.0) << "the probes ran on every seed by default";
-  EXPECT_TRUE(mentions(json, {"\"signature_noise_measured\" : true", "\"change_sd\"", "\"run_sd\""}));
+  EXPECT_TRUE(mentions(json, {"\"signature_noise_measured\" : true", "\"change_sd\"", "\"run_sd\"", "\"signature_folder\""}));
   // The re-run is at the values fitted without 80 kPa, a prediction there.
   std::string check = json.substr(json.find("\"check_fit\""));
   check = check.substr(check.find("\"parameters\"")); // after its parameter_sd
@@ -181,6 +181,42 @@ TEST(GapCli, PreparedProbesRunOnTheSeedsAsked)
   EXPECT_TRUE(mentions(first, {"seeds = [4]"})) << first;
   const Outcome zero = run_shearbox(dir.path(), {"gap", "lab", "--out", "d", "--probe-seeds", "0"});
   EXPECT_NE(zero.exit_code, 0) << "at least one seed";
+}
+
+TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
+{
+  // Tests at 1000 and 2000 kPa of a fine sand, very loose, sheared at a millimetre a minute.
+  const TempDir dir;
+  fs::create_directories(dir / "lab");
+  for (int s : {1000, 2000})
+  {
+    std::ofstream f(dir / "lab" / ("t" + std::to_string(s) + ".csv"));
+    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
+    for (int i = 0; i <= 20; ++i)
+      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
+  }
+  std::ofstream(dir / "candidates.toml") << candidates;
+  const auto prepare = [&](const std::string& dataset)
+  {
+    std::ofstream(dir / "lab/dataset.toml") << dataset;
+    const Outcome o = run_shearbox(dir.path(), {"gap", "lab", "--model", quick_box.string(), "--candidates",
+                                                "candidates.toml", "--cache", "cache", "--out", "d", "--prepare", "-q"});
+    EXPECT_EQ(o.exit_code, 0) << shown(o);
+    std::smatch m;
+    const std::string out = o.out;
+    if (!std::regex_search(out, m, std::regex("(cache/[0-9a-f]{16})")))
+      return std::string();
+    return read_file(dir / m[1].str() / "model.toml") + read_file(dir / m[1].str() / "baseline.toml");
+  };
+  const std::string run = prepare("[specimen]\ndiameter_min = 0.1e-3\ndiameter_max = 0.3e-3\nporosity = 0.52\n"
+                                  "[test]\nshear_velocity = 1.67e-5\n");
+  // Grains 25 times finer than the model's: the largest up-scaling there is, not a refusal.
+  EXPECT_TRUE(std::regex_search(run, std::regex("\nscale = 20\\.0 "))) << run;
+  EXPECT_TRUE(std::regex_search(run, std::regex("\ngeneration_porosity = 0\\.62 "))) << "grown looser than 0.52";
+  EXPECT_TRUE(std::regex_search(run, std::regex("\nshear_velocity = 0\\.05 "))) << "the model's own speed";
+  EXPECT_TRUE(mentions(run, {"test.normal_stress = [1000000.0, 2000000.0]"})) << run;
+  // An integer where the parameter is a real number (it aborted the program once).
+  EXPECT_FALSE(prepare("[specimen]\nscale = 3\n").empty());
 }
 
 TEST(GapCli, BadLabDataIsRefusedNamingTheProblem)

@@ -33,7 +33,8 @@ enum Feature : std::size_t
 
 /// `y` at each grid displacement from a least-squares line through the raw points within half a
 /// window of it (a local linear fit: unbiased on straight stretches and at the ends, unlike a
-/// moving average); the nearest point where fewer than three are that close.
+/// moving average); where fewer than three are that close, the line between the readings either
+/// side (a coarsely sampled lab curve is read as a polyline, not as steps).
 std::vector<double> smoothed(const std::vector<double>& u, const std::vector<double>& y,
                              const std::vector<double>& grid, double half_window)
 {
@@ -57,13 +58,17 @@ std::vector<double> smoothed(const std::vector<double>& u, const std::vector<dou
     const double spread = double(n) * suu - su * su;
     if (n >= 3 && spread > 0.0)
       out[g] = (sy * suu - su * suy) / spread; // the line's value at x = 0
-    else
+    else // readings sparser than the window: the straight line between the two either side
     {
-      const auto it = std::lower_bound(u.begin(), u.end(), grid[g]);
-      std::size_t k = std::size_t(it - u.begin());
-      if (k == u.size() || (k > 0 && grid[g] - u[k - 1] < u[k] - grid[g]))
-        --k;
-      out[g] = y[k];
+      const std::size_t k = std::size_t(std::lower_bound(u.begin(), u.end(), grid[g]) - u.begin());
+      if (k == 0)
+        out[g] = y.front();
+      else if (k == u.size())
+        out[g] = y.back();
+      else if (u[k] > u[k - 1])
+        out[g] = y[k - 1] + (y[k] - y[k - 1]) * (grid[g] - u[k - 1]) / (u[k] - u[k - 1]);
+      else
+        out[g] = y[k];
     }
   }
   return out;

@@ -312,7 +312,20 @@ std::optional<SignatureAxis> signature_axis(const AxisInputs& in, std::size_t ci
     point.at = p.off == OffValue::InitialPorosity ? porosity / double(completed) : probe.value;
     points.push_back(std::move(point));
   }
-  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.at < b.at; });
+  std::stable_sort(points.begin(), points.end(), [](const Point& a, const Point& b) { return a.at < b.at; });
+  // A probe at the model's own value (a --model whose value is a probe's), or two probes that
+  // reached one porosity, would make a segment of zero width: the first of them is kept, the
+  // model's own value before a probe.
+  const auto same_place = [&](const Point& a, const Point& b)
+  {
+    return std::abs(a.at - b.at) <= 1e-9 * std::max({std::abs(a.at), std::abs(b.at), 1e-12});
+  };
+  if (const auto last = std::unique(points.begin(), points.end(), same_place); last != points.end())
+  {
+    g.notes.push_back(fmt::format("`{}`: a probe of {} lies at the value of another point of its axis and is "
+                                  "left out.", c.name, p.key));
+    points.erase(last, points.end());
+  }
   if (points.size() < 2)
   {
     g.notes.push_back(fmt::format("`{}` is left out: no probe of {} completed.", c.name, p.key));
@@ -439,6 +452,36 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
   return out;
 }
 
+std::vector<Observation> only_where_the_lab_is(std::vector<Observation> draw, const std::vector<Observation>& lab)
+{
+  draw.erase(std::remove_if(draw.begin(), draw.end(),
+                            [&](const Observation& d)
+                            {
+                              return std::none_of(lab.begin(), lab.end(), [&](const Observation& l)
+                                                  { return l.stress == d.stress && l.feature == d.feature; });
+                            }),
+             draw.end());
+  return draw;
+}
+
+LabGroups group_lab_tests(const LabDataset& lab, const std::vector<double>& stresses, double shear_distance)
+{
+  LabGroups out{std::vector<std::vector<const LabTest*>>(stresses.size()), std::vector<double>(stresses.size(), shear_distance)};
+  if (stresses.empty())
+    return out;
+  for (const LabTest& t : lab.tests)
+  {
+    std::size_t nearest = 0;
+    for (std::size_t i = 1; i < stresses.size(); ++i)
+      if (std::abs(t.normal_stress - stresses[i]) < std::abs(t.normal_stress - stresses[nearest]))
+        nearest = i;
+    out.tests[nearest].push_back(&t);
+    if (t.has_curve)
+      out.range[nearest] = std::min(out.range[nearest], t.shear_displacement.back() - t.shear_displacement.front());
+  }
+  return out;
+}
+
 double verdict_margin(const std::vector<OwnPackingDraw>& draws)
 {
   double margin = strong_evidence;
@@ -534,12 +577,22 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                      candidates.end());
   };
   double lab_scale = 1.0;
-  bool lab_diameters = false;
+  bool lab_grain_known = false; // its diameters or its scale of the model's gradation
   for (const auto& [key, value] : g.lab.known)
   {
     if (key == "specimen.scale")
     {
       lab_scale = std::get<double>(value);
+      lab_grain_known = true;
+      continue;
+    }
+    if (key == "test.shear_velocity" && std::get<double>(value) < model.real("test.shear_velocity"))
+    {
+      // A lab test is quasi-static and so is the model at its own speed; at the lab's (a millimetre
+      // a minute is 600 times slower than 0.01 m/s) no simulation would end.
+      g.notes.push_back(fmt::format("The lab sheared at {:g} m/s; the model shears at its own {:g} m/s, which is "
+                                    "quasi-static too (`shearbox info` prints its inertial number).",
+                                    std::get<double>(value), model.real("test.shear_velocity")));
       continue;
     }
     if (key == "specimen.porosity")
@@ -547,6 +600,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       model.set("specimen.porosity_control", std::string("friction"));
       model.set("specimen.generation_friction", 0.3);
       model.set("specimen.generation_rolling_friction", 0.25);
+      // The grains grow in a cloud looser than the specimen is to be.
+      const double porosity = std::get<double>(value);
+      if (model.real("specimen.generation_porosity") < porosity + 0.05)
+        model.set("specimen.generation_porosity", std::min(0.9, porosity + 0.1));
       drop_candidate("density");
       g.notes.push_back(fmt::format("The lab's porosity ({}) is known: the model is prepared at it and "
                                     "`density` is not a candidate.", format_case_value(value)));
@@ -557,23 +614,33 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       g.notes.push_back(fmt::format("The lab's box gap ({} m) is known: the model runs with it and `box_gap` is "
                                     "not a candidate.", format_case_value(value)));
     }
-    lab_diameters = lab_diameters || key == "specimen.diameter_min" || key == "specimen.diameter_max";
+    lab_grain_known = lab_grain_known || key == "specimen.diameter_min" || key == "specimen.diameter_max";
     model.set(key, value);
   }
   // The model runs at its own grain size (what it affords) unless the lab's grains are coarser:
   // with the lab's gradation, scaled up to that size.
-  if (lab_diameters && o.scale <= 0.0)
+  if (lab_grain_known && o.scale <= 0.0)
   {
     const double base = 0.5 * (model.real("specimen.diameter_min") + model.real("specimen.diameter_max"));
     // Rounded to 1e-6 so that 3 * d / d is 3 and the same model is the same signature.
-    model.set("specimen.scale", std::round(1e6 * std::max(lab_scale, default_grain / base)) / 1e6);
+    double scale = std::round(1e6 * std::max(lab_scale, default_grain / base)) / 1e6;
+    const double largest = find_parameter("specimen.scale")->max;
+    if (scale > largest)
+    {
+      g.notes.push_back(fmt::format("The lab's grains ({:.3f} mm mean) are so fine that the model's own size would "
+                                    "take an up-scaling of {:.1f}; the model runs at the largest, {:g}, with grains "
+                                    "finer than its own (more of them, a longer run).",
+                                    1e3 * base * lab_scale, scale, largest));
+      scale = largest;
+    }
+    model.set("specimen.scale", scale);
   }
   if (o.scale > 0.0)
     model.set("specimen.scale", o.scale);
   {
     Parameters lab_grains = model;
     lab_grains.set("specimen.scale", lab_scale);
-    g.lab_grain = lab_diameters ? mean_grain(lab_grains) : 0.5 * (1.2e-3 + 2.15e-3);
+    g.lab_grain = lab_grain_known ? mean_grain(lab_grains) : 0.5 * (1.2e-3 + 2.15e-3);
   }
   g.model_grain = mean_grain(model);
   if (std::abs(g.model_grain / g.lab_grain - 1.0) > 0.05)
@@ -621,12 +688,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const SignatureRuns runs = read_signature_runs(request, g.signature_dir);
 
   // The compared range at each stress: the lab's own shear, at most the model's.
-  std::vector<double> range(ns, g.shear_distance);
-  std::vector<std::vector<const LabTest*>> lab_at(ns);
-  for (const LabTest& t : g.lab.tests)
-    for (std::size_t i = 0; i < ns; ++i)
-      if (std::abs(t.normal_stress - g.stresses[i]) <= 0.02 * g.stresses[i])
-        lab_at[i].push_back(&t);
+  const LabGroups groups = group_lab_tests(g.lab, g.stresses, g.shear_distance);
+  std::vector<double> range = groups.range;
+  const std::vector<std::vector<const LabTest*>>& lab_at = groups.tests;
   std::vector<FeatureValues> lab_features(ns), model_mean(ns);
   std::vector<std::vector<FeatureValues>> baseline_by_seed(ns); // every seed, NaN where it failed
   std::vector<std::size_t> seeds_run(ns, 0);                    // of them, the completed ones
@@ -639,7 +703,6 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     {
       if (t->has_curve)
       {
-        range[i] = std::min(range[i], t->shear_displacement.back() - t->shear_displacement.front());
         ShearCurve c{t->shear_displacement, t->shear_stress, t->vertical_displacement, t->normal_stress};
         rows.push_back(curve_features(c, range[i]));
         g.curves[i].lab.push_back(std::move(c));
@@ -793,7 +856,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   if (baseline_by_seed.front().size() >= 2)
     for (std::size_t k = 0; k < baseline_by_seed.front().size(); ++k)
     {
-      const std::vector<Observation> own = own_packing_observations(baseline_by_seed, k, scatter, packing_variance_factor);
+      // Only what the lab has (peak points give one or two features a stress): the margin is for
+      // the lab's own problem, not a richer one.
+      const std::vector<Observation> own = only_where_the_lab_is(
+        own_packing_observations(baseline_by_seed, k, scatter, packing_variance_factor), observations);
       if (own.empty())
         continue;
       // What the verdict's rule would name at no margin at all, and by how much it leads.

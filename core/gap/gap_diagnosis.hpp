@@ -124,6 +124,19 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
                                                   std::size_t k, const FeatureValues& scatter,
                                                   const FeatureValues& factor);
 
+/// Of a draw's observations, those of a (stress, feature) the lab's observations have too.
+std::vector<Observation> only_where_the_lab_is(std::vector<Observation> draw, const std::vector<Observation>& lab);
+
+/// The lab's tests at each of the diagnosis' stresses, each test at the stress nearest its own
+/// (one, never two), and the range compared there: the shortest of its curves (replicates are read
+/// over one range, as the model is), at most `shear_distance`.
+struct LabGroups
+{
+  std::vector<std::vector<const LabTest*>> tests;
+  std::vector<double> range; ///< m
+};
+LabGroups group_lab_tests(const LabDataset& lab, const std::vector<double>& stresses, double shear_distance);
+
 /// The margin an effect must beat the re-fit by: strong_evidence, or more where a packing of the
 /// model itself favoured an effect by more.
 double verdict_margin(const std::vector<OwnPackingDraw>& draws);

@@ -32,7 +32,8 @@ Segment segment_of(const SignatureAxis& axis, double x, std::size_t stress, std:
 {
   std::vector<std::size_t> points; // the values at which this feature exists at this stress
   for (std::size_t i = 0; i < axis.values.size(); ++i)
-    if (std::isfinite(axis.change[i][stress][k]))
+    if (std::isfinite(axis.change[i][stress][k]) &&
+        (points.empty() || axis.values[i] > axis.values[points.back()])) // no segment of zero width
       points.push_back(i);
   if (points.size() < 2)
     return {};

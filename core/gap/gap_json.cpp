@@ -150,7 +150,7 @@ std::string gap_json(const GapDiagnosis& g)
     {"replicates", std::int64_t(g.seeds)},
     {"probe_replicates", std::int64_t(g.probe_seeds)},
     {"signature_noise_measured", g.signature_noise_measured},
-    {"signature", g.signature_dir.string()},
+    {"signature_folder", g.signature_dir.string()},
     {"normal_stresses_kPa", stresses_kpa(g, 0)},
     {"fitted_stresses_kPa", stresses_kpa(g, 0)},
     {"check_fitted_stresses_kPa", stresses_kpa(g, 1)},

@@ -3,6 +3,7 @@
 #include "io/atomic_file.hpp"
 #include "io/config.hpp"
 #include "simulation_digest.hpp"
+#include "study/study_cases.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
 #include "util/stable_digest.hpp"
@@ -168,7 +169,8 @@ SignatureRuns read_signature_runs(const SignatureRequest& r, const fs::path& dir
     }
     return t;
   };
-  const auto stress_name = [](double s) { return fmt::format("normal_stress={}", std::llround(s)); };
+  // Named as the study names its cases (1e+06 for 1000 kPa, not 1000000).
+  const auto stress_name = [](double s) { return "normal_stress=" + format_case_value(s); };
 
   SignatureRuns runs;
   for (double s : r.stresses)

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <set>
 
@@ -30,6 +31,14 @@ const std::set<std::string>& known_keys()
     "specimen.diameter_min", "specimen.diameter_max", "specimen.scale", "specimen.porosity",
     "specimen.size_distribution", "material.density", "test.shear_velocity"};
   return keys;
+}
+
+/// .csv in any case (spreadsheets on some systems write .CSV).
+bool is_csv(const fs::path& file)
+{
+  std::string extension = file.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
+  return extension == ".csv";
 }
 
 struct Problems
@@ -194,7 +203,7 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
         const ParameterValue v = toml_to_value(value, key);
         Parameters check;
         check.set(key, v); // the parameter's own limits
-        lab.known.emplace_back(key, v);
+        lab.known.emplace_back(key, check.value(key)); // in the parameter's own type: 3 is 3.0
       }
       catch (const ConfigError& e)
       {
@@ -226,7 +235,7 @@ LabDataset read_lab_dataset(const fs::path& source)
   if (fs::is_directory(source, error))
   {
     for (const auto& entry : fs::directory_iterator(source))
-      if (entry.is_regular_file() && entry.path().extension() == ".csv")
+      if (entry.is_regular_file() && is_csv(entry.path()))
         csv.push_back(entry.path());
     std::sort(csv.begin(), csv.end());
     if (csv.empty())
