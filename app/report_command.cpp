@@ -10,6 +10,7 @@
 #include "io/lab_reference.hpp"
 #include "protocol/run_result.hpp"
 #include "study/claims.hpp"
+#include "study/speed_check.hpp"
 #include "study/study_results.hpp"
 #include "util/error.hpp"
 #include "util/iso_time.hpp"
@@ -74,6 +75,8 @@ std::string series_of(const CaseResult& c)
 
 std::string panel_of(const CaseResult& c)
 {
+  if (c.panel_by == "case")
+    return c.case_name;
   return c.panel_by.empty() ? std::string() : value_text(c.panel_by, c.value(c.panel_by));
 }
 
@@ -246,7 +249,8 @@ int report(const ReportOptions& o)
   {
     toml::table evidence;
     for (const auto& [name, value] : v.evidence)
-      evidence.insert_or_assign(name, std::isfinite(value) ? value : 0.0);
+      if (std::isfinite(value)) // JSON has no NaN: a number the data do not give is left out, not made 0
+        evidence.insert_or_assign(name, value);
     toml::array findings;
     for (const std::string& f : v.findings)
       findings.push_back(f);
@@ -317,7 +321,10 @@ int report(const ReportOptions& o)
       peaks.emplace_back(sigma, c.record->summary.peak_shear_stress);
       residuals.emplace_back(sigma, c.record->summary.residual_shear_stress);
     }
-  if (peaks.size() >= 2)
+  std::set<double> stresses_run;
+  for (const auto& [sigma, tau] : peaks)
+    stresses_run.insert(sigma);
+  if (stresses_run.size() >= 2) // a line needs two stresses, not two packings at one
   {
     const EnvelopeFit p = fit_envelope(peaks), r = fit_envelope(residuals);
     std::vector<std::pair<double, double>> lab_points;
@@ -335,34 +342,21 @@ int report(const ReportOptions& o)
     page << "<p>&plusmn;: standard errors from the scatter of the points (every packing) about the fitted line.</p>\n";
   }
 
-  // The speed check: the quick sweeps' 0.02 m/s against the calibration's 0.01 m/s.
-  std::vector<const CaseResult*> fast, slow;
-  for (const CaseResult& c : cases)
-    if (c.complete() && c.figure == "speed")
-      fast.push_back(&c);
-    else if (c.complete() && c.figure == "5" && c.parameters.real("test.normal_stress") == 160e3)
-      slow.push_back(&c);
-  if (!fast.empty() && !slow.empty())
+  // The speed check: a study sheared faster than the reference, beside its calibration cases.
+  if (const std::vector<SpeedComparison> speeds = compare_speeds(cases, scatter); !speeds.empty())
   {
-    const auto mean = [](const std::vector<const CaseResult*>& g, auto metric)
-    {
-      double sum = 0;
-      for (const CaseResult* c : g)
-        sum += metric(c->record->summary);
-      return sum / double(g.size());
-    };
-    const double limit_peak = 2 * scatter.peak * std::sqrt(1.0 / double(fast.size()) + 1.0 / double(slow.size()));
-    const double limit_res = 2 * scatter.residual * std::sqrt(1.0 / double(fast.size()) + 1.0 / double(slow.size()));
-    const double limit_dil = 2 * scatter.dilation * std::sqrt(1.0 / double(fast.size()) + 1.0 / double(slow.size()));
-    const double dp = mean(fast, [](const CurveSummary& s) { return s.peak_stress_ratio; }) - mean(slow, [](const CurveSummary& s) { return s.peak_stress_ratio; });
-    const double dr = mean(fast, [](const CurveSummary& s) { return s.residual_stress_ratio; }) - mean(slow, [](const CurveSummary& s) { return s.residual_stress_ratio; });
-    const double dd = mean(fast, [](const CurveSummary& s) { return s.final_vertical_displacement; }) - mean(slow, [](const CurveSummary& s) { return s.final_vertical_displacement; });
-    page << "<h2>Shear speed of the quick sweeps</h2>\n<table><tr><th class=l>0.02 m/s minus 0.01 m/s (160 kPa, same packings)</th>"
-            "<th>difference</th><th>replicate limit</th><th>within</th></tr>\n";
-    for (const auto& [name, d, limit, scale] : {std::tuple{"peak tau/sigma_n", dp, limit_peak, 1.0}, std::tuple{"residual tau/sigma_n", dr, limit_res, 1.0},
-                                                std::tuple{"final dilation (mm)", dd, limit_dil, 1e3}})
-      page << fmt::format("<tr><td class=l>{}</td><td>{:+.3f}</td><td>{:.3f}</td><td>{}</td></tr>\n", name, scale * d, scale * limit,
-                          std::abs(d) <= limit ? "yes" : "no");
+    page << "<h2>Shear speed</h2>\n<p>The speed-check cases minus the calibration cases of the same normal stress and "
+            "packings. Within: every difference inside two standard deviations of a difference of means (the "
+            "replicate scatter above); without replicates there is nothing to judge by.</p>\n<table><tr>"
+            "<th>&sigma;n (kPa)</th><th>m/s</th><th>cases</th><th>peak &tau;/&sigma;n</th><th>limit</th>"
+            "<th>residual &tau;/&sigma;n</th><th>limit</th><th>final dilation (mm)</th><th>limit</th><th>within</th></tr>\n";
+    for (const SpeedComparison& s : speeds)
+      page << fmt::format("<tr><td>{:g}</td><td>{:g} against {:g}</td><td>{} against {}</td><td>{:+.3f}</td><td>{:.3f}</td>"
+                          "<td>{:+.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.3f}</td><td>{}</td></tr>\n",
+                          s.normal_stress / 1e3, s.check_velocity, s.calibration_velocity, s.check_cases, s.calibration_cases,
+                          s.peak_difference, s.peak_limit, s.residual_difference, s.residual_limit,
+                          1e3 * s.dilation_difference, 1e3 * s.dilation_limit,
+                          s.peak_limit > 0.0 ? (s.within() ? "yes" : "no") : "no scatter yet");
     page << "</table>\n";
   }
 

@@ -138,7 +138,14 @@ int run_study_command(const StudyOptions& o)
   StudyRunOptions run;
   run.out = out;
   run.jobs = o.jobs > 0 ? o.jobs : std::max(1, ranks.mpi ? 1 : cores);
-  run.jobs = std::min(run.jobs, static_cast<int>(std::max<std::size_t>(1, mine.size())));
+  // No more jobs than cases left to run, so that a resumed study gives them the cores.
+  std::size_t left = 0;
+  for (std::size_t k : mine)
+  {
+    const auto record = read_case_record(out / "cases" / cases.at(k).name / "status.toml");
+    left += !record || !(record->status == "complete" || (record->status == "failed" && !o.retry_failed));
+  }
+  run.jobs = std::min(run.jobs, static_cast<int>(std::max<std::size_t>(1, left)));
   run.threads_per_case = o.threads > 0 ? o.threads : std::max(1, (ranks.mpi ? 1 : cores) / run.jobs);
   run.retry_failed = o.retry_failed;
   run.only = mine;

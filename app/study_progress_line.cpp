@@ -15,7 +15,8 @@ std::string duration(double seconds)
     return fmt::format("{} s", s);
   if (s < 7200)
     return fmt::format("{} min", (s + 30) / 60);
-  return fmt::format("{}h{:02d}", s / 3600, (s % 3600 + 30) / 60);
+  const long minutes = (s + 30) / 60; // rounded once, so that 2 h 59 min 30 s reads 3h00, not 2h60
+  return fmt::format("{}h{:02d}", minutes / 60, minutes % 60);
 }
 
 std::string progress_line(const StudyProgress& p)

@@ -4,6 +4,7 @@
 // measure; and the snapshot measures of claims 9 and 10.
 #include "study/claims.hpp"
 #include "study/snapshot_measures.hpp"
+#include "study/speed_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -73,6 +74,8 @@ std::vector<CaseResult> calibration(double peak160 = 0.77)
   return cases;
 }
 
+bool mentions_text(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
 const ClaimVerdict& claim(const std::vector<ClaimVerdict>& all, int k) { return all.at(static_cast<std::size_t>(k - 1)); }
 
 const std::vector<LabPeak> lab{{40e3, 36e3}, {80e3, 64e3}, {160e3, 120e3}};
@@ -87,6 +90,46 @@ TEST(Claims, ReplicateScatterIsThePooledStandardDeviationOverSeeds)
   EXPECT_NEAR(s.dilation, 0.1e-3 / std::sqrt(2.0), 1e-15);
 }
 
+TEST(Claims, TheSpeedCheckPairsEachFastCaseWithTheCalibrationCaseOfItsStressAndPacking)
+{
+  std::vector<CaseResult> cases = calibration(0.77);
+  const auto fast = [](double stress, std::int64_t seed, double peak)
+  {
+    Made m;
+    m.figure = "speed";
+    m.stress = stress;
+    m.seed = seed;
+    m.peak = peak;
+    m.residual = 0.58;
+    m.final_mm = 0.45;
+    m.set = {{"test.shear_velocity", 0.05}};
+    return made(m);
+  };
+  cases.push_back(fast(160e3, 1, 0.775)); // seed 1 of the calibration peaks at 0.745
+  cases.push_back(fast(40e3, 1, 0.775 + 0.2));
+  cases.push_back(fast(100e3, 1, 0.775)); // no calibration case at this stress: not compared
+  const Scatter scatter = replicate_scatter(cases);
+  const std::vector<SpeedComparison> rows = compare_speeds(cases, scatter);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].normal_stress, 40e3);
+  EXPECT_EQ(rows[1].normal_stress, 160e3);
+  const SpeedComparison& at160 = rows[1];
+  EXPECT_EQ(at160.calibration_cases, 1u); // paired with seed 1 only, not the mean of seeds 1 and 2
+  EXPECT_NEAR(at160.peak_difference, 0.03, 1e-12);
+  EXPECT_NEAR(at160.residual_difference, 0.0, 1e-12); // seed 1's residual is 0.58 too
+  EXPECT_NEAR(at160.dilation_difference, 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(at160.check_velocity, 0.05);
+  EXPECT_NEAR(at160.peak_limit, 2.0 * std::sqrt(2.0) * scatter.peak, 1e-12);
+  EXPECT_TRUE(at160.within());
+  EXPECT_FALSE(rows[0].within()); // 0.23 above its packing at 0.01 m/s: beyond 0.1
+  // Without replicates there is no scatter to judge by: never "within".
+  std::vector<CaseResult> single{cases[4], cases[6]}; // 160 kPa seed 1, slow and fast
+  const std::vector<SpeedComparison> unjudged = compare_speeds(single, replicate_scatter(single));
+  ASSERT_EQ(unjudged.size(), 1u);
+  EXPECT_EQ(unjudged[0].peak_limit, 0.0);
+  EXPECT_FALSE(unjudged[0].within());
+}
+
 TEST(Claims, TheCalibrationPeakHoldsNearTheLabAndNotFarFromIt)
 {
   EXPECT_EQ(claim(judge_claims(calibration(0.77), lab), 1).verdict, "holds");
@@ -96,6 +139,15 @@ TEST(Claims, TheCalibrationPeakHoldsNearTheLabAndNotFarFromIt)
   // 40 and 80 kPa at 0.8: below 0.90 beyond the scatter, but not below 0.80.
   EXPECT_EQ(claim(far, 2).verdict, "does not hold");
   EXPECT_EQ(claim(judge_claims({}, lab), 1).verdict, "not run");
+  // One packing at each stress: no scatter to judge a difference by.
+  std::vector<CaseResult> single;
+  for (const CaseResult& c : calibration(0.77))
+    if (c.value("specimen.seed") == ParameterValue(std::int64_t(1)))
+      single.push_back(c);
+  ASSERT_EQ(single.size(), 3u);
+  EXPECT_EQ(claim(judge_claims(single, lab), 1).verdict, "not run");
+  EXPECT_EQ(claim(judge_claims(single, lab), 2).verdict, "not run");
+  EXPECT_TRUE(mentions_text(claim(judge_claims(single, lab), 1).findings.front(), "no replicates"));
 }
 
 TEST(Claims, APeakThatGrowsWithRollingResistanceMustGrowBeyondTheScatter)
@@ -122,6 +174,36 @@ TEST(Claims, APeakThatGrowsWithRollingResistanceMustGrowBeyondTheScatter)
   EXPECT_EQ(sweep({1.2, 1.0, 0.8}, {0.6, 0.62, 0.61}, {0.5, 0.9, 1.3}).verdict, "does not hold") << "reversed";
   EXPECT_EQ(sweep({0.8, 1.0, 1.2}, {0.6, 0.9, 1.2}, {0.5, 0.9, 1.3}).verdict, "does not hold") << "residuals follow the peaks";
   EXPECT_EQ(claim(judge_claims(calibration(), lab), 5).verdict, "not run");
+}
+
+TEST(Claims, ASweepWithReplicatesIsReadAcrossItsValuesNotBetweenItsSeeds)
+{
+  // Two packings at each mu_r, 0.3 apart in the peak: their means rise by 0.25 a step, but taken
+  // one run after the other the peak would fall by 0.05 from seed 2 of one value to seed 1 of the next.
+  std::vector<CaseResult> cases = calibration();
+  const std::vector<double> mu_r{0.1, 0.5, 0.9}, mean_peak{0.8, 1.05, 1.3};
+  for (std::size_t k = 0; k < mu_r.size(); ++k)
+    for (std::int64_t seed : {1, 2})
+    {
+      Made m;
+      m.figure = "8b";
+      m.seed = seed;
+      m.peak = mean_peak[k] + (seed == 1 ? -0.15 : 0.15);
+      m.residual = 0.6;
+      m.final_mm = 0.5 + 0.4 * double(k) + (seed == 1 ? -0.1 : 0.1);
+      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r[k]}};
+      cases.push_back(made(m));
+    }
+  const ClaimVerdict v = claim(judge_claims(cases, lab), 5);
+  EXPECT_EQ(v.verdict, "holds") << v.findings.front();
+  const auto evidence = [&](const std::string& name)
+  {
+    for (const auto& [key, value] : v.evidence)
+      if (key == name)
+        return value;
+    return std::nan("");
+  };
+  EXPECT_NEAR(evidence("mu_r=0.5_peak"), 1.05, 1e-12) << "the mean of its two packings";
 }
 
 TEST(Claims, DenseMediumAndLooseAreToldApartByPeakAndDilation)

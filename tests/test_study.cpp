@@ -93,6 +93,19 @@ TEST(StudyFile, GridNamedCasesAndSeedsExpandToEveryCombination)
   EXPECT_EQ(cases[23].varied[2].first, "specimen.seed");
 }
 
+TEST(StudyFile, TheGridsFirstKeyInTheFileVariesSlowestWhateverItsName)
+{
+  // toml++ keeps a table's keys sorted; the study reads them in the order they are written.
+  const TempDir dir;
+  const fs::path file = write(dir, "s.toml", study_text("s", "[grid]\ntest.normal_stress = [40e3, 80e3]\n"
+                                                            "material.friction = [0.2, 0.4]\n"));
+  const std::vector<StudyCase> cases = expand_cases(load_study(file));
+  ASSERT_EQ(cases.size(), 4u);
+  EXPECT_EQ(cases[0].name, "s/normal_stress=40000_friction=0.2");
+  EXPECT_EQ(cases[1].name, "s/normal_stress=40000_friction=0.4");
+  EXPECT_EQ(cases[2].name, "s/normal_stress=80000_friction=0.2");
+}
+
 TEST(StudyFile, AGatheringRunsItsStudiesOneAfterTheOther)
 {
   const TempDir dir;
@@ -131,6 +144,21 @@ TEST(StudyFile, MistakesAreNamedWithTheirLine)
   EXPECT_TRUE(mentions(error_of(write(dir, "xy.toml", "[study]\ninclude = [\"x.toml\", \"y.toml\"]\n")),
                        {"two included studies are named 'same'"}));
   EXPECT_TRUE(mentions(error_of(write(dir, "s.toml", "[study\nname = 1")), {"s.toml:1", "TOML syntax error"}));
+  // Two cases that would share a directory: a value listed twice, values alike to six digits.
+  EXPECT_TRUE(mentions(error_of(write(dir, "twice.toml", study_text("twice", "[grid]\nmaterial.friction = [0.3, 0.5, 0.5]\n"))),
+                       {"cases 1 and 2 are both named 'twice/friction=0.5'"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "alike.toml", study_text("alike", "[grid]\nmaterial.friction = [0.1, 0.10000001]\n"))),
+                       {"both named 'alike/friction=0.1'"}));
+  write(dir, "inner.toml", study_text("inner", ""));
+  write(dir, "outer1.toml", "[study]\nname = \"o1\"\ninclude = [\"inner.toml\"]\n");
+  write(dir, "outer2.toml", "[study]\nname = \"o2\"\ninclude = [\"inner.toml\"]\n");
+  EXPECT_TRUE(mentions(error_of(write(dir, "both.toml", "[study]\ninclude = [\"outer1.toml\", \"outer2.toml\"]\n")),
+                       {"both named 'inner/base'"})) << "one study reached through two gatherings";
+  // What the report would stumble on after the study ran is refused before it runs.
+  EXPECT_TRUE(mentions(error_of(write(dir, "by.toml", study_text("by", "series_by = \"rolling_friction\"\n"))),
+                       {"by.toml:4", "study.series_by = \"rolling_friction\" is neither \"case\" nor a parameter"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "keep.toml", "[study]\nkeep = [\"curves\"]\ninclude = [\"inner.toml\"]\n")),
+                       {"keep.toml:2", "a study that includes others has no keep of its own"}));
   EXPECT_TRUE(mentions(error_of(dir / "missing.toml"), {"cannot open study file", "no such file"}));
 }
 
@@ -201,6 +229,10 @@ TEST(StudyCli, AnEditedStudyDoesNotTakeTheFinishedCasesOfItsOldConfiguration)
   EXPECT_EQ(edited.exit_code, 2) << shown(edited);
   EXPECT_TRUE(mentions(edited.err, {"s/a: FAILED", "another configuration", "material.rolling_friction"})) << shown(edited);
   EXPECT_EQ(read_file(dir / "out/cases/s/a/curves.csv"), curve) << "the old case is left as it was";
+  // The index is of the study as it is now: that case failed, not complete with the old numbers.
+  const std::string index = read_file(dir / "out/study.csv");
+  EXPECT_TRUE(mentions(index, {",failed,", "another configuration"})) << index;
+  EXPECT_FALSE(mentions(index, {",complete,"})) << index;
 }
 
 TEST(StudyCli, ATestTheStudyHoldsTwiceRunsOnce)

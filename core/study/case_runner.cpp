@@ -31,6 +31,27 @@ CaseFiles::CaseFiles(const fs::path& case_dir)
 {
 }
 
+std::string finished_case_mismatch(const CaseFiles& files, const Parameters* wanted, const std::string& invalid)
+{
+  std::vector<std::string> differ;
+  if (wanted == nullptr)
+    differ = {fmt::format("the study's configuration of it is invalid: {}", invalid)};
+  else
+    try
+    {
+      differ = differing_parameters(load_config(files.config), *wanted);
+    }
+    catch (const ConfigError& e)
+    {
+      differ = {fmt::format("its config.toml cannot be read: {}", e.what())};
+    }
+  if (differ.empty())
+    return {};
+  return fmt::format("{} holds a finished case of another configuration ({}); give the study another --out "
+                     "directory, or remove that case's directory to run it again",
+                     files.dir.string(), fmt::join(differ, "; "));
+}
+
 std::string case_description(const StudyCase& c)
 {
   toml::table varied;
@@ -110,7 +131,9 @@ CaseRecord run_case(const StudyCase& c, const Parameters& parameters, const Case
   }
   catch (const ResultsFileError& e) // a damaged checkpoint: say so, keep it for a look
   {
-    return written(files, failed(fmt::format("cannot continue: {}", e.what()), seconds()));
+    return written(files, failed(fmt::format("cannot continue: {} (remove {} to run the case from its start, "
+                                             "then --retry-failed)", e.what(), files.checkpoint.string()),
+                                 seconds()));
   }
   catch (const ConfigError& e)
   {

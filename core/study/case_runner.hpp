@@ -20,6 +20,11 @@ struct CaseFiles
   explicit CaseFiles(const std::filesystem::path& case_dir);
 };
 
+/// Why the finished case in `files` is not the case the study now describes (its file was edited
+/// since it ran), as an error naming the directory and what differs; empty when it is that case.
+/// `wanted` is the study's configuration of it, or null when that is invalid (`invalid` says why).
+std::string finished_case_mismatch(const CaseFiles& files, const Parameters* wanted, const std::string& invalid);
+
 /// What the report needs to place a case (its case.toml): index, name, study, [[case]] name,
 /// figure, panel_by, series_by and the varied values.
 std::string case_description(const StudyCase& c);

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <deque>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -61,13 +62,59 @@ double contraction(const CaseResult* c) { return summary(c).max_contraction; }
 double final_dilation(const CaseResult* c) { return summary(c).final_vertical_displacement; }
 double peak_at(const CaseResult* c) { return summary(c).peak_displacement; }
 
-/// The cases of a sweep, ordered by the value of `key`.
-std::vector<std::pair<double, const CaseResult*>> sweep(const std::vector<const CaseResult*>& g, const std::string& key)
+/// A case whose curve numbers are the means over `runs` (the replicates of one setting: its packing
+/// seeds), with the first run's settings; the run itself where there is one.
+const CaseResult* mean_case(const std::vector<const CaseResult*>& runs, std::deque<CaseResult>& store)
 {
-  std::vector<std::pair<double, const CaseResult*>> out;
+  if (runs.size() == 1)
+    return runs.front();
+  CaseResult& m = store.emplace_back(*runs.front());
+  m.curve.clear(); // a mean of curves is no curve: what needs one reads the runs
+  CurveSummary& a = m.record->summary;
+  a = {};
+  a.has_shear = true;
+  for (const CaseResult* c : runs)
+  {
+    const CurveSummary& x = summary(c);
+    const double w = 1.0 / double(runs.size());
+    a.peak_stress_ratio += w * x.peak_stress_ratio;
+    a.peak_shear_stress += w * x.peak_shear_stress;
+    a.peak_displacement += w * x.peak_displacement;
+    a.residual_stress_ratio += w * x.residual_stress_ratio;
+    a.residual_shear_stress += w * x.residual_shear_stress;
+    a.final_vertical_displacement += w * x.final_vertical_displacement;
+    a.max_contraction += w * x.max_contraction;
+    a.max_dilation += w * x.max_dilation;
+    a.max_dilation_rate += w * x.max_dilation_rate;
+    a.initial_porosity += w * x.initial_porosity;
+    a.mean_normal_stress += w * x.mean_normal_stress;
+  }
+  return &m;
+}
+
+/// The cases of a sweep, one per value of `key` in its order; replicates at one value (packing
+/// seeds) as their mean, so that a trend is read across values, never between seeds of one. The
+/// limits stay those of single runs, which for means is on the safe side.
+struct Sweep : std::vector<std::pair<double, const CaseResult*>>
+{
+  std::vector<std::vector<const CaseResult*>> runs; ///< each value's replicates
+  std::deque<CaseResult> means;                     ///< what the pairs point to where a value has several
+  Sweep() = default;
+  Sweep(const Sweep&) = delete; // the pairs point into `means`
+  Sweep(Sweep&&) = default;
+};
+
+Sweep sweep(const std::vector<const CaseResult*>& g, const std::string& key)
+{
+  std::map<double, std::vector<const CaseResult*>> at;
   for (const CaseResult* c : g)
-    out.emplace_back(number(c->value(key)), c);
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+    at[number(c->value(key))].push_back(c);
+  Sweep out;
+  for (auto& [x, runs] : at)
+  {
+    out.emplace_back(x, mean_case(runs, out.means));
+    out.runs.push_back(std::move(runs));
+  }
   return out;
 }
 
@@ -246,6 +293,10 @@ ClaimVerdict claim_1_2(int claim, const std::vector<CaseResult>& cases, const st
     const auto anchor = lab_peak_at(lab, 160e3);
     if (it == groups.end() || !anchor)
       return j.not_run("no complete 160 kPa calibration case (figure 5), or no lab peak at 160 kPa");
+    if (s.replicate_groups == 0)
+      return j.not_run(fmt::format("no replicates: the 160 kPa peak is {:.3f} against the lab's {:.3f}, but without two "
+                                   "packings at one stress the scatter is not known",
+                                   mean_of(it->second, peak), anchor->peak_shear_stress / anchor->normal_stress));
     const double m = mean_of(it->second, peak), target = anchor->peak_shear_stress / anchor->normal_stress;
     const double tolerance = std::max(0.05, 2.0 * s.peak / std::sqrt(double(it->second.size())));
     j.evidence("model_peak_ratio_160kPa", m);
@@ -275,6 +326,9 @@ ClaimVerdict claim_1_2(int claim, const std::vector<CaseResult>& cases, const st
   }
   if (judged < 2)
     return j.not_run("no complete calibration cases at both 40 and 80 kPa");
+  if (s.replicate_groups == 0)
+    return j.not_run("no replicates: without two packings at one stress the scatter is not known (the peaks are in "
+                     "the evidence)");
   return j.done();
 }
 
@@ -409,10 +463,10 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
   j.part(plateau.size() >= 2 && spread(plateau) <= single(s.residual),
          fmt::format("mu_r 0.2: residuals of mu >= mu_r span {:.3f} (limit {:.3f})", spread(plateau), single(s.residual)));
   std::vector<const CaseResult*> ga, gb;
-  for (const auto& [x, c] : a)
-    ga.push_back(c);
-  for (const auto& [x, c] : b)
-    gb.push_back(c);
+  for (const auto& runs : a.runs)
+    ga.insert(ga.end(), runs.begin(), runs.end());
+  for (const auto& runs : b.runs)
+    gb.insert(gb.end(), runs.begin(), runs.end());
   const double pa = mean_of(ga, peak_at), pb = mean_of(gb, peak_at);
   j.part(pa - pb > means(s.peak_displacement, ga.size(), gb.size()),
          fmt::format("mean displacement at the peak {:.2f} mm at mu_r 0.6 against {:.2f} mm at mu_r 0.2", 1e3 * pb, 1e3 * pa));
@@ -432,12 +486,14 @@ ClaimVerdict claim_7(const std::vector<CaseResult>& cases, const Scatter& s)
                   "a quarter of their largest rise and end above the start; loose rises by less than a quarter of its "
                   "largest sinking and ends below the start; the steepest dilation rate falls from dense to medium to loose.";
   const auto g = figure(cases, "10");
-  const auto find = [&](const char* name) -> const CaseResult*
+  std::deque<CaseResult> means;
+  const auto find = [&](const char* name) -> const CaseResult* // the mean of its replicates
   {
+    std::vector<const CaseResult*> runs;
     for (const CaseResult* c : g)
       if (c->case_name == name)
-        return c;
-    return nullptr;
+        runs.push_back(c);
+    return runs.empty() ? nullptr : mean_case(runs, means);
   };
   const CaseResult *dense = find("dense"), *medium = find("medium"), *loose = find("loose");
   if (!dense || !medium || !loose || s.replicate_groups == 0)
@@ -481,11 +537,14 @@ ClaimVerdict claim_8(const std::vector<CaseResult>& cases, const Scatter& s)
   if (g.size() < 2 || s.replicate_groups == 0)
     return j.not_run("figure 11 needs two or more complete scales and the calibration replicates");
   std::vector<double> fluctuation;
-  for (const auto& [x, c] : g)
+  for (std::size_t k = 0; k < g.size(); ++k)
   {
-    fluctuation.push_back(stress_ratio_fluctuation(c->curve));
-    j.evidence(fmt::format("x{:g}_fluctuation", x), fluctuation.back());
-    j.evidence(fmt::format("x{:g}_final_mm", x), 1e3 * final_dilation(c));
+    double mean = 0.0;
+    for (const CaseResult* run : g.runs[k])
+      mean += stress_ratio_fluctuation(run->curve) / double(g.runs[k].size());
+    fluctuation.push_back(mean);
+    j.evidence(fmt::format("x{:g}_fluctuation", g[k].first), mean);
+    j.evidence(fmt::format("x{:g}_final_mm", g[k].first), 1e3 * final_dilation(g[k].second));
   }
   bool rising = true;
   for (std::size_t k = 1; k < fluctuation.size(); ++k)
@@ -588,6 +647,10 @@ ClaimVerdict judge_force_chains(const std::vector<const RunResult*>& runs)
   }
   if (tilt.empty())
     return j.not_run("the 160 kPa calibration cases lack snapshots at 0, 2-6 and 8 mm");
+  if (tilt.size() < 2)
+    return j.not_run(fmt::format("one packing only (its direction {:.1f} deg at 0 mm, {:.1f} deg at 2-6 mm): the "
+                                 "changes need two or more to be weighed against their scatter",
+                                 major_direction(fabric0), major_direction(fabric_mid)));
   const double angle0 = major_direction(fabric0), angle_mid = major_direction(fabric_mid);
   j.evidence("packings", double(tilt.size()));
   j.evidence("direction_0mm_deg", angle0);
@@ -606,10 +669,8 @@ ClaimVerdict judge_force_chains(const std::vector<const RunResult*>& runs)
     const double error = n > 1 ? std::sqrt(variance / double(n)) : 0.0;
     j.evidence(key, mean);
     j.evidence(key + "_standard_error", error);
-    j.part(mean > 2.0 * error, n > 1 ? fmt::format("{} by {:.3g}{} (standard error {:.2g} over {} packings)", what, mean,
-                                                   unit, error, n)
-                                     : fmt::format("{} by {:.3g}{} (one packing: no scatter to weigh it against)",
-                                                   what, mean, unit));
+    j.part(mean > 2.0 * error, fmt::format("{} by {:.3g}{} (standard error {:.2g} over {} packings)", what, mean, unit,
+                                           error, n));
   };
   change(tilt, "tilt_deg", "tilted from 0 mm to 2-6 mm", " deg");
   change(strong_fall, "strong_force_fall_N", "strong force fell from 2-6 mm to 8 mm", " N");

@@ -1,11 +1,13 @@
 #include "study/study_cases.hpp"
 
 #include "io/config.hpp"
+#include "util/error.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <map>
 
 namespace shearbox
 {
@@ -81,6 +83,13 @@ std::vector<StudyCase> expand_cases(const StudySpec& spec)
 {
   std::vector<StudyCase> cases;
   expand(spec, cases);
+  // A case's name is its directory: two of one name would overwrite each other's results.
+  std::map<std::string, std::size_t> first;
+  for (const StudyCase& c : cases)
+    if (const auto [it, fresh] = first.emplace(c.name, c.index); !fresh)
+      throw ConfigError(fmt::format("{}: cases {} and {} are both named '{}' (a grid value listed twice, two values "
+                                    "alike to six digits, or one study included twice): their results would share "
+                                    "a directory", spec.file.string(), it->second, c.index, c.name));
   return cases;
 }
 

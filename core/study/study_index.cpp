@@ -5,11 +5,13 @@
 #include "protocol/run_result.hpp"
 #include "study/case_runner.hpp"
 #include "study/study_runner.hpp"
+#include "util/error.hpp"
 #include "util/iso_time.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -49,7 +51,25 @@ void write_study_index(const std::filesystem::path& out, const std::string& stud
   for (const StudyCase& c : cases)
   {
     const CaseFiles files(case_directory(out, c));
-    const auto record = read_case_record(files.record);
+    auto record = read_case_record(files.record);
+    if (record && record->status == "complete") // of this study as it is now, not as it was
+    {
+      std::optional<Parameters> wanted;
+      std::string invalid;
+      try
+      {
+        wanted = case_parameters(c);
+      }
+      catch (const ConfigError& e)
+      {
+        invalid = e.what();
+      }
+      if (std::string error = finished_case_mismatch(files, wanted ? &*wanted : nullptr, invalid); !error.empty())
+      {
+        record->status = "failed";
+        record->error = std::move(error);
+      }
+    }
     const std::string status = record ? record->status : (std::filesystem::exists(files.checkpoint) ? "started" : "pending");
     toml::table values;
     for (const auto& [key, value] : c.varied)

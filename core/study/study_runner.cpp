@@ -116,24 +116,12 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     // refused, never taken for it and never overwritten.
     if (record && record->status == "complete")
     {
-      std::vector<std::string> differ;
-      if (!resolved.at(k).parameters)
-        differ = {fmt::format("the study's configuration of it is invalid: {}", resolved.at(k).error)};
-      else
-        try
-        {
-          differ = differing_parameters(load_config(files.config), *resolved.at(k).parameters);
-        }
-        catch (const ConfigError& e)
-        {
-          differ = {fmt::format("its config.toml cannot be read: {}", e.what())};
-        }
-      if (!differ.empty())
+      const ResolvedCase& r = resolved.at(k);
+      if (std::string error = finished_case_mismatch(files, r.parameters ? &*r.parameters : nullptr, r.error);
+          !error.empty())
       {
         record->status = "failed";
-        record->error = fmt::format("{} holds a finished case of another configuration ({}); give the study another "
-                                    "--out directory, or remove that case's directory to run it again",
-                                    files.dir.string(), fmt::join(differ, "; "));
+        record->error = std::move(error);
         if (o.on_case_end)
           o.on_case_end(cases.at(k), *record);
       }

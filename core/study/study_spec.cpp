@@ -1,5 +1,6 @@
 #include "study/study_spec.hpp"
 
+#include "io/parameters.hpp"
 #include "io/toml_value.hpp"
 #include "util/error.hpp"
 
@@ -37,7 +38,7 @@ struct Reader
   }
 
   void grid(const toml::table& table, const std::string& prefix,
-            std::vector<std::pair<std::string, std::vector<ParameterValue>>>& out) const
+            std::vector<std::pair<std::string, std::vector<ParameterValue>>>& out)
   {
     for (const auto& [name, node] : table)
     {
@@ -54,8 +55,28 @@ struct Reader
       for (const toml::node& v : *values)
         list.push_back(checked(v, key));
       out.emplace_back(key, std::move(list));
+      where.push_back(node.source().begin);
     }
   }
+
+  /// The grid's keys in the order the file writes them (toml++ keeps a table's keys sorted): the
+  /// first varies slowest.
+  std::vector<std::pair<std::string, std::vector<ParameterValue>>> grid_in_file_order(const toml::table& table)
+  {
+    std::vector<std::pair<std::string, std::vector<ParameterValue>>> keys;
+    where.clear();
+    grid(table, "", keys);
+    std::vector<std::size_t> order(keys.size());
+    for (std::size_t k = 0; k < order.size(); ++k)
+      order[k] = k;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b)
+                     { return std::pair(where[a].line, where[a].column) < std::pair(where[b].line, where[b].column); });
+    std::vector<std::pair<std::string, std::vector<ParameterValue>>> out;
+    for (std::size_t k : order)
+      out.push_back(std::move(keys[k]));
+    return out;
+  }
+  std::vector<toml::source_position> where; // of each grid list, as grid() finds them
 
   std::string text(const toml::table& table, const std::string& key) const
   {
@@ -92,7 +113,7 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
     throw ConfigError(fmt::format("{}:{}:{}: TOML syntax error: {}", file.string(), e.source().begin.line,
                                   e.source().begin.column, e.description()));
   }
-  const Reader r{file.string()};
+  Reader r{file.string(), {}};
   for (const auto& [name, node] : root)
     if (name != "study" && name != "set" && name != "grid" && name != "case")
       r.fail(node, fmt::format("unknown table [{}] (a study has [study], [set], [grid] and [[case]])", name.str()));
@@ -116,6 +137,13 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
   spec.figure = r.text(*study, "figure");
   spec.panel_by = r.text(*study, "panel_by");
   spec.series_by = r.text(*study, "series_by");
+  for (const char* by : {"panel_by", "series_by"})
+  {
+    const std::string& key = std::string(by) == "panel_by" ? spec.panel_by : spec.series_by;
+    if (!key.empty() && key != "case" && find_parameter(key) == nullptr)
+      r.fail(*study->get(by), fmt::format("study.{} = \"{}\" is neither \"case\" nor a parameter (its full key, e.g. "
+                                          "\"material.rolling_friction\"; `shearbox params` lists them)", by, key));
+  }
 
   const fs::path dir = absolute.parent_path();
   if (const toml::node* include = study->get("include"))
@@ -123,9 +151,10 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
     const toml::array* files = include->as_array();
     if (files == nullptr || files->empty())
       r.fail(*include, "study.include must be a list of study files, e.g. include = [\"calibration_quick.toml\"]");
-    for (const char* alone : {"base", "seeds", "replicates"})
+    for (const char* alone : {"base", "seeds", "replicates", "keep", "figure", "panel_by", "series_by"})
       if (study->get(alone) != nullptr)
-        r.fail(*study->get(alone), fmt::format("a study that includes others has no {} of its own", alone));
+        r.fail(*study->get(alone), fmt::format("a study that includes others has no {} of its own (each included "
+                                               "study says its own)", alone));
     for (const char* table : {"set", "grid", "case"})
       if (root.get(table) != nullptr)
         r.fail(*root.get(table), fmt::format("a study that includes others has no [{}] of its own", table));
@@ -204,7 +233,7 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
   {
     if (!grid->is_table())
       r.fail(*grid, "[grid] must be a table of parameter lists");
-    r.grid(*grid->as_table(), "", spec.grid);
+    spec.grid = r.grid_in_file_order(*grid->as_table());
   }
   if (const toml::node* cases = root.get("case"))
   {
