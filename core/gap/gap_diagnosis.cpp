@@ -600,9 +600,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       model.set("specimen.porosity_control", std::string("friction"));
       model.set("specimen.generation_friction", 0.3);
       model.set("specimen.generation_rolling_friction", 0.25);
-      // The grains grow in a cloud looser than the specimen is to be.
+      // The grains grow in a cloud looser than the specimen is to be (the model's own cloud where
+      // it is, as for any porosity below about 0.48).
       const double porosity = std::get<double>(value);
-      if (model.real("specimen.generation_porosity") < porosity + 0.05)
+      if (model.real("specimen.generation_porosity") < porosity + 0.02)
         model.set("specimen.generation_porosity", std::min(0.9, porosity + 0.1));
       drop_candidate("density");
       g.notes.push_back(fmt::format("The lab's porosity ({}) is known: the model is prepared at it and "
