@@ -448,7 +448,14 @@ void add_gap_command(CLI::App& app, int& exit_code)
   cmd->add_option("--model", o->model, "Model configuration (default: the reference calibration at x3 grains)");
   cmd->add_option("--candidates", o->candidates, "Candidates file (default: resources/gap/candidates.toml)");
   cmd->add_option("--cache", o->cache, "Where signatures are kept (default: $SHEARBOX_CACHE/gap or ~/.cache/shearbox/gap)");
-  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates (default: 1-8)")->delimiter(',');
+  cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates (default: 1-8)")
+    ->delimiter(',')
+    ->check(CLI::Validator(
+      [](std::string& text) {
+        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos ? std::string()
+                                                                                          : "'" + text + "' is not a whole number >= 0";
+      },
+      "K >= 0"));
   cmd->add_option("--probe-seeds", o->probe_seeds,
                   "The probes run on the first N of the seeds (default: 3; 1 is a third of the cost, and noisier)")
     ->check(CLI::PositiveNumber);

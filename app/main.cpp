@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 int main(int argc, char** argv)
 {
   CLI::App app{fmt::format("shearbox {}: 3D DEM simulation of the direct shear test of sand",
@@ -28,7 +30,13 @@ int main(int argc, char** argv)
   }
   catch (const CLI::ParseError& e)
   {
-    return app.exit(e);
+    const int code = app.exit(e); // prints the message, or the help text (code 0)
+    return code == 0 ? 0 : shearbox::app::config_error; // a wrong command line is bad input, exit 1
+  }
+  catch (const std::filesystem::filesystem_error& e) // a path the system refuses (too long, not a folder)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return shearbox::app::file_error;
   }
   catch (const std::exception& e) // a fault of shearbox's, not of its input: say so, do not abort
   {

@@ -232,13 +232,16 @@ int report(const ReportOptions& o)
   {
     cases = load_study_results(dir);
     lab = read_lab_envelope(o.lab.empty() ? default_lab_envelope_path() : fs::path(o.lab));
+    fs::create_directories(dir / "report");
   }
   catch (...)
   {
     return error_exit_code();
   }
   const fs::path out = dir / "report";
-  fs::create_directories(out);
+  for (const CaseResult& c : cases)
+    if (!c.problem.empty())
+      fmt::print(stderr, "warning: case {} {}: {}; it is left out\n", c.index, c.name, c.problem);
   std::vector<std::string> problems;
   const std::vector<ClaimVerdict> claims = judge_claims(cases, lab);
   const Scatter scatter = replicate_scatter(cases);
@@ -368,7 +371,8 @@ int report(const ReportOptions& o)
     if (!c.complete())
     {
       page << fmt::format("<tr><td>{}</td><td class=l>{}</td><td>{}</td><td colspan=9 class=l>{}</td></tr>\n", c.index, html(c.name),
-                          c.record ? c.record->status : "not run", c.record ? html(c.record->error) : "");
+                          !c.problem.empty() ? "unreadable" : c.record ? c.record->status : "not run",
+                          !c.problem.empty() ? html(c.problem) : c.record ? html(c.record->error) : "");
       continue;
     }
     const CurveSummary& s = c.record->summary;

@@ -140,9 +140,6 @@ int run_test(const RunOptions& o)
     return file_error;
   }
   std::error_code ec;
-  // A new run replaces an unfinished one's checkpoint only when asked (refuse_existing above).
-  if (o.overwrite && !o.resume)
-    fs::remove(files.checkpoint, ec);
   fs::create_directories(dir, ec);
   if (ec)
   {
@@ -174,7 +171,13 @@ int run_test(const RunOptions& o)
         }
       }
       else
+      {
         test = std::make_unique<DirectShearProtocol>(parameters, &progress);
+        // A new run replaces an unfinished one's checkpoint only when asked (refuse_existing
+        // above), and only once it is sure to start: a run refused here leaves it as it was.
+        if (o.overwrite)
+          fs::remove(files.checkpoint);
+      }
     }
     catch (...)
     {

@@ -258,7 +258,14 @@ void add_study_command(CLI::App& app, int& exit_code)
   cmd->add_option("-o,--out", o->out, "Output directory: cases/<name>/ for each case, study.json and study.csv (default results/<study name>)");
   cmd->add_option("-j,--jobs", o->jobs, "Cases run at once (default: the number of cores; 1 per rank under MPI)");
   cmd->add_option("-t,--threads", o->threads, "Solver threads of each case (default: cores / jobs; results do not depend on it)");
-  cmd->add_option("--case", o->only, "Run only case K (repeatable): one case per batch-array task, e.g. --case $SLURM_ARRAY_TASK_ID")->delimiter(',');
+  cmd->add_option("--case", o->only, "Run only case K (repeatable): one case per batch-array task, e.g. --case $SLURM_ARRAY_TASK_ID")
+    ->delimiter(',')
+    ->check(CLI::Validator(
+      [](std::string& text) {
+        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos ? std::string()
+                                                                                          : "'" + text + "' is not a whole number >= 0";
+      },
+      "K >= 0"));
   cmd->add_flag("--list", o->list, "Print the cases (index, name, status in --out) and exit");
   cmd->add_flag("--retry-failed", o->retry_failed, "Run failed cases again (normally they are reported and left alone)");
   cmd->add_flag("-q,--quiet", o->quiet, "Only the line of each case that ends");

@@ -115,6 +115,29 @@ TEST(CliConfigErrors, MissingConfigFileIsNamed)
   EXPECT_FALSE(fs::exists(dir / "out"));
 }
 
+TEST(CliConfigErrors, ADirectoryIsNoConfigAndAWrongCommandLineIsBadInput)
+{
+  const TempDir dir;
+  fs::create_directories(dir / "folder.toml"); // opens as a stream and reads as an empty config
+  const Outcome o = run_shearbox(dir.path(), { "run", "folder.toml", "--out", "out" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "folder.toml", "is a directory" })) << shown(o);
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  const Outcome usage = run_shearbox(dir.path(), { "run", quick_box().string(), "--threads", "many" });
+  EXPECT_EQ(usage.exit_code, 1) << shown(usage) << "exit 1 as documented, not CLI11's own codes";
+}
+
+TEST(CliConfigErrors, ABoxOfFarFinerGrainsThanItCanHoldIsRefusedBeforeTheMemoryRunsOut)
+{
+  const TempDir dir;
+  const Outcome o = run_shearbox(dir.path(), { "run", quick_box().string(), "--out", "out", "--set",
+                                               "specimen.diameter_min=1.2e-5", "--set", "specimen.diameter_max=2.15e-5",
+                                               "--set", "specimen.scale=1" });
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "spheres", "specimen.scale" })) << shown(o);
+  EXPECT_LT(o.seconds, 5.0);
+}
+
 TEST(CliConfigErrors, BrokenTomlNamesTheLine)
 {
   const TempDir dir;
@@ -296,6 +319,20 @@ TEST_F(CliRun, RerunWithOverwriteReplacesTheFiles)
   ASSERT_EQ(o.exit_code, 0) << shown(o);
   EXPECT_EQ(shearbox::read_results(dir_->path() / "copy" / "results.h5").info.status, "complete");
   EXPECT_EQ(read_file(dir_->path() / "copy" / "curves.csv").rfind("shear_displacement_mm,", 0), 0U);
+}
+
+TEST_F(CliRun, AnOverwriteThatIsRefusedKeepsTheCheckpointItWouldReplace)
+{
+  fs::create_directories(dir_->path() / "kept");
+  fs::copy_file(out() / "results.h5", dir_->path() / "kept" / "checkpoint.h5"); // stands in for one
+  const std::string before = read_file(dir_->path() / "kept" / "checkpoint.h5");
+  std::vector<std::string> args = short_run("kept");
+  args.insert(args.end(), { "--overwrite", "--set", "solver.time_step=1e-3" }); // far above the critical step
+  const Outcome o = run_shearbox(dir_->path(), args);
+  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "critical time step" })) << shown(o);
+  ASSERT_TRUE(fs::exists(dir_->path() / "kept" / "checkpoint.h5")) << "a run that never started deleted it";
+  EXPECT_EQ(read_file(dir_->path() / "kept" / "checkpoint.h5"), before);
 }
 
 TEST_F(CliRun, InfoJsonCarriesTheCurveFeaturesAndEveryParameter)

@@ -522,6 +522,32 @@ TEST_F(ResultsFileTest, SeriesOfDifferentLengthsAreAnError)
   EXPECT_NE(message.find("porosity"), std::string::npos) << message;
 }
 
+TEST_F(ResultsFileTest, ANumberNoRunWritesIsADamagedFile)
+{
+  const fs::path path = file("results.h5");
+  write_results(path, make_result(), false);
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    H5::Group series = h5.openGroup("series");
+    const std::size_t n = read_results(path).curve.size();
+    std::vector<double> values(n, 0.1);
+    values[1] = std::nan("");
+    series.unlink("vertical_displacement");
+    const hsize_t dims[1] = { n };
+    series.createDataSet("vertical_displacement", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims))
+      .write(values.data(), H5::PredType::NATIVE_DOUBLE);
+    H5::Group particles = h5.openGroup("snapshots/0001/particles");
+    const hsize_t count[1] = { 5 };
+    const double radii[5] = { 1e-3, 1e-3, -1e-3, 1e-3, 1e-3 };
+    particles.unlink("radius");
+    particles.createDataSet("radius", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, count))
+      .write(radii, H5::PredType::NATIVE_DOUBLE);
+  }
+  const std::string message = error_message([&] { read_results(path); });
+  EXPECT_NE(message.find("is not a finite number"), std::string::npos) << message;
+  EXPECT_NE(message.find("vertical_displacement[1]"), std::string::npos) << message;
+}
+
 TEST_F(ResultsFileTest, SnapshotArrayOfWrongLengthIsAnError)
 {
   const fs::path path = file("results.h5");

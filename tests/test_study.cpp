@@ -402,7 +402,7 @@ TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
   const Outcome study = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
   ASSERT_EQ(study.exit_code, 0) << shown(study);
   const Outcome report = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
-  if (report.exit_code == 109) // CLI11: no such subcommand
+  if (report.exit_code == 1 && mentions(report.err, {"subcommand"})) // CLI11: no such subcommand
     GTEST_SKIP() << "built without the figure export: " << report.err;
   ASSERT_EQ(report.exit_code, 0) << shown(report);
   const std::string claims = read_file(dir / "out/claims.json");
@@ -419,4 +419,14 @@ TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
   const Outcome nothing = run_shearbox(dir.path(), {"report", "."}, "env -u DISPLAY ");
   EXPECT_EQ(nothing.exit_code, 3);
   EXPECT_TRUE(mentions(nothing.err, {"holds no study"}));
+
+  // A case whose files were damaged since is named and left out, never read against the defaults.
+  std::ofstream(dir / "out/cases/s/normal_stress=80000_seed=1/config.toml", std::ios::app) << "[[[\n";
+  std::ofstream(dir / "out/cases/s/normal_stress=160000_seed=2/curves.csv") << "hello world\n";
+  const Outcome damaged = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
+  ASSERT_EQ(damaged.exit_code, 0) << shown(damaged);
+  EXPECT_TRUE(mentions(damaged.err, {"case 0 s/normal_stress=80000_seed=1: its config.toml cannot be read",
+                                     "case 3 s/normal_stress=160000_seed=2: its curves.csv cannot be read"}))
+    << shown(damaged);
+  EXPECT_TRUE(mentions(read_file(dir / "out/report/index.html"), {"unreadable"}));
 }

@@ -62,12 +62,17 @@ Parameters parse_config(const std::string& toml_text, const std::string& origin)
 
 Parameters load_config(const std::filesystem::path& path)
 {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) // a directory opens as a stream and reads as nothing
+    throw ConfigError(fmt::format("config file '{}' is a directory", path.string()));
   std::ifstream in(path);
   if (!in)
     throw ConfigError(fmt::format("cannot open config file '{}': {}", path.string(),
-                                  std::filesystem::exists(path) ? "not readable" : "no such file"));
+                                  std::filesystem::exists(path, ec) ? "not readable" : "no such file"));
   std::stringstream buffer;
   buffer << in.rdbuf();
+  if (in.bad())
+    throw ConfigError(fmt::format("cannot read config file '{}'", path.string()));
   return parse_config(buffer.str(), path.string());
 }
 

@@ -9,6 +9,7 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <numbers>
 #include <charconv>
 #include <cmath>
 #include <sstream>
@@ -532,6 +533,18 @@ void Parameters::validate() const
       "the box is too small for the particles: the largest diameter {} m (diameter_max x scale) "
       "must be smaller than the smallest box dimension (length, width, height/2) = {} m",
       dmax, smallest_box));
+  {
+    // The spheres the box will hold (uniform diameters by number): a box of sand far finer than
+    // its size would fill the memory long before it ran. Some 10 kB a sphere (19 338 take 197 MB).
+    const double mean_cube = dmax > dmin ? (std::pow(dmax, 4) - std::pow(dmin, 4)) / (4.0 * (dmax - dmin)) : std::pow(dmax, 3);
+    const double spheres = (1.0 - real("specimen.porosity")) * real("box.length") * real("box.width") *
+                           real("box.height") / (std::numbers::pi / 6.0 * mean_cube);
+    constexpr double most_spheres = 5e6;
+    if (spheres > most_spheres)
+      throw ConfigError(fmt::format("the box would hold about {:.3g} spheres of {:.3g}-{:.3g} mm, more than the {:g} "
+                                    "(some 50 GB of memory) shearbox takes: use larger grains (specimen.scale) or a "
+                                    "smaller box", spheres, 1e3 * dmin, 1e3 * dmax, most_spheres));
+  }
   const double shear = real("test.shear_displacement");
   if (shear >= 0.5 * real("box.length"))
     throw ConfigError(fmt::format("test.shear_displacement = {} m must be less than half of "

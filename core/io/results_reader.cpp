@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <new>
 #include <string_view>
 #include <type_traits>
@@ -128,6 +129,8 @@ std::vector<CurvePoint> read_series(const H5::Group& root)
     for (std::size_t i = 0; i < values.size(); ++i)
     {
       double value = values[i];
+      if (!std::isfinite(value)) // the engine writes no such number: the file is damaged
+        throw FileProblem(fmt::format("/series/{}[{}] = {} is not a finite number", columns[c].name, i, value));
       if (is_stage)
       {
         const double index = value;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 namespace shearbox::results_schema
 {
 std::string snapshot_name(std::size_t index)
@@ -51,6 +53,19 @@ std::string snapshot_problem(const Snapshot& snapshot)
               wall_contacts) })
     if (!problem.empty())
       return problem;
+
+  // Values a figure or a measure would draw from: a damaged file must not give a picture.
+  for (std::size_t i = 0; i < particles; ++i)
+  {
+    if (!(std::isfinite(snapshot.radius[i]) && snapshot.radius[i] > 0.0))
+      return fmt::format("particles/radius[{}] = {} is not a positive number", i, snapshot.radius[i]);
+    if (!snapshot.position[i].allFinite() || !snapshot.displacement[i].allFinite())
+      return fmt::format("particles/position or displacement [{}] is not finite", i);
+  }
+  for (std::size_t c = 0; c < contacts; ++c)
+    if (!std::isfinite(snapshot.normal_force[c]) || !snapshot.contact_point[c].allFinite() ||
+        !snapshot.shear_force[c].allFinite())
+      return fmt::format("contacts [{}]: a force or point is not finite", c);
 
   // Ids are checked too: the figures index the particle arrays with them.
   const auto in_range = [](std::int32_t id, std::size_t count)

@@ -46,7 +46,11 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
       c.series_by = t["series_by"].value_or(std::string());
       if (const toml::table* varied = t["varied"].as_table())
         for (const auto& [key, node] : *varied)
-          c.varied.emplace_back(std::string(key.str()), toml_to_value(node, std::string(key.str())));
+        {
+          Parameters typed; // in the parameter's own type: a seed written 1.0 is the integer 1
+          typed.set(std::string(key.str()), toml_to_value(node, std::string(key.str())));
+          c.varied.emplace_back(std::string(key.str()), typed.value(std::string(key.str())));
+        }
       // toml++ keeps keys sorted; the seed goes last, as in the case's name.
       std::stable_partition(c.varied.begin(), c.varied.end(), [](const auto& kv) { return kv.first != "specimen.seed"; });
     }
@@ -54,22 +58,25 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
     {
       continue; // not a case this shearbox can read
     }
+    c.record = read_case_record(c.dir / "status.toml");
     try
     {
       c.parameters = load_config(c.dir / "config.toml");
     }
-    catch (const ConfigError&)
+    catch (const ConfigError& e) // its numbers would be read against the defaults: not taken
     {
+      if (c.record)
+        c.problem = fmt::format("its config.toml cannot be read ({})", e.what());
     }
-    c.record = read_case_record(c.dir / "status.toml");
     if (c.complete() && fs::exists(c.dir / "curves.csv"))
     {
       try
       {
         c.curve = read_curves_csv(c.dir / "curves.csv");
       }
-      catch (const ResultsFileError&)
+      catch (const ResultsFileError& e)
       {
+        c.problem = fmt::format("its curves.csv cannot be read ({})", e.what());
       }
     }
     cases.push_back(std::move(c));

@@ -21,8 +21,11 @@ struct CaseResult
   Parameters parameters;          ///< its config.toml
   std::optional<CaseRecord> record;
   std::vector<CurvePoint> curve;  ///< the shear stage, from curves.csv (empty if not kept)
+  /// Why a finished case cannot be used as it stands (its config.toml or curves.csv unreadable);
+  /// empty when nothing is wrong. Such a case is not complete: its numbers are not taken.
+  std::string problem;
 
-  [[nodiscard]] bool complete() const { return record && record->status == "complete"; }
+  [[nodiscard]] bool complete() const { return record && record->status == "complete" && problem.empty(); }
   /// results.h5 with its snapshots, if the study kept them.
   [[nodiscard]] std::filesystem::path results_file() const { return dir / "results.h5"; }
   /// The value a case was run at: a varied one, or else its configuration's.

@@ -198,8 +198,8 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
   {
     if (study->get("seeds") != nullptr)
       r.fail(*replicates, "give study.seeds or study.replicates, not both");
-    if (!replicates->is_integer() || replicates->as_integer()->get() < 1)
-      r.fail(*replicates, "study.replicates must be a whole number >= 1 (seeds 1, 2, ... N)");
+    if (!replicates->is_integer() || replicates->as_integer()->get() < 1 || replicates->as_integer()->get() > 10000)
+      r.fail(*replicates, "study.replicates must be a whole number from 1 to 10000 (seeds 1, 2, ... N)");
     for (std::int64_t k = 1; k <= replicates->as_integer()->get(); ++k)
       spec.seeds.push_back(k);
   }
@@ -234,6 +234,10 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
     if (!grid->is_table())
       r.fail(*grid, "[grid] must be a table of parameter lists");
     spec.grid = r.grid_in_file_order(*grid->as_table());
+    for (const auto& [key, values] : spec.grid)
+      if (key == "specimen.seed" && !spec.seeds.empty())
+        r.fail(*grid, "the grid varies specimen.seed and study.seeds (or replicates) sets it too: give the packings "
+                      "one way");
   }
   if (const toml::node* cases = root.get("case"))
   {
