@@ -11,6 +11,7 @@
 #include "gap/gap_fit.hpp"
 #include "gap/gap_signature.hpp"
 #include "gap/lab_dataset.hpp"
+#include "io/config.hpp"
 #include "io/curves_csv.hpp"
 #include "study/case_record.hpp"
 #include "util/error.hpp"
@@ -706,6 +707,7 @@ TEST(GapSignature, ARunThatWarnedCarriesItsWarningsIntoTheSignature)
   const fs::path c = dir / "cases/baseline/normal_stress=40000_seed=1";
   fs::create_directories(c);
   std::ofstream(c / "case.toml") << "index = 0\nname = 'baseline/normal_stress=40000_seed=1'\nstudy = 'baseline'\n";
+  std::ofstream(c / "config.toml") << to_toml(Parameters());
   CaseRecord record;
   record.status = "complete";
   record.warnings = "porosity 0.4301 at generation friction 0.1, below the target 0.444 - 0.005: the last "
@@ -743,6 +745,7 @@ TEST(GapSignature, ARunIsFoundByTheNameItsStudyGaveItAt1000KpaToo)
     const fs::path d = dir / "cases" / c.name;
     fs::create_directories(d);
     std::ofstream(d / "case.toml") << "index = " << c.index << "\nname = '" << c.name << "'\nstudy = 'baseline'\n";
+    std::ofstream(d / "config.toml") << to_toml(case_parameters(c));
     CaseRecord record;
     record.status = "complete";
     write_case_record(d / "status.toml", record);
