@@ -183,10 +183,11 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
   p << fmt::format("<p class=verdict>{}</p>\n", html(g.verdict_text));
   if (std::isfinite(g.gap_before))
     p << fmt::format("<p>Normalised gap on the held-out normal stresses (RMS of (lab &minus; model)/&sigma; over their "
-                     "features; about 1 is as close as the scatter allows): <b>{:.2f}</b> for the model as it is, "
-                     "<b>{:.2f}</b> {}.</p>\n",
-                     g.gap_before, g.gap_after,
-                     g.reran ? fmt::format("re-run with {}", html(g.verdict)) : std::string("(not re-run)"));
+                     "features; about 1 is as close as the scatter allows): <b>{:.2f}</b> for the model as it is{}.</p>\n",
+                     g.gap_before,
+                     !g.reran ? std::string(", not re-run")
+                     : std::isfinite(g.gap_after) ? fmt::format(", <b>{:.2f}</b> re-run with {}", g.gap_after, html(g.verdict))
+                                                  : std::string("; the re-run did not complete (notes)"));
   p << "<h2>Inputs</h2><table>\n";
   const auto row = [&](const std::string& k, const std::string& v) {
     p << fmt::format("<tr><th class=l>{}</th><td class=l>{}</td></tr>\n", k, v);
@@ -197,7 +198,8 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
     tests += fmt::format("{}{} ({:g} kPa)", tests.empty() ? "" : ", ", html(t.label), t.normal_stress / 1e3);
   row("tests", tests);
   row("model", html(g.model_file));
-  row("grains", fmt::format("model {:.2f} mm mean, lab {:.2f} mm", 1e3 * g.model_grain, 1e3 * g.lab_grain));
+  row("grains", std::isfinite(g.lab_grain) ? fmt::format("model {:.2f} mm mean, lab {:.2f} mm", 1e3 * g.model_grain, 1e3 * g.lab_grain)
+                                           : fmt::format("model {:.2f} mm mean, lab not given", 1e3 * g.model_grain));
   row("shear compared", fmt::format("{:g} mm", 1e3 * g.shear_distance));
   row("replicates", fmt::format("{} packing seeds for the model as it is; each probe on the first {}, compared seed by "
                                 "seed{}", g.seeds, g.probe_seeds,
@@ -427,8 +429,10 @@ int gap(const GapCommandOptions& c)
       fmt::print("  the model's own seed {} as the lab: {} by {:.1f}\n", d.seed, d.best, -d.delta_bic);
   if (g.verdict_margin > strong_evidence)
     fmt::print("  so an effect had to win by {:.1f}, not {:g}\n", g.verdict_margin, strong_evidence);
-  if (std::isfinite(g.gap_before))
-    fmt::print("held-out gap {:.2f} -> {:.2f}{}\n", g.gap_before, g.gap_after, g.reran ? "" : " (not re-run)");
+  if (std::isfinite(g.gap_before) && std::isfinite(g.gap_after))
+    fmt::print("held-out gap {:.2f} -> {:.2f}\n", g.gap_before, g.gap_after);
+  else if (std::isfinite(g.gap_before))
+    fmt::print("held-out gap {:.2f} ({})\n", g.gap_before, g.reran ? "the re-run did not complete" : "not re-run");
   for (const auto& n : g.notes)
     fmt::print(stderr, "note: {}\n", n);
   for (const auto& x : problems)

@@ -613,6 +613,20 @@ TEST(GapLab, TakesWhatTheLabKnowsInTheParametersOwnTypesAndCsvInAnyCase)
     EXPECT_TRUE(std::holds_alternative<double>(value)) << key;
 }
 
+TEST(GapLab, AnEnvelopePointMayLackItsResidual)
+{
+  const TempDir dir;
+  write(dir / "envelope.csv", "normal_stress_kPa,peak_shear_stress_kPa,residual_shear_stress_kPa\n"
+                              "40,36,28\n80,64,\n160,120\n");
+  const LabDataset lab = read_lab_dataset(dir / "envelope.csv");
+  ASSERT_EQ(lab.tests.size(), 3u);
+  EXPECT_DOUBLE_EQ(lab.tests[0].residual_shear_stress, 28e3);
+  EXPECT_LT(lab.tests[1].residual_shear_stress, 0.0) << "an empty cell: not given";
+  EXPECT_LT(lab.tests[2].residual_shear_stress, 0.0) << "a row cut off before it: not given";
+  write(dir / "bad.csv", "normal_stress_kPa,peak_shear_stress_kPa\n40,\n80,64\n");
+  EXPECT_TRUE(mentions(read_error(dir / "bad.csv"), {"bad.csv:2", "the header has 2 columns"})) << "the peak is needed";
+}
+
 TEST(GapLab, NamesEveryProblemOfABadFolder)
 {
   const TempDir dir;

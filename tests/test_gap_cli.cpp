@@ -217,6 +217,19 @@ TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
   EXPECT_TRUE(mentions(run, {"test.normal_stress = [1000000.0, 2000000.0]"})) << run;
   // An integer where the parameter is a real number (it aborted the program once).
   EXPECT_FALSE(prepare("[specimen]\nscale = 3\n").empty());
+  // Each stress is its tests' mean to three digits: 6.25 kPa stays 6.25, replicates at 12.4 and
+  // 12.6 kPa are 12.5.
+  fs::remove_all(dir / "lab");
+  fs::create_directories(dir / "lab");
+  for (double s : {6.25, 12.4, 12.6})
+  {
+    std::ofstream f(dir / "lab" / ("t" + std::to_string(s) + ".csv"));
+    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
+    for (int i = 0; i <= 20; ++i)
+      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
+  }
+  const std::string low = prepare("");
+  EXPECT_TRUE(mentions(low, {"test.normal_stress = [6250.0, 12500.0]"})) << low;
 }
 
 TEST(GapCli, BadLabDataIsRefusedNamingTheProblem)

@@ -183,6 +183,7 @@ struct RerunResult
 {
   std::vector<std::vector<CurvePoint>> curves;
   std::vector<std::string> warnings;
+  std::vector<std::string> errors; ///< why a re-run did not complete, where one did not
 };
 
 /// Writes and runs the study of the verdict at its fitted values.
@@ -213,13 +214,18 @@ RerunResult rerun(const GapOptions& o, const fs::path& signature_dir, const Reru
   const auto cases = expand_cases(load_study(dir / "rerun.toml"));
   run_cases(o, dir, cases);
   RerunResult result{std::vector<std::vector<CurvePoint>>(all_stresses.size()),
-                     std::vector<std::string>(all_stresses.size())};
+                     std::vector<std::string>(all_stresses.size()), std::vector<std::string>(all_stresses.size())};
   for (const CaseResult& r : load_study_results(dir))
     for (std::size_t j = 0; j < rerun_stress.size(); ++j)
-      if (r.complete() && r.name == cases[j].name)
+      if (r.name == cases[j].name)
       {
-        result.curves[rerun_stress[j]] = r.curve;
-        result.warnings[rerun_stress[j]] = r.record->warnings;
+        if (r.complete())
+        {
+          result.curves[rerun_stress[j]] = r.curve;
+          result.warnings[rerun_stress[j]] = r.record->warnings;
+        }
+        else
+          result.errors[rerun_stress[j]] = !r.problem.empty() ? r.problem : r.record ? r.record->error : "not run";
       }
   return result;
 }
@@ -641,10 +647,14 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   {
     Parameters lab_grains = model;
     lab_grains.set("specimen.scale", lab_scale);
-    g.lab_grain = lab_grain_known ? mean_grain(lab_grains) : 0.5 * (1.2e-3 + 2.15e-3);
+    g.lab_grain = lab_grain_known ? mean_grain(lab_grains) : nan; // not made up where the lab does not say
   }
   g.model_grain = mean_grain(model);
-  if (std::abs(g.model_grain / g.lab_grain - 1.0) > 0.05)
+  if (!lab_grain_known)
+    g.notes.push_back(fmt::format("The lab does not give its grain size (dataset.toml's specimen.diameter_min/max or "
+                                  "scale): the model's grains ({:.2f} mm mean) are compared with it as they are.",
+                                  1e3 * g.model_grain));
+  else if (std::abs(g.model_grain / g.lab_grain - 1.0) > 0.05)
     g.notes.push_back(fmt::format(
       "The model's grains ({:.2f} mm mean) are {:.1f} times the lab's ({:.2f} mm): up-scaled grains make the "
       "model stiffer, stronger and more dilatant (docs/validation_runs.md), and the diagnosis does not separate "
@@ -665,8 +675,19 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     g.notes.push_back("`shape` (grains that are not spheres) is not weighed: the candidates file leaves it "
                       "out; rolling resistance, re-fitted by `recalibration`, stands in for it.");
 
+  // Each stress is its tests' mean, to three digits (40.0, 6.25, 1230 kPa), so that labs whose
+  // servo held 39.98 and 40.02 kPa share a signature and a stress keeps its name.
   for (double s : lab_normal_stresses(g.lab))
-    g.stresses.push_back(100.0 * std::round(s / 100.0));
+  {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (const LabTest& t : g.lab.tests)
+      if (std::abs(t.normal_stress - s) <= 0.02 * s)
+        sum += t.normal_stress, ++n;
+    const double mean = sum / double(n);
+    const double unit = std::pow(10.0, std::floor(std::log10(mean)) - 2.0);
+    g.stresses.push_back(unit * std::round(mean / unit));
+  }
   const std::size_t ns = g.stresses.size();
   // Held out: every other interior stress (the middle one of three); the higher of two.
   g.held_out.assign(ns, false);
@@ -938,12 +959,15 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   }
 
   // How far it shrinks: the held-out stresses, before and after, same packing seed.
-  const auto held_out_gap = [&](const std::vector<std::vector<CurvePoint>>& curves, std::vector<FeatureGap>& out) {
+  // Over the held-out stresses that `with` has a curve at (the same set before and after).
+  const auto held_out_gap = [&](const std::vector<std::vector<CurvePoint>>& curves, std::vector<FeatureGap>& out,
+                                const std::vector<std::vector<CurvePoint>>& with) {
+    out.clear();
     double sum = 0.0;
     std::size_t n = 0;
     for (std::size_t i = 0; i < ns; ++i)
     {
-      if (!g.held_out[i] || curves[i].empty())
+      if (!g.held_out[i] || curves[i].empty() || with[i].empty())
         continue;
       const FeatureValues f = curve_features(shear_curve(curves[i]), range[i]);
       for (std::size_t k = 0; k < nf; ++k)
@@ -962,8 +986,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   std::vector<std::vector<CurvePoint>> before(ns);
   for (std::size_t i = 0; i < ns; ++i)
     before[i] = g.curves[i].before;
-  g.gap_before = held_out_gap(before, g.held_out_before);
-  g.gap_after = g.gap_before;
+  g.gap_before = held_out_gap(before, g.held_out_before, before);
   // The check: the verdict's parameters fitted again without the held-out stresses, and the model
   // re-run at those values, so that the held-out gap measures a prediction, not a fit.
   g.check_fit = fit_candidate(verdict_effect.fit.name, verdict_effect.fit.members, axes_of_fit(verdict_effect.fit),
@@ -986,13 +1009,15 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     {
       g.curves[i].after = after[i];
       if (after[i].empty() && (!o.rerun_held_out_only || g.held_out[i]))
-        g.notes.push_back(fmt::format("The re-run at {} kPa did not complete (see {}).", g.stresses[i] / 1e3,
-                                      (o.out / "rerun").string()));
+        g.notes.push_back(fmt::format("The re-run at {} kPa did not complete ({}; its case is in {}){}.",
+                                      g.stresses[i] / 1e3, rerun_result.errors[i], (o.out / "rerun").string(),
+                                      g.held_out[i] ? ": the gap before and after leaves that stress out" : ""));
       if (!rerun_result.warnings[i].empty())
         g.notes.push_back(fmt::format("The re-run at {} kPa warned: {}.", g.stresses[i] / 1e3,
                                       on_one_line(rerun_result.warnings[i])));
     }
-    g.gap_after = held_out_gap(after, g.held_out_after);
+    g.gap_before = held_out_gap(before, g.held_out_before, after); // where both exist
+    g.gap_after = held_out_gap(after, g.held_out_after, after);
     g.reran = true;
   }
   g.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

@@ -13,6 +13,7 @@
 #include <atomic>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <map>
 #include <stdexcept>
 #include <string>
@@ -192,7 +193,8 @@ struct GapDiagnosis
   CandidateFit check_fit;                 ///< the verdict fitted without the held-out stresses (what is re-run)
   bool reran = false;
   std::vector<FeatureGap> held_out_before, held_out_after; ///< same packing seed, before and after
-  double gap_before = 0.0, gap_after = 0.0; ///< RMS of (lab - sim) / sigma on the held-out stresses
+  /// RMS of (lab - sim) / sigma on the held-out stresses; after: NaN unless re-run
+  double gap_before = std::numeric_limits<double>::quiet_NaN(), gap_after = std::numeric_limits<double>::quiet_NaN();
   std::vector<StressCurves> curves;
   std::vector<std::string> notes; ///< what the reader must know: scale, candidates left out, failures
   double wall_seconds = 0.0;

@@ -145,7 +145,7 @@ std::string gap_json(const GapDiagnosis& g)
     {"envelope_only", g.lab.envelope_only},
     {"model", g.model_file},
     {"model_grain_mm", 1e3 * g.model_grain},
-    {"lab_grain_mm", 1e3 * g.lab_grain},
+
     {"shear_distance_mm", 1e3 * g.shear_distance},
     {"replicates", std::int64_t(g.seeds)},
     {"probe_replicates", std::int64_t(g.probe_seeds)},
@@ -189,6 +189,7 @@ std::string gap_json(const GapDiagnosis& g)
     put(check, "chi2", g.check_fit.chi2);
     root.insert("check_fit", std::move(check));
   }
+  put(root, "lab_grain_mm", 1e3 * g.lab_grain); // left out where the lab does not give it
   put(root, "gap_before", g.gap_before);
   put(root, "gap_after", g.gap_after);
   std::ostringstream out;

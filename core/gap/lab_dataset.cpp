@@ -139,7 +139,7 @@ void read_envelope_file(const fs::path& file, const LabTable& table, LabDataset&
     point.has_curve = false;
     point.normal_stress = 1e3 * row[table.column.at("normal_stress_kPa")];
     point.peak_shear_stress = 1e3 * row[table.column.at("peak_shear_stress_kPa")];
-    if (residual != table.column.end())
+    if (residual != table.column.end() && std::isfinite(row[residual->second]))
       point.residual_shear_stress = 1e3 * row[residual->second];
     point.label = fmt::format("{} kPa", row[table.column.at("normal_stress_kPa")]);
     if (point.normal_stress > 1e7 || point.peak_shear_stress > 1e7)
@@ -256,7 +256,7 @@ LabDataset read_lab_dataset(const fs::path& source)
     LabTable table;
     try
     {
-      table = read_lab_table(file);
+      table = read_lab_table(file, {"residual_shear_stress_kPa"}); // a point may lack its residual
     }
     catch (const ConfigError& e)
     {

@@ -31,7 +31,7 @@ std::vector<std::string> split_csv(const std::string& line)
 
 } // namespace
 
-LabTable read_lab_table(const std::filesystem::path& path)
+LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& optional)
 {
   std::ifstream in(path);
   if (!in)
@@ -56,15 +56,25 @@ LabTable read_lab_table(const std::filesystem::path& path)
                                         path.string(), line_number, fields[k]));
       continue;
     }
+    std::vector<std::string> names(table.column.size());
+    for (const auto& [name, k] : table.column)
+      names[k] = name;
     std::vector<double> row;
-    for (const auto& f : fields)
+    for (std::size_t k = 0; k < fields.size(); ++k)
     {
-      const auto value = parse_finite_number(f);
+      if (fields[k].empty() && k < names.size() && optional.count(names[k]))
+      {
+        row.push_back(std::nan(""));
+        continue;
+      }
+      const auto value = parse_finite_number(fields[k]);
       if (!value)
         throw ConfigError(fmt::format("{}:{}: '{}' is not a finite number", path.string(),
-                                      line_number, f));
+                                      line_number, fields[k]));
       row.push_back(*value);
     }
+    while (row.size() < names.size() && optional.count(names[row.size()])) // left off at the end
+      row.push_back(std::nan(""));
     if (row.size() != table.column.size())
       throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(),
                                     line_number, row.size(), table.column.size()));

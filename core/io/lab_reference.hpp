@@ -4,6 +4,7 @@
 // shear_displacement_mm, shear_stress_kPa and optionally vertical_displacement_mm columns).
 #include <filesystem>
 #include <map>
+#include <set>
 #include <optional>
 #include <string>
 #include <vector>
@@ -33,7 +34,8 @@ struct LabTable
 };
 /// Reads a CSV file with a header line ('#' lines and blank lines skipped). Throws ConfigError
 /// naming the file and line for a value that is not a finite number or a row of the wrong length.
-LabTable read_lab_table(const std::filesystem::path& path);
+/// A column named in `optional` may be left empty (or cut off at the row's end): NaN there.
+LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& optional = {});
 
 /// Reads normal_stress_kPa,peak_shear_stress_kPa rows. Throws ConfigError naming the file and line.
 std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path);

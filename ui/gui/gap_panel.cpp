@@ -94,7 +94,7 @@ void GapPanel::open(const std::filesystem::path& file)
     throw ConfigError(file.string() + " is not a gap diagnosis (no verdict, effects and features; shearbox gap writes one)");
   dir_ = file.parent_path();
 
-  verdict_->setText("<b>" + g["verdict"].toString() + "</b>: " + g["verdict_text"].toString().toHtmlEscaped());
+  verdict_->setText("<b>" + g["verdict"].toString().toHtmlEscaped() + "</b>: " + g["verdict_text"].toString().toHtmlEscaped());
   verdict_->setTextFormat(Qt::RichText);
   QStringList held;
   for (const QJsonValue& s : g["held_out_stresses_kPa"].toArray())
