@@ -121,7 +121,20 @@ TEST(Claims, TheSpeedCheckPairsEachFastCaseWithTheCalibrationCaseOfItsStressAndP
   EXPECT_DOUBLE_EQ(at160.check_velocity, 0.05);
   EXPECT_NEAR(at160.peak_limit, 2.0 * std::sqrt(2.0) * scatter.peak, 1e-12);
   EXPECT_TRUE(at160.within());
-  EXPECT_FALSE(rows[0].within()); // 0.23 above its packing at 0.01 m/s: beyond 0.1
+  EXPECT_FALSE(rows[0].within()); // 0.20 above its packing at 0.01 m/s: beyond 0.1
+  // Two speeds at one stress are two rows, not their mean.
+  std::vector<CaseResult> speeds = cases;
+  Made faster;
+  faster.figure = "speed";
+  faster.stress = 160e3;
+  faster.seed = 1;
+  faster.peak = 0.9;
+  faster.set = {{"test.shear_velocity", 0.1}};
+  speeds.push_back(made(faster));
+  const std::vector<SpeedComparison> two = compare_speeds(speeds, scatter);
+  ASSERT_EQ(two.size(), 3u);
+  EXPECT_DOUBLE_EQ(two[1].check_velocity, 0.05);
+  EXPECT_DOUBLE_EQ(two[2].check_velocity, 0.1);
   // Without replicates there is no scatter to judge by: never "within".
   std::vector<CaseResult> single{cases[4], cases[6]}; // 160 kPa seed 1, slow and fast
   const std::vector<SpeedComparison> unjudged = compare_speeds(single, replicate_scatter(single));

@@ -526,10 +526,10 @@ TEST_F(ResultsFileTest, ANumberNoRunWritesIsADamagedFile)
 {
   const fs::path path = file("results.h5");
   write_results(path, make_result(), false);
+  const std::size_t n = read_results(path).curve.size();
   {
     H5::H5File h5(path.string(), H5F_ACC_RDWR);
     H5::Group series = h5.openGroup("series");
-    const std::size_t n = read_results(path).curve.size();
     std::vector<double> values(n, 0.1);
     values[1] = std::nan("");
     series.unlink("vertical_displacement");
@@ -546,6 +546,18 @@ TEST_F(ResultsFileTest, ANumberNoRunWritesIsADamagedFile)
   const std::string message = error_message([&] { read_results(path); });
   EXPECT_NE(message.find("is not a finite number"), std::string::npos) << message;
   EXPECT_NE(message.find("vertical_displacement[1]"), std::string::npos) << message;
+  // The series mended, the snapshot's negative radius is what is left.
+  {
+    H5::H5File h5(path.string(), H5F_ACC_RDWR);
+    H5::Group series = h5.openGroup("series");
+    std::vector<double> values(n, 0.1);
+    series.unlink("vertical_displacement");
+    const hsize_t dims[1] = { n };
+    series.createDataSet("vertical_displacement", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims))
+      .write(values.data(), H5::PredType::NATIVE_DOUBLE);
+  }
+  const std::string radius = error_message([&] { read_results(path); });
+  EXPECT_NE(radius.find("particles/radius[2]"), std::string::npos) << radius;
 }
 
 TEST_F(ResultsFileTest, SnapshotArrayOfWrongLengthIsAnError)

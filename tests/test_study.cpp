@@ -146,7 +146,7 @@ TEST(StudyFile, MistakesAreNamedWithTheirLine)
   EXPECT_TRUE(mentions(error_of(write(dir, "s.toml", "[study\nname = 1")), {"s.toml:1", "TOML syntax error"}));
   // Two cases that would share a directory: a value listed twice, values alike to six digits.
   EXPECT_TRUE(mentions(error_of(write(dir, "twice.toml", study_text("twice", "[grid]\nmaterial.friction = [0.3, 0.5, 0.5]\n"))),
-                       {"cases 1 and 2 are both named 'twice/friction=0.5'"}));
+                       {"cases 1 and 2 (study 'twice') are both named 'twice/friction=0.5'"}));
   EXPECT_TRUE(mentions(error_of(write(dir, "alike.toml", study_text("alike", "[grid]\nmaterial.friction = [0.1, 0.10000001]\n"))),
                        {"both named 'alike/friction=0.1'"}));
   write(dir, "inner.toml", study_text("inner", ""));

@@ -225,7 +225,7 @@ RerunResult rerun(const GapOptions& o, const fs::path& signature_dir, const Reru
           result.warnings[rerun_stress[j]] = r.record->warnings;
         }
         else
-          result.errors[rerun_stress[j]] = !r.problem.empty() ? r.problem : r.record ? r.record->error : "not run";
+          result.errors[rerun_stress[j]] = !r.problem.empty() ? r.problem : r.record ? r.record->error : "";
       }
   return result;
 }
@@ -675,8 +675,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     g.notes.push_back("`shape` (grains that are not spheres) is not weighed: the candidates file leaves it "
                       "out; rolling resistance, re-fitted by `recalibration`, stands in for it.");
 
-  // Each stress is its tests' mean, to three digits (40.0, 6.25, 1230 kPa), so that labs whose
-  // servo held 39.98 and 40.02 kPa share a signature and a stress keeps its name.
+  // Each stress is its tests' mean to 0.1 kPa (three digits below 10 kPa: 6.25 kPa), so that labs
+  // whose servo held 39.98 and 40.02 kPa share a signature and a low stress keeps its name.
   for (double s : lab_normal_stresses(g.lab))
   {
     double sum = 0.0;
@@ -685,7 +685,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       if (std::abs(t.normal_stress - s) <= 0.02 * s)
         sum += t.normal_stress, ++n;
     const double mean = sum / double(n);
-    const double unit = std::pow(10.0, std::floor(std::log10(mean)) - 2.0);
+    const double unit = std::min(100.0, std::pow(10.0, std::floor(std::log10(mean)) - 2.0));
     g.stresses.push_back(unit * std::round(mean / unit));
   }
   const std::size_t ns = g.stresses.size();
@@ -1010,14 +1010,17 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       g.curves[i].after = after[i];
       if (after[i].empty() && (!o.rerun_held_out_only || g.held_out[i]))
         g.notes.push_back(fmt::format("The re-run at {} kPa did not complete ({}; its case is in {}){}.",
-                                      g.stresses[i] / 1e3, rerun_result.errors[i], (o.out / "rerun").string(),
+                                      g.stresses[i] / 1e3,
+                                      rerun_result.errors[i].empty() ? "it left no record" : rerun_result.errors[i],
+                                      (o.out / "rerun").string(),
                                       g.held_out[i] ? ": the gap before and after leaves that stress out" : ""));
       if (!rerun_result.warnings[i].empty())
         g.notes.push_back(fmt::format("The re-run at {} kPa warned: {}.", g.stresses[i] / 1e3,
                                       on_one_line(rerun_result.warnings[i])));
     }
-    g.gap_before = held_out_gap(before, g.held_out_before, after); // where both exist
     g.gap_after = held_out_gap(after, g.held_out_after, after);
+    if (std::isfinite(g.gap_after)) // before over the same stresses as after; else as it was
+      g.gap_before = held_out_gap(before, g.held_out_before, after);
     g.reran = true;
   }
   g.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();

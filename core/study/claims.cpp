@@ -310,6 +310,8 @@ ClaimVerdict claim_1_2(int claim, const std::vector<CaseResult>& cases, const st
   j.v.criterion = "At 40 and 80 kPa the mean peak tau/sigma_n of the calibration cases is below the lab peak (0.90, 0.80) "
                   "by more than two standard errors of the replicates. The residual part is not judged: the lab "
                   "residuals are not known as numbers.";
+  if (s.replicate_groups == 0)
+    return j.not_run("no replicates: without two packings at one stress the scatter is not known");
   int judged = 0;
   for (const double stress : {40e3, 80e3})
   {
@@ -326,9 +328,6 @@ ClaimVerdict claim_1_2(int claim, const std::vector<CaseResult>& cases, const st
   }
   if (judged < 2)
     return j.not_run("no complete calibration cases at both 40 and 80 kPa");
-  if (s.replicate_groups == 0)
-    return j.not_run("no replicates: without two packings at one stress the scatter is not known (the peaks are in "
-                     "the evidence)");
   return j.done();
 }
 
@@ -388,7 +387,7 @@ ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& s)
                   "than a replicate difference; the final dilations span less than a replicate difference.";
   const auto g = sweep(figure(cases, "8a"), "material.rolling_friction");
   if (g.size() < 2 || s.replicate_groups == 0)
-    return j.not_run("figure 8a needs two or more complete cases and the calibration replicates");
+    return j.not_run("figure 8a needs complete cases at two or more values and the calibration replicates");
   const double t_soft = single(s.softening), t_res = single(s.residual), t_dil = single(s.dilation);
   j.part(std::all_of(g.begin(), g.end(), [&](const auto& p) { return softening(p.second) <= t_soft; }),
          fmt::format("softening {} (limit {:.3f})", sweep_text(g, softening), t_soft));
@@ -419,7 +418,7 @@ ClaimVerdict claim_5(const std::vector<CaseResult>& cases, const Scatter& s)
                   "same way.";
   const auto g = sweep(figure(cases, "8b"), "material.rolling_friction");
   if (g.size() < 2 || s.replicate_groups == 0)
-    return j.not_run("figure 8b needs two or more complete cases and the calibration replicates");
+    return j.not_run("figure 8b needs complete cases at two or more values and the calibration replicates");
   const auto peaks = values(g, peak), residuals = values(g, residual);
   j.part(grows(peaks, single(s.peak)), fmt::format("peaks {} (step {:.3f})", sweep_text(g, peak), single(s.peak)));
   j.part(spread(residuals) <= std::max(single(s.residual), 0.5 * spread(peaks)),
@@ -445,7 +444,7 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
   const auto a = sweep(figure(cases, "9a"), "material.friction");
   const auto b = sweep(figure(cases, "9b"), "material.friction");
   if (a.size() < 2 || b.size() < 2 || s.replicate_groups == 0)
-    return j.not_run("figures 9a and 9b need two or more complete cases each and the calibration replicates");
+    return j.not_run("figures 9a and 9b need complete cases at two or more values each and the calibration replicates");
   for (const auto* g : {&a, &b})
   {
     const std::string which = g == &a ? "mu_r 0.2" : "mu_r 0.6";

@@ -47,16 +47,19 @@ bool SpeedComparison::within() const
 
 std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases, const Scatter& scatter)
 {
-  std::map<double, std::vector<const CaseResult*>> checks, calibrations;
+  // The speed cases by stress and speed (a study may check several speeds), the calibration's by stress.
+  std::map<std::pair<double, double>, std::vector<const CaseResult*>> checks;
+  std::map<double, std::vector<const CaseResult*>> calibrations;
   for (const CaseResult& c : cases)
     if (c.complete() && c.figure == "speed")
-      checks[real_of(c, "test.normal_stress")].push_back(&c);
+      checks[{real_of(c, "test.normal_stress"), real_of(c, "test.shear_velocity")}].push_back(&c);
     else if (c.complete() && c.figure == "5")
       calibrations[real_of(c, "test.normal_stress")].push_back(&c);
 
   std::vector<SpeedComparison> out;
-  for (const auto& [stress, check] : checks)
+  for (const auto& [at, check] : checks)
   {
+    const double stress = at.first;
     const auto found = calibrations.find(stress);
     if (found == calibrations.end())
       continue;

@@ -24,8 +24,8 @@ struct SpeedComparison
   [[nodiscard]] bool within() const;
 };
 
-/// One comparison per normal stress at which both groups have complete cases, lowest first. The
-/// calibration cases taken are those on the check's packing seeds where there are any (a paired
-/// comparison), else all of that stress.
+/// One comparison per normal stress and speed of the speed cases at which the calibration has
+/// complete cases, lowest first. The calibration cases taken are those on the check's packing
+/// seeds where there are any (a paired comparison), else all of that stress.
 std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases, const Scatter& scatter);
 } // namespace shearbox

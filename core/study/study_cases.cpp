@@ -87,9 +87,9 @@ std::vector<StudyCase> expand_cases(const StudySpec& spec)
   std::map<std::string, std::size_t> first;
   for (const StudyCase& c : cases)
     if (const auto [it, fresh] = first.emplace(c.name, c.index); !fresh)
-      throw ConfigError(fmt::format("{}: cases {} and {} are both named '{}' (a grid value listed twice, two values "
+      throw ConfigError(fmt::format("{}: cases {} and {} (study '{}') are both named '{}' (a grid value listed twice, two values "
                                     "alike to six digits, or one study included twice): their results would share "
-                                    "a directory", spec.file.string(), it->second, c.index, c.name));
+                                    "a directory", spec.file.string(), it->second, c.index, c.study, c.name));
   return cases;
 }
 

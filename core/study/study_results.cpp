@@ -47,9 +47,18 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
       if (const toml::table* varied = t["varied"].as_table())
         for (const auto& [key, node] : *varied)
         {
-          Parameters typed; // in the parameter's own type: a seed written 1.0 is the integer 1
-          typed.set(std::string(key.str()), toml_to_value(node, std::string(key.str())));
-          c.varied.emplace_back(std::string(key.str()), typed.value(std::string(key.str())));
+          const std::string name(key.str());
+          ParameterValue value = toml_to_value(node, name);
+          try // in the parameter's own type: a seed written 1.0 is the integer 1
+          {
+            Parameters typed;
+            typed.set(name, value);
+            value = typed.value(name);
+          }
+          catch (const ConfigError&) // a key renamed since, a value beyond today's limits: as written
+          {
+          }
+          c.varied.emplace_back(name, std::move(value));
         }
       // toml++ keeps keys sorted; the seed goes last, as in the case's name.
       std::stable_partition(c.varied.begin(), c.varied.end(), [](const auto& kv) { return kv.first != "specimen.seed"; });
