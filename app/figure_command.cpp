@@ -155,7 +155,7 @@ void add_figure_command(CLI::App& app, int& exit_code)
     "figure", "Render a figure from results, with no display needed (OSMesa): force chains "
               "(paper Fig. 6), displacement vectors (Fig. 7), the coloured specimen, or the "
               "stress and dilation curves (Fig. 5)");
-  cmd->add_option("results", options->results, "results.h5 (several for --kind curves)")
+  cmd->add_option("results", options->results, "results.h5 (several for --kind curves, which also reads a curves.csv: a study case that kept only its curves)")
     ->required()
     ->check(CLI::ExistingFile);
   cmd->add_option("--kind", options->kind, "force-chains | displacement | particles | curves")

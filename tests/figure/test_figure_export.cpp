@@ -6,6 +6,7 @@
 // bad requests get a clear message and a non-zero exit.
 #include "cli_process.hpp"
 #include "image_compare.hpp"
+#include "io/curves_csv.hpp"
 #include "io/results_file.hpp"
 
 #include <gtest/gtest.h>
@@ -184,6 +185,23 @@ TEST(FigureExport, RunsAtOneNormalStressShareOneLabPeakLevel)
        at = svg.find(">lab peak at 160 kPa</text>", at + 1))
     ++levels;
   EXPECT_EQ(levels, 1u);
+}
+
+TEST(FigureExport, CurvesAlsoReadAStudyCasesCurvesCsv)
+{
+  // A study that keeps only curves.csv: the curve drawn from it, labelled by its case directory,
+  // its normal stress from the curve where no config.toml lies beside it.
+  TempDir dir;
+  fs::create_directories(dir / "case_a");
+  shearbox::write_curves_csv(dir / "case_a" / "curves.csv", shearbox::read_results(fixture()).curve, false);
+  const Outcome o = run_shearbox(dir.path(), {"figure", "case_a/curves.csv", "--kind", "curves", "--out", "c.svg"},
+                                 headless);
+  ASSERT_EQ(o.exit_code, 0) << shown(o);
+  // This short demo run's servo held 163 kPa on average over its shear, which the label says.
+  EXPECT_TRUE(std::regex_search(read_file(dir / "c.svg"), std::regex(">case_a \\(16[0-5](\\.[0-9])? kPa\\)</text>")))
+    << "label and stress";
+  const Outcome particles = run_shearbox(dir.path(), {"figure", "case_a/curves.csv", "--kind", "particles"}, headless);
+  EXPECT_NE(particles.exit_code, 0) << "a curves.csv has no snapshots to draw";
 }
 
 /// Pixels of the replicate band's shade: the palette's first colour (31, 119, 180) at 60/255 on white.

@@ -3,6 +3,8 @@
 #include "figure/png_file.hpp"
 #include "figure/snapshot_selection.hpp"
 #include "headless/offscreen_window.hpp"
+#include "io/config.hpp"
+#include "io/curves_csv.hpp"
 #include "io/results_file.hpp"
 #include "scene/curve_plots.hpp"
 #include "scene/force_chain_layer.hpp"
@@ -134,6 +136,26 @@ void write_vector(vtkRenderWindow* window, const fs::path& path, bool overwrite)
   exporter->Write();
   move_into_place(temp, path, overwrite);
 }
+/// The curves of a run that kept only its curves.csv (a study's `keep = ["curves"]`): its normal
+/// stress from the config.toml beside it, else from the curve itself.
+RunResult curves_only(const fs::path& path)
+{
+  RunResult r;
+  r.curve = read_curves_csv(path);
+  const fs::path config = path.parent_path() / "config.toml";
+  if (fs::exists(config))
+    r.parameters = load_config(config);
+  else
+  {
+    const auto shear = scene::shear_stage(r.curve);
+    double sum = 0.0;
+    for (const CurvePoint& p : shear)
+      sum += p.normal_stress;
+    if (!shear.empty()) // the servo's target, near enough: to 0.1 kPa
+      r.parameters.set("test.normal_stress", 100.0 * std::round(sum / double(shear.size()) / 100.0));
+  }
+  return r;
+}
 } // namespace
 
 FigureReport render_figure(const FigureRequest& request)
@@ -145,7 +167,8 @@ FigureReport render_figure(const FigureRequest& request)
   auto clock = Clock::now();
   std::vector<RunResult> results;
   for (const auto& path : request.results)
-    results.push_back(read_results(path));
+    results.push_back(request.kind == FigureKind::Curves && path.extension() == ".csv" ? curves_only(path)
+                                                                                       : read_results(path));
   report.read_seconds = seconds_since(clock);
 
   clock = Clock::now();
@@ -169,7 +192,7 @@ FigureReport render_figure(const FigureRequest& request)
       const double sigma = results[r].parameters.real("test.normal_stress");
       // "runs/r160/results.h5" is labelled r160, "r160.h5" r160.
       std::string label = request.results[r].stem().string();
-      if (label == "results" && request.results[r].has_parent_path())
+      if ((label == "results" || label == "curves") && request.results[r].has_parent_path())
         label = fs::absolute(request.results[r]).parent_path().filename().string();
       runs.push_back({fmt::format("{} ({:g} kPa)", label, 1e-3 * sigma), results[r].curve, sigma});
       if (scene::shear_stage(results[r].curve).empty())
