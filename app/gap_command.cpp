@@ -2,6 +2,7 @@
 // DIR/index.html with a picture of the gap and, with the UI built, one figure per normal stress
 // (lab, the model as it is, the model with the diagnosed effect).
 #include "commands.hpp"
+#include "whole_number_check.hpp"
 #include "error_exit_code.hpp"
 #include "html_text.hpp"
 #include "study_progress_line.hpp"
@@ -454,12 +455,7 @@ void add_gap_command(CLI::App& app, int& exit_code)
   cmd->add_option("--cache", o->cache, "Where signatures are kept (default: $SHEARBOX_CACHE/gap or ~/.cache/shearbox/gap)");
   cmd->add_option("--seeds", o->seeds, "Packing seeds of the model's replicates (default: 1-8)")
     ->delimiter(',')
-    ->check(CLI::Validator(
-      [](std::string& text) {
-        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos ? std::string()
-                                                                                          : "'" + text + "' is not a whole number >= 0";
-      },
-      "K >= 0"));
+    ->check(whole_number_check());
   cmd->add_option("--probe-seeds", o->probe_seeds,
                   "The probes run on the first N of the seeds (default: 3; 1 is a third of the cost, and noisier)")
     ->check(CLI::PositiveNumber);

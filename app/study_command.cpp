@@ -2,6 +2,7 @@
 // of an MPI job (mpirun -np N shearbox study ...), or one case per batch-array task (--case K);
 // resumable, a failed case reported and the others run on. See docs/studies.md.
 #include "commands.hpp"
+#include "whole_number_check.hpp"
 #include "error_exit_code.hpp"
 #include "study_progress_line.hpp"
 
@@ -260,12 +261,7 @@ void add_study_command(CLI::App& app, int& exit_code)
   cmd->add_option("-t,--threads", o->threads, "Solver threads of each case (default: cores / jobs; results do not depend on it)");
   cmd->add_option("--case", o->only, "Run only case K (repeatable): one case per batch-array task, e.g. --case $SLURM_ARRAY_TASK_ID")
     ->delimiter(',')
-    ->check(CLI::Validator(
-      [](std::string& text) {
-        return !text.empty() && text.find_first_not_of("0123456789") == std::string::npos ? std::string()
-                                                                                          : "'" + text + "' is not a whole number >= 0";
-      },
-      "K >= 0"));
+    ->check(whole_number_check());
   cmd->add_flag("--list", o->list, "Print the cases (index, name, status in --out) and exit");
   cmd->add_flag("--retry-failed", o->retry_failed, "Run failed cases again (normally they are reported and left alone)");
   cmd->add_flag("-q,--quiet", o->quiet, "Only the line of each case that ends");

@@ -714,6 +714,25 @@ TEST(GapCandidates, AFitRangeBeyondTheParametersOwnIsRefused)
   }
 }
 
+namespace
+{
+/// What `shearbox study` leaves in a case's directory when it ends (beside case.toml and
+/// config.toml): its record and a short curve of three shear points.
+void write_finished_case(const fs::path& dir, const CaseRecord& record)
+{
+  write_case_record(dir / "status.toml", record);
+  std::vector<CurvePoint> curve(3);
+  for (std::size_t k = 0; k < curve.size(); ++k)
+  {
+    curve[k].stage = 3; // shear
+    curve[k].shear_displacement = 1e-3 * double(k);
+    curve[k].shear_stress = 30e3;
+    curve[k].normal_stress = 40e3;
+  }
+  write_curves_csv(dir / "curves.csv", curve, false);
+}
+} // namespace
+
 TEST(GapSignature, ARunThatWarnedCarriesItsWarningsIntoTheSignature)
 {
   // One baseline case as `shearbox study` leaves it: its place, its record and its curve.
@@ -726,16 +745,7 @@ TEST(GapSignature, ARunThatWarnedCarriesItsWarningsIntoTheSignature)
   record.status = "complete";
   record.warnings = "porosity 0.4301 at generation friction 0.1, below the target 0.444 - 0.005: the last "
                     "friction step compacted more than expected";
-  write_case_record(c / "status.toml", record);
-  std::vector<CurvePoint> curve(3);
-  for (std::size_t k = 0; k < curve.size(); ++k)
-  {
-    curve[k].stage = 3; // shear
-    curve[k].shear_displacement = 1e-3 * double(k);
-    curve[k].shear_stress = 30e3;
-    curve[k].normal_stress = 40e3;
-  }
-  write_curves_csv(c / "curves.csv", curve, false);
+  write_finished_case(c, record);
   SignatureRequest request;
   request.stresses = {40e3};
   request.seeds = {1};
@@ -762,16 +772,7 @@ TEST(GapSignature, ARunIsFoundByTheNameItsStudyGaveItAt1000KpaToo)
     std::ofstream(d / "config.toml") << to_toml(case_parameters(c));
     CaseRecord record;
     record.status = "complete";
-    write_case_record(d / "status.toml", record);
-    std::vector<CurvePoint> curve(3);
-    for (std::size_t k = 0; k < curve.size(); ++k)
-    {
-      curve[k].stage = 3; // shear
-      curve[k].shear_displacement = 1e-3 * double(k);
-      curve[k].shear_stress = 30e3;
-      curve[k].normal_stress = 40e3;
-    }
-    write_curves_csv(d / "curves.csv", curve, false);
+    write_finished_case(d, record);
     ++made;
   }
   ASSERT_EQ(made, 2u);

@@ -4,6 +4,7 @@
 // reuse its signature the second time, and refuse bad input and an existing diagnosis.
 #include "cli_process.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <regex>
@@ -68,6 +69,19 @@ void make_lab(const TempDir& dir)
         out << f[0] << ',' << f[1] << ',' << f[3] << ',' << f[2] << '\n';
       }
     }
+}
+
+/// A lab folder of straight-line tests, one per normal stress (kPa): enough to prepare a signature.
+void write_straight_lab(const fs::path& lab, const std::vector<double>& stresses)
+{
+  fs::create_directories(lab);
+  for (double s : stresses)
+  {
+    std::ofstream f(lab / fmt::format("t{:g}.csv", s)); // (std::string's + here trips GCC 12's -Wrestrict)
+    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
+    for (int i = 0; i <= 20; ++i)
+      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
+  }
 }
 
 double json_number(const std::string& json, const std::string& key)
@@ -156,14 +170,7 @@ TEST(GapCli, PreparedProbesRunOnTheSeedsAsked)
 {
   // A lab of two straight-line tests is enough to prepare a signature (nothing is simulated).
   const TempDir dir;
-  fs::create_directories(dir / "lab");
-  for (int s : {50, 100})
-  {
-    std::ofstream f(dir / "lab" / ("t" + std::to_string(s) + ".csv"));
-    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
-    for (int i = 0; i <= 20; ++i)
-      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
-  }
+  write_straight_lab(dir / "lab", {50, 100});
   std::ofstream(dir / "candidates.toml") << candidates;
   const auto prepare = [&](const std::vector<std::string>& extra) {
     std::vector<std::string> args{"gap", "lab", "--model", quick_box.string(), "--candidates", "candidates.toml",
@@ -187,14 +194,7 @@ TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
 {
   // Tests at 1000 and 2000 kPa of a fine sand, very loose, sheared at a millimetre a minute.
   const TempDir dir;
-  fs::create_directories(dir / "lab");
-  for (int s : {1000, 2000})
-  {
-    std::ofstream f(dir / "lab" / ("t" + std::to_string(s) + ".csv"));
-    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
-    for (int i = 0; i <= 20; ++i)
-      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
-  }
+  write_straight_lab(dir / "lab", {1000, 2000});
   std::ofstream(dir / "candidates.toml") << candidates;
   const auto prepare = [&](const std::string& dataset)
   {
@@ -220,14 +220,7 @@ TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
   // Each stress is its tests' mean to three digits: 6.25 kPa stays 6.25, replicates at 12.4 and
   // 12.6 kPa are 12.5.
   fs::remove_all(dir / "lab");
-  fs::create_directories(dir / "lab");
-  for (double s : {6.25, 12.4, 12.6})
-  {
-    std::ofstream f(dir / "lab" / ("t" + std::to_string(s) + ".csv"));
-    f << "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
-    for (int i = 0; i <= 20; ++i)
-      f << 0.1 * i << ',' << 0.04 * s * i << ',' << 0.01 * i << ',' << s << '\n';
-  }
+  write_straight_lab(dir / "lab", {6.25, 12.4, 12.6});
   const std::string low = prepare("");
   EXPECT_TRUE(mentions(low, {"test.normal_stress = [6250.0, 12500.0]"})) << low;
 }
