@@ -198,16 +198,13 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
                                  file.string(), key, fmt::join(known_keys(), ", ")));
         continue;
       }
-      try
+      try // the parameter's own limits, and its own type: 3 is 3.0
       {
-        const ParameterValue v = toml_to_value(value, key);
-        Parameters check;
-        check.set(key, v); // the parameter's own limits
-        lab.known.emplace_back(key, check.value(key)); // in the parameter's own type: 3 is 3.0
+        lab.known.emplace_back(key, checked_parameter(file.string(), value, key));
       }
-      catch (const ConfigError& e)
+      catch (const ConfigError& e) // "FILE:LINE: why"
       {
-        problems.add(fmt::format("{}: {}", file.string(), e.what()));
+        problems.add(e.what());
       }
     }
   }

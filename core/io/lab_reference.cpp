@@ -37,6 +37,7 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
   if (!in)
     throw ConfigError(fmt::format("cannot open lab data file '{}'", path.string()));
   LabTable table;
+  std::vector<std::string> names; // the header's columns in order
   std::string line;
   std::size_t line_number = 0;
   while (std::getline(in, line))
@@ -54,11 +55,9 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
         if (!table.column.emplace(fields[k], k).second)
           throw ConfigError(fmt::format("{}:{}: column '{}' appears twice in the header",
                                         path.string(), line_number, fields[k]));
+      names = fields;
       continue;
     }
-    std::vector<std::string> names(table.column.size());
-    for (const auto& [name, k] : table.column)
-      names[k] = name;
     std::vector<double> row;
     for (std::size_t k = 0; k < fields.size(); ++k)
     {

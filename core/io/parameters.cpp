@@ -516,6 +516,18 @@ const std::vector<double>& Parameters::real_list(const std::string& key) const
   return std::get<std::vector<double>>(value(key));
 }
 
+double expected_grains(const Parameters& p)
+{
+  const double scale = p.real("specimen.scale");
+  const double d_min = scale * p.real("specimen.diameter_min"), d_max = scale * p.real("specimen.diameter_max");
+  // Mean cube of a diameter uniform by number in [d_min, d_max].
+  const double mean_cube =
+    d_max > d_min ? (std::pow(d_max, 4) - std::pow(d_min, 4)) / (4.0 * (d_max - d_min)) : std::pow(d_min, 3);
+  const double solid = (1.0 - p.real("specimen.porosity")) * p.real("box.length") * p.real("box.width") *
+                       p.real("box.height");
+  return solid / (std::numbers::pi / 6.0 * mean_cube);
+}
+
 void Parameters::validate() const
 {
   const double scale = real("specimen.scale");
@@ -534,11 +546,9 @@ void Parameters::validate() const
       "must be smaller than the smallest box dimension (length, width, height/2) = {} m",
       dmax, smallest_box));
   {
-    // The spheres the box will hold (uniform diameters by number): a box of sand far finer than
-    // its size would fill the memory long before it ran. Some 10 kB a sphere (19 338 take 197 MB).
-    const double mean_cube = dmax > dmin ? (std::pow(dmax, 4) - std::pow(dmin, 4)) / (4.0 * (dmax - dmin)) : std::pow(dmax, 3);
-    const double spheres = (1.0 - real("specimen.porosity")) * real("box.length") * real("box.width") *
-                           real("box.height") / (std::numbers::pi / 6.0 * mean_cube);
+    // A box of sand far finer than its size would fill the memory long before it ran. Some 10 kB
+    // a sphere (19 338 take 197 MB).
+    const double spheres = expected_grains(*this);
     constexpr double most_spheres = 5e6;
     if (spheres > most_spheres)
       throw ConfigError(fmt::format("the box would hold about {:.3g} spheres of {:.3g}-{:.3g} mm, more than the {:g} "

@@ -79,4 +79,7 @@ private:
   std::map<std::string, ParameterValue> values_;
 };
 
+/// The grains the box holds at the target porosity, estimated from the scaled diameters (uniform by
+/// number) and the box's volume: for a memory bound and for ordering a study's cases by cost.
+double expected_grains(const Parameters& p);
 } // namespace shearbox

@@ -7,17 +7,10 @@ namespace shearbox
 {
 double relative_cost(const Parameters& p)
 {
-  const double scale = p.real("specimen.scale");
-  const double d_min = scale * p.real("specimen.diameter_min"), d_max = scale * p.real("specimen.diameter_max");
-  // Mean cube of a diameter uniform by number in [d_min, d_max] (by mass the mean is smaller, the
-  // count larger: ordering does not need the difference).
-  const double mean_cube =
-    d_max > d_min ? (std::pow(d_max, 4) - std::pow(d_min, 4)) / (4.0 * (d_max - d_min)) : std::pow(d_min, 3);
-  const double solid = (1.0 - p.real("specimen.porosity")) * p.real("box.length") * p.real("box.width") *
-                       p.real("box.height");
+  const double d_min = p.real("specimen.scale") * p.real("specimen.diameter_min");
   const double spheres_per_grain =
     p.text("specimen.grain_shape") == "clump" ? double(p.integer("specimen.clump_spheres")) : 1.0;
-  const double spheres = spheres_per_grain * solid / mean_cube;
+  const double spheres = spheres_per_grain * expected_grains(p);
   double time_step = p.real("solver.time_step");
   if (time_step <= 0.0)
   {

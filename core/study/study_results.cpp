@@ -51,9 +51,7 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
           ParameterValue value = toml_to_value(node, name);
           try // in the parameter's own type: a seed written 1.0 is the integer 1
           {
-            Parameters typed;
-            typed.set(name, value);
-            value = typed.value(name);
+            value = checked_parameter(c.dir.string(), node, name);
           }
           catch (const ConfigError&) // a key renamed since, a value beyond today's limits: as written
           {

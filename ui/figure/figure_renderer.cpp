@@ -6,6 +6,7 @@
 #include "io/config.hpp"
 #include "io/curves_csv.hpp"
 #include "io/results_file.hpp"
+#include "measure/curve_summary.hpp"
 #include "scene/curve_plots.hpp"
 #include "scene/force_chain_layer.hpp"
 #include "scene/specimen_scene.hpp"
@@ -145,15 +146,8 @@ RunResult curves_only(const fs::path& path)
   const fs::path config = path.parent_path() / "config.toml";
   if (fs::exists(config))
     r.parameters = load_config(config);
-  else
-  {
-    const auto shear = scene::shear_stage(r.curve);
-    double sum = 0.0;
-    for (const CurvePoint& p : shear)
-      sum += p.normal_stress;
-    if (!shear.empty()) // the servo's target, near enough: to 0.1 kPa
-      r.parameters.set("test.normal_stress", 100.0 * std::round(sum / double(shear.size()) / 100.0));
-  }
+  else if (const CurveSummary s = summarize_curve(r.curve); s.has_shear) // the servo's target, near enough: to 0.1 kPa
+    r.parameters.set("test.normal_stress", 100.0 * std::round(s.mean_normal_stress / 100.0));
   return r;
 }
 } // namespace
