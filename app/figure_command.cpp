@@ -128,6 +128,11 @@ int run_figure(const FigureOptions& options)
                report.read_seconds, report.render_seconds, report.write_seconds, report.backend);
     return ok;
   }
+  catch (const figure::FigureFileError& e)
+  {
+    fmt::print(stderr, "error: {}\n", e.what());
+    return file_error;
+  }
   catch (const figure::FigureError& e)
   {
     fmt::print(stderr, "error: {}\n", e.what());

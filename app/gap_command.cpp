@@ -122,22 +122,21 @@ std::vector<Figure> stress_figures(const GapDiagnosis& g, const fs::path& dir, s
 {
   std::vector<Figure> figures;
 #ifdef SHEARBOX_HAVE_UI
-  for (const StressCurves& s : g.curves)
+  const LabGroups groups = group_lab_tests(g.lab, g.stresses, g.shear_distance);
+  for (std::size_t i = 0; i < g.curves.size() && i < groups.tests.size(); ++i)
   {
+    const StressCurves& s = g.curves[i];
     figure::FigureRequest r;
     r.kind = figure::FigureKind::Curves;
     r.width = 1500;
     r.height = 560;
     r.overwrite = true;
     std::vector<LabPeak> peaks;
-    for (const LabTest& t : g.lab.tests)
-      if (std::abs(t.normal_stress - s.normal_stress) <= 0.02 * s.normal_stress)
-      {
-        if (t.has_curve)
-          r.lab_curves.push_back(t.file);
-        else
-          peaks.push_back({s.normal_stress, t.peak_shear_stress});
-      }
+    for (const LabTest* t : groups.tests[i])
+      if (t->has_curve)
+        r.lab_curves.push_back(t->file);
+      else
+        peaks.push_back({s.normal_stress, t->peak_shear_stress}); // replicates: drawn at their mean
     r.lab_envelope = peaks;
     if (!s.before.empty())
       r.runs.push_back({"model as it is", s.before, s.normal_stress, 0, true});
@@ -145,12 +144,7 @@ std::vector<Figure> stress_figures(const GapDiagnosis& g, const fs::path& dir, s
       r.runs.push_back({"model with " + g.verdict, s.after, s.normal_stress, 1, true});
     if (r.runs.empty())
       continue;
-    const std::string title = fmt::format("{:g} kPa{}", s.normal_stress / 1e3, [&] {
-      for (std::size_t i = 0; i < g.stresses.size(); ++i)
-        if (g.stresses[i] == s.normal_stress && g.held_out[i])
-          return std::string(" (held out)");
-      return std::string(" (fitted)");
-    }());
+    const std::string title = fmt::format("{:g} kPa{}", s.normal_stress / 1e3, g.held_out[i] ? " (held out)" : " (fitted)");
     r.stress_title = "shear stress, " + title;
     r.dilation_title = "dilation, " + title;
     const std::string file = fmt::format("gap_{:g}kPa.png", s.normal_stress / 1e3);

@@ -36,14 +36,6 @@ struct ReportOptions
   std::string lab;
 };
 
-double number(const ParameterValue& v)
-{
-  if (const double* d = std::get_if<double>(&v))
-    return *d;
-  if (const std::int64_t* i = std::get_if<std::int64_t>(&v))
-    return double(*i);
-  return std::nan("");
-}
 
 /// "rolling_friction" for "material.rolling_friction".
 std::string short_key(const std::string& key)
@@ -55,12 +47,12 @@ std::string short_key(const std::string& key)
 std::string value_text(const std::string& key, const ParameterValue& v)
 {
   if (key == "test.normal_stress")
-    return fmt::format("{:g} kPa", number(v) / 1e3);
+    return fmt::format("{:g} kPa", as_number(v) / 1e3);
   if (key == "specimen.scale")
-    return fmt::format("x{:g}", number(v));
+    return fmt::format("x{:g}", as_number(v));
   if (const std::string* s = std::get_if<std::string>(&v))
     return *s;
-  return fmt::format("{:g}", number(v));
+  return fmt::format("{:g}", as_number(v));
 }
 
 /// The series a case belongs to in its figure: its [[case]] name or the value of series_by.
@@ -174,7 +166,7 @@ std::vector<Figure> snapshot_figures(const std::vector<CaseResult>& cases, const
 {
   for (const CaseResult& c : cases)
   {
-    if (c.figure != "5" || !c.complete() || number(c.value("test.normal_stress")) != 160e3 || !fs::exists(c.results_file()))
+    if (c.figure != "5" || !c.complete() || as_number(c.value("test.normal_stress")) != 160e3 || !fs::exists(c.results_file()))
       continue;
     std::vector<Figure> out;
     for (const auto kind : {figure::FigureKind::ForceChains, figure::FigureKind::Displacement})

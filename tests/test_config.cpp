@@ -431,6 +431,10 @@ TEST(Validate, SnapshotBeyondTheShearDisplacementIsRefused)
   EXPECT_NO_THROW(parse_valid("[test]\nshear_displacement = 0.004\nsnapshot_displacements = [0, "
                               "0.004]\n"));
   EXPECT_NO_THROW(parse_valid("[test]\nsnapshot_displacements = []\n"));
+  // One number, real or whole, is a list of one.
+  EXPECT_EQ(parse("[test]\nsnapshot_displacements = 0\n").real_list("test.snapshot_displacements"), std::vector<double>{0.0});
+  EXPECT_EQ(parse("[test]\nsnapshot_displacements = 0.002\n").real_list("test.snapshot_displacements"),
+            std::vector<double>{0.002});
 }
 
 TEST(Validate, GenerationPorosityMustExceedTheTargetPorosity)

@@ -502,7 +502,28 @@ TEST(GapNullCalibration, ADrawIsJudgedOnlyOnWhatTheLabHas)
     EXPECT_TRUE((d.stress == 0 && d.feature == 1) || (d.stress == 2 && (d.feature == 1 || d.feature == 4)));
 }
 
-TEST(GapLab, EachTestBelongsToTheNearestStressAndReplicatesShareTheShortestRange)
+TEST(GapLab, ReplicatesAreGroupedWhateverTheOrderOfTheFiles)
+{
+  LabDataset lab;
+  for (double kpa : {80.5, 41.4, 160.0, 40.0, 80.0, 40.7})
+  {
+    LabTest t;
+    t.normal_stress = 1e3 * kpa;
+    t.has_curve = false; // envelope points
+    lab.tests.push_back(t);
+  }
+  const std::vector<double> s = lab_normal_stresses(lab);
+  ASSERT_EQ(s.size(), 3u) << "41.4 is within 2 % of 40.7, 40.7 of 40: one stress";
+  EXPECT_NEAR(s[0], 40.7e3, 1e-6) << "each stress is its tests' mean";
+  EXPECT_NEAR(s[1], 80.25e3, 1e-6);
+  EXPECT_NEAR(s[2], 160e3, 1e-6);
+  const LabGroups g = group_lab_tests(lab, {40.7e3, 80.3e3, 160e3}, 8e-3);
+  EXPECT_EQ(g.tests[0].size(), 3u);
+  EXPECT_EQ(g.tests[1].size(), 2u);
+  EXPECT_EQ(g.tests[2].size(), 1u);
+}
+
+TEST(GapLab, EachGroupBelongsToTheNearestStressAndReplicatesShareTheShortestRange)
 {
   LabDataset lab;
   const auto test = [](double kpa, double mm)

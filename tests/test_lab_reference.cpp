@@ -50,6 +50,15 @@ TEST(LabReference, ShippedEnvelopeHoldsThePaperPeaks)
   EXPECT_FALSE(lab_peak_at(envelope, 100e3).has_value());
 }
 
+TEST(LabReference, ReplicatePeaksAtOneStressAreTheirMean)
+{
+  const std::vector<LabPeak> envelope{{40e3, 36e3}, {80e3, 60e3}, {80.5e3, 66e3}, {160e3, 120e3}};
+  const auto peak = lab_peak_at(envelope, 80e3);
+  ASSERT_TRUE(peak.has_value());
+  EXPECT_DOUBLE_EQ(peak->peak_shear_stress, 63e3) << "not the first replicate's 60 kPa";
+  EXPECT_DOUBLE_EQ(peak->normal_stress, 80.25e3);
+}
+
 TEST(LabReference, CurveInMillimetresAndKilopascals)
 {
   const auto path = write_temp("shearbox_lab_a.csv", "# a comment\n"

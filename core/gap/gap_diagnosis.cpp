@@ -475,15 +475,19 @@ LabGroups group_lab_tests(const LabDataset& lab, const std::vector<double>& stre
   LabGroups out{std::vector<std::vector<const LabTest*>>(stresses.size()), std::vector<double>(stresses.size(), shear_distance)};
   if (stresses.empty())
     return out;
-  for (const LabTest& t : lab.tests)
+  for (const auto& group : lab_stress_groups(lab))
   {
+    const double mean = mean_normal_stress(group);
     std::size_t nearest = 0;
     for (std::size_t i = 1; i < stresses.size(); ++i)
-      if (std::abs(t.normal_stress - stresses[i]) < std::abs(t.normal_stress - stresses[nearest]))
+      if (std::abs(mean - stresses[i]) < std::abs(mean - stresses[nearest]))
         nearest = i;
-    out.tests[nearest].push_back(&t);
-    if (t.has_curve)
-      out.range[nearest] = std::min(out.range[nearest], t.shear_displacement.back() - t.shear_displacement.front());
+    for (const LabTest* t : group)
+    {
+      out.tests[nearest].push_back(t);
+      if (t->has_curve)
+        out.range[nearest] = std::min(out.range[nearest], t->shear_displacement.back() - t->shear_displacement.front());
+    }
   }
   return out;
 }
@@ -677,14 +681,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   // Each stress is its tests' mean to 0.1 kPa (three digits below 10 kPa: 6.25 kPa), so that labs
   // whose servo held 39.98 and 40.02 kPa share a signature and a low stress keeps its name.
-  for (double s : lab_normal_stresses(g.lab))
+  for (double mean : lab_normal_stresses(g.lab))
   {
-    double sum = 0.0;
-    std::size_t n = 0;
-    for (const LabTest& t : g.lab.tests)
-      if (std::abs(t.normal_stress - s) <= 0.02 * s)
-        sum += t.normal_stress, ++n;
-    const double mean = sum / double(n);
     const double unit = std::min(100.0, std::pow(10.0, std::floor(std::log10(mean)) - 2.0));
     g.stresses.push_back(unit * std::round(mean / unit));
   }

@@ -128,8 +128,8 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
 /// Of a draw's observations, those of a (stress, feature) the lab's observations have too.
 std::vector<Observation> only_where_the_lab_is(std::vector<Observation> draw, const std::vector<Observation>& lab);
 
-/// The lab's tests at each of the diagnosis' stresses, each test at the stress nearest its own
-/// (one, never two), and the range compared there: the shortest of its curves (replicates are read
+/// The lab's tests at each of the diagnosis' stresses, each group of replicates (lab_stress_groups)
+/// at the stress nearest its mean (one, never two), and the range compared there: the shortest of its curves (replicates are read
 /// over one range, as the model is), at most `shear_distance`.
 struct LabGroups
 {

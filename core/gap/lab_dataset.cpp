@@ -211,15 +211,39 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
 }
 } // namespace
 
+std::vector<std::vector<const LabTest*>> lab_stress_groups(const LabDataset& lab)
+{
+  std::vector<const LabTest*> sorted;
+  for (const LabTest& t : lab.tests)
+    sorted.push_back(&t);
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const LabTest* a, const LabTest* b) { return a->normal_stress < b->normal_stress; });
+  // Ascending, a test more than 2 % above the one before starts a new stress: the same groups
+  // whatever order the files come in.
+  std::vector<std::vector<const LabTest*>> groups;
+  for (std::size_t i = 0; i < sorted.size(); ++i)
+  {
+    if (i == 0 || sorted[i]->normal_stress > 1.02 * sorted[i - 1]->normal_stress)
+      groups.emplace_back();
+    groups.back().push_back(sorted[i]);
+  }
+  return groups;
+}
+
+double mean_normal_stress(const std::vector<const LabTest*>& group)
+{
+  double sum = 0.0;
+  for (const LabTest* t : group)
+    sum += t->normal_stress;
+  return sum / double(group.size());
+}
+
 std::vector<double> lab_normal_stresses(const LabDataset& lab)
 {
-  std::vector<double> stresses;
-  for (const LabTest& t : lab.tests)
-    if (std::none_of(stresses.begin(), stresses.end(),
-                     [&](double s) { return std::abs(s - t.normal_stress) <= 0.02 * s; }))
-      stresses.push_back(t.normal_stress);
-  std::sort(stresses.begin(), stresses.end());
-  return stresses;
+  std::vector<double> means;
+  for (const auto& group : lab_stress_groups(lab))
+    means.push_back(mean_normal_stress(group));
+  return means;
 }
 
 LabDataset read_lab_dataset(const fs::path& source)

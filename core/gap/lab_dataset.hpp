@@ -43,7 +43,14 @@ struct LabDataset
   std::vector<std::filesystem::path> files_read;
 };
 
-/// The normal stresses of the dataset's tests, replicates (within 2 %) counted once, ascending.
+/// The dataset's tests by normal stress, ascending: a test within 2 % of the next lower one is its
+/// replicate (in the same group).
+std::vector<std::vector<const LabTest*>> lab_stress_groups(const LabDataset& lab);
+
+/// The mean normal stress of a group of tests (Pa).
+double mean_normal_stress(const std::vector<const LabTest*>& group);
+
+/// The normal stresses of the dataset's tests, ascending: each group's mean (lab_stress_groups).
 std::vector<double> lab_normal_stresses(const LabDataset& lab);
 
 /// Reads a lab folder (every *.csv in it, and dataset.toml if present) or one envelope CSV file.

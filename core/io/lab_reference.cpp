@@ -115,10 +115,18 @@ std::filesystem::path default_lab_envelope_path()
 
 std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double normal_stress)
 {
+  LabPeak sum;
+  std::size_t n = 0;
   for (const auto& peak : envelope)
     if (std::abs(peak.normal_stress - normal_stress) <= 0.02 * std::abs(peak.normal_stress))
-      return peak;
-  return std::nullopt;
+    {
+      sum.normal_stress += peak.normal_stress;
+      sum.peak_shear_stress += peak.peak_shear_stress;
+      ++n;
+    }
+  if (n == 0)
+    return std::nullopt;
+  return LabPeak{sum.normal_stress / double(n), sum.peak_shear_stress / double(n)};
 }
 
 LabCurve read_lab_curve(const std::filesystem::path& path)

@@ -41,7 +41,8 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
 std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path);
 /// The envelope shipped with shearbox (resources/reference/lab_envelope.csv).
 std::filesystem::path default_lab_envelope_path();
-/// The lab peak measured at `normal_stress` (within 2 %), if the envelope has one.
+/// The lab peak measured at `normal_stress` (within 2 %), if the envelope has one: the mean of
+/// its replicate points where it has several.
 std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double normal_stress);
 
 /// Reads a lab curve; the label is the file's stem. Throws ConfigError naming the file, the line

@@ -348,6 +348,8 @@ ParameterValue coerce(const ParameterSpec& spec, const ParameterValue& value)
       }
       if (const auto* d = std::get_if<double>(&value))
         return (check_range(spec, *d, shown), std::vector<double>{*d});
+      if (const auto* i = std::get_if<std::int64_t>(&value)) // `= 0` as `= [0]`
+        return (check_range(spec, double(*i), shown), std::vector<double>{double(*i)});
       break;
   }
   // The variant alternatives are declared in ParameterType order.
@@ -611,6 +613,20 @@ std::vector<std::string> Parameters::unit_warnings() const
       }
   }
   return warnings;
+}
+
+double as_number(const ParameterValue& value)
+{
+  return std::visit(
+    [](const auto& x) -> double
+    {
+      using T = std::decay_t<decltype(x)>;
+      if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::int64_t> || std::is_same_v<T, bool>)
+        return static_cast<double>(x);
+      else
+        return std::nan("");
+    },
+    value);
 }
 
 } // namespace shearbox

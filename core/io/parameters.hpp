@@ -22,6 +22,9 @@ enum class ParameterType
 
 using ParameterValue = std::variant<double, std::int64_t, bool, std::string, std::vector<double>>;
 
+/// A value as a number: a real, an integer, a boolean (0 or 1); NaN for text and lists.
+double as_number(const ParameterValue& value);
+
 struct ParameterSpec
 {
   std::string key;  ///< "section.name", as in the TOML file

@@ -17,19 +17,6 @@ namespace shearbox
 {
 namespace
 {
-double number(const ParameterValue& v)
-{
-  return std::visit(
-    [](const auto& x) -> double
-    {
-      using T = std::decay_t<decltype(x)>;
-      if constexpr (std::is_same_v<T, double> || std::is_same_v<T, std::int64_t> || std::is_same_v<T, bool>)
-        return static_cast<double>(x);
-      else
-        return std::nan("");
-    },
-    v);
-}
 
 std::vector<const CaseResult*> figure(const std::vector<CaseResult>& cases, const std::string& name)
 {
@@ -108,7 +95,7 @@ Sweep sweep(const std::vector<const CaseResult*>& g, const std::string& key)
 {
   std::map<double, std::vector<const CaseResult*>> at;
   for (const CaseResult* c : g)
-    at[number(c->value(key))].push_back(c);
+    at[as_number(c->value(key))].push_back(c);
   Sweep out;
   for (auto& [x, runs] : at)
   {
@@ -169,7 +156,7 @@ std::map<double, std::vector<const CaseResult*>> by_stress(const std::vector<con
 {
   std::map<double, std::vector<const CaseResult*>> out;
   for (const CaseResult* c : g)
-    out[number(c->value("test.normal_stress"))].push_back(c);
+    out[as_number(c->value("test.normal_stress"))].push_back(c);
   return out;
 }
 
@@ -393,7 +380,7 @@ ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& s)
          fmt::format("softening {} (limit {:.3f})", sweep_text(g, softening), t_soft));
   std::vector<double> res;
   for (const auto& [x, c] : g)
-    if (x > number(c->value("material.friction")))
+    if (x > as_number(c->value("material.friction")))
       res.push_back(residual(c));
   j.part(res.size() >= 2 && spread(res) <= t_res, fmt::format("residuals with mu_r > mu span {:.3f} (limit {:.3f})", spread(res), t_res));
   j.part(spread(values(g, final_dilation)) <= t_dil,
@@ -457,7 +444,7 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
                      residual(b.back().second), b.back().first));
   std::vector<double> plateau;
   for (const auto& [x, c] : a)
-    if (x >= number(c->value("material.rolling_friction")) - 1e-12)
+    if (x >= as_number(c->value("material.rolling_friction")) - 1e-12)
       plateau.push_back(residual(c));
   j.part(plateau.size() >= 2 && spread(plateau) <= single(s.residual),
          fmt::format("mu_r 0.2: residuals of mu >= mu_r span {:.3f} (limit {:.3f})", spread(plateau), single(s.residual)));
@@ -572,7 +559,7 @@ std::vector<std::pair<const CaseResult*, RunResult>> calibration_snapshots(const
   std::vector<std::pair<const CaseResult*, RunResult>> out;
   for (const CaseResult* c : figure(cases, "5"))
   {
-    if (number(c->value("test.normal_stress")) != 160e3 || !std::filesystem::exists(c->results_file()))
+    if (as_number(c->value("test.normal_stress")) != 160e3 || !std::filesystem::exists(c->results_file()))
       continue;
     try
     {

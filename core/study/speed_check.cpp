@@ -8,15 +8,6 @@ namespace shearbox
 {
 namespace
 {
-double real_of(const CaseResult& c, const std::string& key)
-{
-  const ParameterValue v = c.value(key);
-  if (const auto* x = std::get_if<double>(&v))
-    return *x;
-  if (const auto* n = std::get_if<std::int64_t>(&v))
-    return static_cast<double>(*n);
-  return std::nan("");
-}
 
 struct Means
 {
@@ -32,7 +23,7 @@ Means means(const std::vector<const CaseResult*>& group)
     m.peak += s.peak_stress_ratio;
     m.residual += s.residual_stress_ratio;
     m.dilation += s.final_vertical_displacement;
-    m.velocity += real_of(*c, "test.shear_velocity");
+    m.velocity += as_number(c->value("test.shear_velocity"));
   }
   const double n = double(group.size());
   return {m.peak / n, m.residual / n, m.dilation / n, m.velocity / n};
@@ -52,9 +43,9 @@ std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases
   std::map<double, std::vector<const CaseResult*>> calibrations;
   for (const CaseResult& c : cases)
     if (c.complete() && c.figure == "speed")
-      checks[{real_of(c, "test.normal_stress"), real_of(c, "test.shear_velocity")}].push_back(&c);
+      checks[{as_number(c.value("test.normal_stress")), as_number(c.value("test.shear_velocity"))}].push_back(&c);
     else if (c.complete() && c.figure == "5")
-      calibrations[real_of(c, "test.normal_stress")].push_back(&c);
+      calibrations[as_number(c.value("test.normal_stress"))].push_back(&c);
 
   std::vector<SpeedComparison> out;
   for (const auto& [at, check] : checks)
@@ -66,7 +57,7 @@ std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases
     std::vector<const CaseResult*> paired;
     for (const CaseResult* c : found->second)
       if (std::any_of(check.begin(), check.end(), [&](const CaseResult* k)
-                      { return real_of(*k, "specimen.seed") == real_of(*c, "specimen.seed"); }))
+                      { return as_number(k->value("specimen.seed")) == as_number(c->value("specimen.seed")); }))
         paired.push_back(c);
     const std::vector<const CaseResult*>& calibration = paired.empty() ? found->second : paired;
 

@@ -446,7 +446,8 @@ TEST(FigureErrors, ExistingPictureIsKeptWithoutOverwrite)
   const Outcome o = run_shearbox(dir.path(),
                              {"figure", fixture().string(), "--kind", "curves", "--out", "mine.png"},
                              headless);
-  EXPECT_EQ(o.exit_code, 1) << shown(o);
+  EXPECT_EQ(o.exit_code, 3) << "a file problem, as for `run` and `export`"
+    << shown(o);
   EXPECT_TRUE(mentions(o.err, {"mine.png", "already exists", "--overwrite"})) << shown(o);
   EXPECT_EQ(read_file(dir / "mine.png"), "precious");
 }
@@ -460,5 +461,13 @@ TEST(FigureErrors, BadSizeAndSlabAreExplained)
   o = run_shearbox(dir.path(), {"figure", fixture().string(), "--kind", "particles", "--slab", "20,10"}, headless);
   EXPECT_EQ(o.exit_code, 1) << shown(o);
   EXPECT_TRUE(mentions(o.err, {"--slab", "larger"})) << shown(o);
+  for (const char* threshold : {"nan", "-5"})
+  {
+    o = run_shearbox(dir.path(), {"figure", fixture().string(), "--kind", "force-chains", "--threshold", threshold,
+                                  "--out", (dir / "t.png").string()}, headless);
+    EXPECT_EQ(o.exit_code, 1) << shown(o);
+    EXPECT_TRUE(mentions(o.err, {"--threshold", "0 N or more"})) << shown(o);
+  }
+  EXPECT_FALSE(fs::exists(dir / "t.png"));
 }
 } // namespace

@@ -70,6 +70,8 @@ void check_request(const FigureRequest& request)
                                   1e3 * request.slab->y_min, 1e3 * request.slab->y_max));
   if (request.scale < 0 || !std::isfinite(request.scale))
     throw FigureError(fmt::format("--scale {:g} must be a positive number", request.scale));
+  if (request.force_threshold < 0 || !std::isfinite(request.force_threshold))
+    throw FigureError(fmt::format("--threshold {:g} must be a force of 0 N or more", request.force_threshold));
   const fs::path out = output_path(request);
   const std::string extension = out.extension().string();
   if (extension != ".png" && extension != ".svg" && extension != ".pdf")
@@ -79,7 +81,7 @@ void check_request(const FigureRequest& request)
     throw FigureError(fmt::format("--out {}: vector output (.svg, .pdf) is only made for --kind "
                                   "curves; use .png", out.string()));
   if (fs::exists(out) && !request.overwrite)
-    throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it", out.string()));
+    throw FigureFileError(fmt::format("'{}' already exists; pass --overwrite to replace it", out.string()));
 }
 
 scene::SceneOptions options_for(const FigureRequest& request)

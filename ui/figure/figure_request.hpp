@@ -20,6 +20,14 @@ public:
   using std::runtime_error::runtime_error;
 };
 
+/// A figure file that cannot be written or would replace one the user has (exit status 3, as for
+/// any file problem).
+class FigureFileError : public FigureError
+{
+public:
+  using FigureError::FigureError;
+};
+
 enum class FigureKind
 {
   ForceChains,  ///< Fig. 6: normal contact forces as cylinders, common scale across panels

@@ -37,7 +37,7 @@ void add_resolution(const fs::path& path, int dpi)
   }
   constexpr std::size_t ihdr_end = 8 + 4 + 4 + 13 + 4; // signature, length, type, data, CRC
   if (png.size() < ihdr_end)
-    throw FigureError(fmt::format("'{}' is not a PNG file written by VTK", path.string()));
+    throw FigureFileError(fmt::format("'{}' is not a PNG file written by VTK", path.string()));
   const auto per_metre = static_cast<std::uint32_t>(dpi / 0.0254 + 0.5);
   std::vector<unsigned char> chunk;
   put_u32(chunk, 9);
@@ -53,7 +53,7 @@ void add_resolution(const fs::path& path, int dpi)
   out.write(reinterpret_cast<const char*>(png.data()), static_cast<std::streamsize>(png.size()));
   out.close();
   if (!out)
-    throw FigureError(fmt::format("cannot write '{}'", path.string()));
+    throw FigureFileError(fmt::format("cannot write '{}'", path.string()));
 }
 } // namespace
 
@@ -61,7 +61,7 @@ std::filesystem::path temporary_beside(const fs::path& path)
 {
   const fs::path directory = path.has_parent_path() ? path.parent_path() : fs::path(".");
   if (!fs::is_directory(directory))
-    throw FigureError(fmt::format("directory '{}' does not exist", directory.string()));
+    throw FigureFileError(fmt::format("directory '{}' does not exist", directory.string()));
   return directory / fmt::format(".{}.tmp-{}{}", path.stem().string(), getpid(), path.extension().string());
 }
 
@@ -71,12 +71,12 @@ void move_into_place(const fs::path& temp, const fs::path& path, bool overwrite)
   if (fs::exists(path) && !overwrite)
   {
     fs::remove(temp, error);
-    throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it", path.string()));
+    throw FigureFileError(fmt::format("'{}' already exists; pass --overwrite to replace it", path.string()));
   }
   if (!fs::exists(temp) || fs::file_size(temp, error) == 0)
   {
     fs::remove(temp, error);
-    throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
+    throw FigureFileError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
   }
   try
   {
@@ -85,20 +85,20 @@ void move_into_place(const fs::path& temp, const fs::path& path, bool overwrite)
   catch (const std::runtime_error& e)
   {
     fs::remove(temp, error);
-    throw FigureError(e.what());
+    throw FigureFileError(e.what());
   }
   fs::rename(temp, path, error);
   if (error)
   {
     fs::remove(temp, error);
-    throw FigureError(fmt::format("cannot move the image into '{}'", path.string()));
+    throw FigureFileError(fmt::format("cannot move the image into '{}'", path.string()));
   }
 }
 
 void write_png(vtkImageData* image, const fs::path& path, int dpi, bool overwrite)
 {
   if (fs::exists(path) && !overwrite)
-    throw FigureError(fmt::format("'{}' already exists; pass --overwrite to replace it",
+    throw FigureFileError(fmt::format("'{}' already exists; pass --overwrite to replace it",
                                   path.string()));
   const fs::path temp = temporary_beside(path);
   auto writer = vtkSmartPointer<vtkPNGWriter>::New();
@@ -109,7 +109,7 @@ void write_png(vtkImageData* image, const fs::path& path, int dpi, bool overwrit
   try
   {
     if (writer->GetErrorCode() != 0)
-      throw FigureError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
+      throw FigureFileError(fmt::format("cannot write '{}' (disk full or no permission?)", path.string()));
     if (dpi > 0)
       add_resolution(temp, dpi);
   }
