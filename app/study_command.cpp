@@ -144,7 +144,7 @@ int run_study_command(const StudyOptions& o)
   for (std::size_t k : mine)
   {
     const auto record = read_case_record(out / "cases" / cases.at(k).name / "status.toml");
-    left += !record || !(record->status == "complete" || (record->status == "failed" && !o.retry_failed));
+    left += !record || !record->settled(o.retry_failed);
   }
   run.jobs = std::min(run.jobs, static_cast<int>(std::max<std::size_t>(1, left)));
   run.threads_per_case = o.threads > 0 ? o.threads : std::max(1, (ranks.mpi ? 1 : cores) / run.jobs);
@@ -153,6 +153,7 @@ int run_study_command(const StudyOptions& o)
   run.stop = &stop_study;
   const std::string who = ranks.mpi ? fmt::format("[rank {}] ", ranks.rank) : std::string();
   std::mutex index_mutex;
+  StudyIndex index(out, fs::absolute(o.file).string(), cases);
   const bool terminal = isatty(STDERR_FILENO) != 0 && !ranks.mpi;
   auto last_line = std::chrono::steady_clock::now() - std::chrono::hours(1);
   bool line_open = false;
@@ -192,7 +193,7 @@ int run_study_command(const StudyOptions& o)
       const std::lock_guard lock(index_mutex);
       try
       {
-        write_study_index(out, fs::absolute(o.file).string(), cases);
+        index.write();
       }
       catch (const ResultsFileError& e)
       {
@@ -234,7 +235,7 @@ int run_study_command(const StudyOptions& o)
   {
     try
     {
-      write_study_index(out, fs::absolute(o.file).string(), cases);
+      index.write();
     }
     catch (...)
     {

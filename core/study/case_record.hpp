@@ -20,6 +20,12 @@ struct CaseRecord
   std::string finished;     ///< ISO 8601 UTC time the record was written
   std::string warnings;     ///< the run's warnings, one per line (RunInfo::warnings)
   CurveSummary summary;     ///< of a complete case
+
+  /// A case a study leaves alone: complete, or failed unless failed cases are to be run again.
+  [[nodiscard]] bool settled(bool retry_failed) const
+  {
+    return status == "complete" || (status == "failed" && !retry_failed);
+  }
 };
 
 /// Writes the record atomically. Throws ResultsFileError.

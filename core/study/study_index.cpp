@@ -30,9 +30,36 @@ std::string csv_field(const std::string& text)
 }
 } // namespace
 
-void write_study_index(const std::filesystem::path& out, const std::string& study_file,
-                       const std::vector<StudyCase>& cases)
+StudyIndex::StudyIndex(std::filesystem::path out, std::string study_file, std::vector<StudyCase> cases)
+  : out_(std::move(out)), study_file_(std::move(study_file)), cases_(std::move(cases))
 {
+}
+
+const std::string& StudyIndex::mismatch(const StudyCase& c, const std::string& finished)
+{
+  auto found = checked_.find(c.index);
+  if (found != checked_.end() && found->second.first == finished)
+    return found->second.second;
+  std::optional<Parameters> wanted;
+  std::string invalid;
+  try
+  {
+    wanted = case_parameters(c);
+  }
+  catch (const ConfigError& e)
+  {
+    invalid = e.what();
+  }
+  const CaseFiles files(case_directory(out_, c));
+  auto& entry = checked_[c.index];
+  entry = {finished, finished_case_mismatch(files, wanted ? &*wanted : nullptr, invalid)};
+  return entry.second;
+}
+
+void StudyIndex::write()
+{
+  const std::filesystem::path& out = out_;
+  const std::vector<StudyCase>& cases = cases_;
   // Every key varied anywhere is a column; a case that does not vary it leaves it empty.
   std::vector<std::string> varied;
   for (const StudyCase& c : cases)
@@ -53,23 +80,11 @@ void write_study_index(const std::filesystem::path& out, const std::string& stud
     const CaseFiles files(case_directory(out, c));
     auto record = read_case_record(files.record);
     if (record && record->status == "complete") // of this study as it is now, not as it was
-    {
-      std::optional<Parameters> wanted;
-      std::string invalid;
-      try
-      {
-        wanted = case_parameters(c);
-      }
-      catch (const ConfigError& e)
-      {
-        invalid = e.what();
-      }
-      if (std::string error = finished_case_mismatch(files, wanted ? &*wanted : nullptr, invalid); !error.empty())
+      if (const std::string& error = mismatch(c, record->finished); !error.empty())
       {
         record->status = "failed";
-        record->error = std::move(error);
+        record->error = error;
       }
-    }
     const std::string status = record ? record->status : (std::filesystem::exists(files.checkpoint) ? "started" : "pending");
     toml::table values;
     for (const auto& [key, value] : c.varied)
@@ -121,7 +136,7 @@ void write_study_index(const std::filesystem::path& out, const std::string& stud
         << csv_field(record ? on_one_line(record->warnings) : std::string()) << ',' << csv_field(record ? record->error : std::string()) << '\n';
     rows.push_back(std::move(row));
   }
-  toml::table root{{"study_file", study_file}, {"written", iso_time_now()}, {"cases", std::move(rows)}};
+  toml::table root{{"study_file", study_file_}, {"written", iso_time_now()}, {"cases", std::move(rows)}};
   std::ostringstream json;
   json << toml::json_formatter{root} << '\n';
   write_atomically(out / "study.json", true, [&](const std::filesystem::path& t) { write_text_file(t, json.str()); });

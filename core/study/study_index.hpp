@@ -5,12 +5,31 @@
 #include "study/study_cases.hpp"
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
 namespace shearbox
 {
-/// Writes both files atomically. Throws ResultsFileError.
-void write_study_index(const std::filesystem::path& out, const std::string& study_file,
-                       const std::vector<StudyCase>& cases);
+/// The index of one study's output directory, written again whenever a case ends. A complete
+/// case's configuration is checked against the study once for each time it finished, not at every
+/// rewrite (a study of thousands of cases rewrites its index thousands of times).
+class StudyIndex
+{
+public:
+  StudyIndex(std::filesystem::path out, std::string study_file, std::vector<StudyCase> cases);
+
+  /// Writes both files atomically. Throws ResultsFileError.
+  void write();
+
+private:
+  /// Why a complete case is not this study's case (empty if it is), from the check made when it
+  /// finished at `finished`.
+  const std::string& mismatch(const StudyCase& c, const std::string& finished);
+
+  std::filesystem::path out_;
+  std::string study_file_;
+  std::vector<StudyCase> cases_;
+  std::map<std::size_t, std::pair<std::string, std::string>> checked_; ///< case index: (finished, mismatch)
+};
 } // namespace shearbox

@@ -126,7 +126,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
           o.on_case_end(cases.at(k), *record);
       }
     }
-    if (record && (record->status == "complete" || (record->status == "failed" && !o.retry_failed)))
+    if (record && record->settled(o.retry_failed))
     {
       if (!fs::exists(files.description)) // a case of a study run before case.toml existed
         write_text_file(files.description, case_description(cases.at(k)));

@@ -37,8 +37,14 @@ struct Reader
     return checked_parameter(origin, node, key);
   }
 
-  void grid(const toml::table& table, const std::string& prefix,
-            std::vector<std::pair<std::string, std::vector<ParameterValue>>>& out)
+  struct GridList
+  {
+    std::string key;
+    std::vector<ParameterValue> values;
+    toml::source_position at; ///< where the file writes it
+  };
+
+  void grid(const toml::table& table, const std::string& prefix, std::vector<GridList>& out) const
   {
     for (const auto& [name, node] : table)
     {
@@ -54,29 +60,23 @@ struct Reader
       std::vector<ParameterValue> list;
       for (const toml::node& v : *values)
         list.push_back(checked(v, key));
-      out.emplace_back(key, std::move(list));
-      where.push_back(node.source().begin);
+      out.push_back({key, std::move(list), node.source().begin});
     }
   }
 
   /// The grid's keys in the order the file writes them (toml++ keeps a table's keys sorted): the
   /// first varies slowest.
-  std::vector<std::pair<std::string, std::vector<ParameterValue>>> grid_in_file_order(const toml::table& table)
+  std::vector<std::pair<std::string, std::vector<ParameterValue>>> grid_in_file_order(const toml::table& table) const
   {
-    std::vector<std::pair<std::string, std::vector<ParameterValue>>> keys;
-    where.clear();
-    grid(table, "", keys);
-    std::vector<std::size_t> order(keys.size());
-    for (std::size_t k = 0; k < order.size(); ++k)
-      order[k] = k;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b)
-                     { return std::pair(where[a].line, where[a].column) < std::pair(where[b].line, where[b].column); });
+    std::vector<GridList> lists;
+    grid(table, "", lists);
+    std::stable_sort(lists.begin(), lists.end(), [](const GridList& a, const GridList& b)
+                     { return std::pair(a.at.line, a.at.column) < std::pair(b.at.line, b.at.column); });
     std::vector<std::pair<std::string, std::vector<ParameterValue>>> out;
-    for (std::size_t k : order)
-      out.push_back(std::move(keys[k]));
+    for (GridList& l : lists)
+      out.emplace_back(std::move(l.key), std::move(l.values));
     return out;
   }
-  std::vector<toml::source_position> where; // of each grid list, as grid() finds them
 
   std::string text(const toml::table& table, const std::string& key) const
   {
@@ -113,7 +113,7 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
     throw ConfigError(fmt::format("{}:{}:{}: TOML syntax error: {}", file.string(), e.source().begin.line,
                                   e.source().begin.column, e.description()));
   }
-  Reader r{file.string(), {}};
+  const Reader r{file.string()};
   for (const auto& [name, node] : root)
     if (name != "study" && name != "set" && name != "grid" && name != "case")
       r.fail(node, fmt::format("unknown table [{}] (a study has [study], [set], [grid] and [[case]])", name.str()));
