@@ -396,6 +396,8 @@ int gap(const GapCommandOptions& c)
     fmt::print(stderr, "\n");
   if (c.prepare)
   {
+    for (const auto& n : g.notes) // what the model takes of the lab, before anything runs
+      fmt::print(stderr, "note: {}\n", n);
     fmt::print("{}\n", g.signature_dir.string());
     fmt::print(stderr, "signature study written; run it with\n  shearbox study {} --out {}\n(or one case per batch task "
                        "with --case K), then run this command again without --prepare\n",

@@ -206,7 +206,7 @@ TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
     const std::string out = o.out;
     if (!std::regex_search(out, m, std::regex("(cache/[0-9a-f]{16})")))
       return std::string();
-    return read_file(dir / m[1].str() / "model.toml") + read_file(dir / m[1].str() / "baseline.toml");
+    return read_file(dir / m[1].str() / "model.toml") + read_file(dir / m[1].str() / "baseline.toml") + o.err;
   };
   const std::string run = prepare("[specimen]\ndiameter_min = 0.1e-3\ndiameter_max = 0.3e-3\nporosity = 0.52\n"
                                   "[test]\nshear_velocity = 1.67e-5\n");
@@ -223,6 +223,14 @@ TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
   write_straight_lab(dir / "lab", {6.25, 12.4, 12.6});
   const std::string low = prepare("");
   EXPECT_TRUE(mentions(low, {"test.normal_stress = [6250.0, 12500.0]"})) << low;
+  EXPECT_FALSE(mentions(low, {"read as replicates"})) << low;
+  // Replicates each within 2 % of the next, 3 % apart in all: one stress, and the report says so.
+  fs::remove_all(dir / "lab");
+  write_straight_lab(dir / "lab", {20.0, 20.3, 20.6, 80.0});
+  const std::string chain = prepare("");
+  EXPECT_TRUE(mentions(chain, {"test.normal_stress = [20300.0, 80000.0]", "note: the 3 tests at 20 to 20.6 kPa are read "
+                                                                         "as replicates of one normal stress, 20.3 kPa"}))
+    << chain;
 }
 
 TEST(GapCli, BadLabDataIsRefusedNamingTheProblem)

@@ -7,6 +7,7 @@
 #include "study/case_cost.hpp"
 #include "study/case_record.hpp"
 #include "study/study_cases.hpp"
+#include "study/study_index.hpp"
 #include "util/error.hpp"
 
 #include <gtest/gtest.h>
@@ -233,6 +234,42 @@ TEST(StudyCli, AnEditedStudyDoesNotTakeTheFinishedCasesOfItsOldConfiguration)
   const std::string index = read_file(dir / "out/study.csv");
   EXPECT_TRUE(mentions(index, {",failed,", "another configuration"})) << index;
   EXPECT_FALSE(mentions(index, {",complete,"})) << index;
+}
+
+TEST(StudyIndexFile, ExpectsWhatRunsAndChecksACaseAgainWhenItFinishesAgain)
+{
+  const TempDir dir;
+  std::string base = read_file(quick_box);
+  write(dir, "base.toml", base);
+  write(dir, "s.toml", "[study]\nname = \"s\"\nbase = \"" + (dir / "base.toml").string() + "\"\n" + short_cases +
+                         "[[case]]\nname = \"a\"\n");
+  const Outcome first = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  ASSERT_EQ(first.exit_code, 0) << shown(first);
+  StudyIndex index(dir / "out", "s.toml", expand_cases(load_study(dir / "s.toml")));
+
+  // The base file edited while the study runs: the index still expects what the study runs.
+  const auto at = base.find("friction = 0.3");
+  ASSERT_NE(at, std::string::npos);
+  write(dir, "base.toml", base.replace(at, 14, "friction = 0.5"));
+  index.write();
+  EXPECT_TRUE(mentions(read_file(dir / "out/study.csv"), {",complete,"}));
+  // A fresh index is of the study as it is now: the finished case is of another configuration.
+  StudyIndex(dir / "out", "s.toml", expand_cases(load_study(dir / "s.toml"))).write();
+  EXPECT_TRUE(mentions(read_file(dir / "out/study.csv"), {",failed,", "another configuration"}));
+
+  // The case finished again (its record rewritten) under a configuration that is not the study's:
+  // checked again, not taken from the check made before.
+  const fs::path record_file = dir / "out/cases/s/a/status.toml";
+  std::optional<CaseRecord> record = read_case_record(record_file);
+  ASSERT_TRUE(record.has_value());
+  std::string config = read_file(dir / "out/cases/s/a/config.toml");
+  const auto in_case = config.find("rolling_friction = 0.25");
+  ASSERT_NE(in_case, std::string::npos) << config;
+  write(dir, "out/cases/s/a/config.toml", config.replace(in_case, 23, "rolling_friction = 0.40"));
+  record->finished = "2100-01-01T00:00:00Z";
+  write_case_record(record_file, *record);
+  index.write();
+  EXPECT_TRUE(mentions(read_file(dir / "out/study.csv"), {",failed,", "another configuration"}));
 }
 
 TEST(StudyCli, ATestTheStudyHoldsTwiceRunsOnce)

@@ -681,10 +681,16 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   // Each stress is its tests' mean to 0.1 kPa (three digits below 10 kPa: 6.25 kPa), so that labs
   // whose servo held 39.98 and 40.02 kPa share a signature and a low stress keeps its name.
-  for (double mean : lab_normal_stresses(g.lab))
+  for (const auto& group : lab_stress_groups(g.lab))
   {
+    const double mean = mean_normal_stress(group);
     const double unit = std::min(100.0, std::pow(10.0, std::floor(std::log10(mean)) - 2.0));
     g.stresses.push_back(unit * std::round(mean / unit));
+    const double low = group.front()->normal_stress, high = group.back()->normal_stress;
+    if (high > 1.02 * low) // replicates, each within 2 % of the next, spread wider than that
+      g.notes.push_back(fmt::format("the {} tests at {:.4g} to {:.4g} kPa are read as replicates of one normal "
+                                    "stress, {:.4g} kPa (each is within 2 % of the next)",
+                                    group.size(), low / 1e3, high / 1e3, g.stresses.back() / 1e3));
   }
   const std::size_t ns = g.stresses.size();
   // Held out: every other interior stress (the middle one of three); the higher of two.

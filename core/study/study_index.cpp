@@ -31,29 +31,32 @@ std::string csv_field(const std::string& text)
 } // namespace
 
 StudyIndex::StudyIndex(std::filesystem::path out, std::string study_file, std::vector<StudyCase> cases)
-  : out_(std::move(out)), study_file_(std::move(study_file)), cases_(std::move(cases))
+  : out_(std::move(out)), study_file_(std::move(study_file)), cases_(std::move(cases)), wanted_(cases_.size()),
+    invalid_(cases_.size()), checked_(cases_.size())
 {
+  // Resolved once, as the runner does: an edit of the base file while the study runs changes
+  // neither what runs nor what the index expects.
+  for (std::size_t i = 0; i < cases_.size(); ++i)
+    try
+    {
+      wanted_[i] = case_parameters(cases_[i]);
+    }
+    catch (const ConfigError& e)
+    {
+      invalid_[i] = e.what();
+    }
 }
 
-const std::string& StudyIndex::mismatch(const StudyCase& c, const std::string& finished)
+const std::string& StudyIndex::mismatch(std::size_t i, const std::string& finished)
 {
-  auto found = checked_.find(c.index);
-  if (found != checked_.end() && found->second.first == finished)
-    return found->second.second;
-  std::optional<Parameters> wanted;
-  std::string invalid;
-  try
+  auto& [when, why] = checked_[i];
+  if (!when || *when != finished)
   {
-    wanted = case_parameters(c);
+    const CaseFiles files(case_directory(out_, cases_[i]));
+    why = finished_case_mismatch(files, wanted_[i] ? &*wanted_[i] : nullptr, invalid_[i]);
+    when = finished;
   }
-  catch (const ConfigError& e)
-  {
-    invalid = e.what();
-  }
-  const CaseFiles files(case_directory(out_, c));
-  auto& entry = checked_[c.index];
-  entry = {finished, finished_case_mismatch(files, wanted ? &*wanted : nullptr, invalid)};
-  return entry.second;
+  return why;
 }
 
 void StudyIndex::write()
@@ -75,12 +78,13 @@ void StudyIndex::write()
   csv << ",status,peak_shear_stress_kPa,peak_stress_ratio,peak_displacement_mm,residual_shear_stress_kPa,"
          "residual_stress_ratio,mean_normal_stress_kPa,max_normal_stress_excursion,initial_porosity,"
          "max_contraction_mm,max_dilation_mm,max_dilation_rate,final_vertical_displacement_mm,wall_seconds,warnings,error\n";
-  for (const StudyCase& c : cases)
+  for (std::size_t i = 0; i < cases.size(); ++i)
   {
+    const StudyCase& c = cases[i];
     const CaseFiles files(case_directory(out, c));
     auto record = read_case_record(files.record);
     if (record && record->status == "complete") // of this study as it is now, not as it was
-      if (const std::string& error = mismatch(c, record->finished); !error.empty())
+      if (const std::string& error = mismatch(i, record->finished); !error.empty())
       {
         record->status = "failed";
         record->error = error;
