@@ -36,7 +36,6 @@ struct ReportOptions
   std::string lab;
 };
 
-
 /// "rolling_friction" for "material.rolling_friction".
 std::string short_key(const std::string& key)
 {

@@ -129,8 +129,8 @@ std::vector<Observation> own_packing_observations(const std::vector<std::vector<
 std::vector<Observation> only_where_the_lab_is(std::vector<Observation> draw, const std::vector<Observation>& lab);
 
 /// The lab's tests at each of the diagnosis' stresses, each group of replicates (lab_stress_groups)
-/// at the stress nearest its mean (one, never two), and the range compared there: the shortest of its curves (replicates are read
-/// over one range, as the model is), at most `shear_distance`.
+/// at the stress nearest its mean (one, never two), and the range compared there: the shortest of
+/// its curves (replicates are read over one range, as the model is), at most `shear_distance`.
 struct LabGroups
 {
   std::vector<std::vector<const LabTest*>> tests;

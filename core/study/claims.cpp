@@ -17,7 +17,6 @@ namespace shearbox
 {
 namespace
 {
-
 std::vector<const CaseResult*> figure(const std::vector<CaseResult>& cases, const std::string& name)
 {
   std::vector<const CaseResult*> out;

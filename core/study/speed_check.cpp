@@ -8,7 +8,6 @@ namespace shearbox
 {
 namespace
 {
-
 struct Means
 {
   double peak = 0.0, residual = 0.0, dilation = 0.0, velocity = 0.0;
