@@ -14,8 +14,8 @@ struct CurvePoint
   double time = 0.0;                  ///< s
   int stage = 0;                      ///< index into stage_names()
   double shear_displacement = 0.0;    ///< m, lower box displacement since start of shear
-  double shear_stress = 0.0;          ///< Pa, eq. (2): F_s / (L (B - d)), on the upper box
-  double normal_stress = 0.0;         ///< Pa, eq. (1): F_N / (L (B - d)), on the cap
+  double shear_stress = 0.0;          ///< Pa, eq. (2): F_s / (B (L - d)), on the upper box
+  double normal_stress = 0.0;         ///< Pa, eq. (1): F_N / (B (L - d)), on the cap
   double vertical_displacement = 0.0; ///< m, cap rise since the start of shear (+ = dilation)
   double shear_strain = 0.0;          ///< -, d / h0 (h0 specimen height at start of shear)
   double volumetric_strain = 0.0;     ///< -, dh / h0 (+ = dilation)

@@ -1,5 +1,5 @@
 // `shearbox figure` as a user runs it on a cluster node: DISPLAY unset, no X server. Each kind is
-// rendered from a small fixed results file (tests/data/demo_results.h5, the demo config; for
+// rendered from a small fixed results file (tests/data/demo_results.h5, of tests/data/quick_box.toml; for
 // clumps tests/data/clump_results.h5, the demo's grains as two-sphere clumps in a 12 mm box) and
 // compared with a baseline; two runs given as replicates are drawn as a band under their mean; a
 // synthetic file checks that chain width is proportional to force;
