@@ -3,6 +3,7 @@
 #include "gap/gap_signature.hpp"
 #include "io/config.hpp"
 #include "io/atomic_file.hpp"
+#include "io/lab_reference.hpp"
 #include "protocol/run_result.hpp"
 #include "study/claims.hpp"
 #include "study/study_results.hpp"
@@ -687,7 +688,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     const double unit = std::min(100.0, std::pow(10.0, std::floor(std::log10(mean)) - 2.0));
     g.stresses.push_back(unit * std::round(mean / unit));
     const double low = group.front()->normal_stress, high = group.back()->normal_stress;
-    if (high > 1.02 * low) // replicates, each within 2 % of the next, spread wider than that
+    if (high > (1.0 + lab_replicate_tolerance) * low) // replicates, each within 2 % of the next, spread wider than that
       g.notes.push_back(fmt::format("the {} tests at {:.4g} to {:.4g} kPa are read as replicates of one normal "
                                     "stress, {:.4g} kPa (each is within 2 % of the next)",
                                     group.size(), low / 1e3, high / 1e3, g.stresses.back() / 1e3));

@@ -223,7 +223,7 @@ std::vector<std::vector<const LabTest*>> lab_stress_groups(const LabDataset& lab
   std::vector<std::vector<const LabTest*>> groups;
   for (std::size_t i = 0; i < sorted.size(); ++i)
   {
-    if (i == 0 || sorted[i]->normal_stress > 1.02 * sorted[i - 1]->normal_stress)
+    if (i == 0 || sorted[i]->normal_stress > (1.0 + lab_replicate_tolerance) * sorted[i - 1]->normal_stress)
       groups.emplace_back();
     groups.back().push_back(sorted[i]);
   }

@@ -118,7 +118,7 @@ std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double 
   LabPeak sum;
   std::size_t n = 0;
   for (const auto& peak : envelope)
-    if (std::abs(peak.normal_stress - normal_stress) <= 0.02 * std::abs(peak.normal_stress))
+    if (std::abs(peak.normal_stress - normal_stress) <= lab_replicate_tolerance * std::abs(peak.normal_stress))
     {
       sum.normal_stress += peak.normal_stress;
       sum.peak_shear_stress += peak.peak_shear_stress;

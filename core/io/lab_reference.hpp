@@ -11,6 +11,9 @@
 
 namespace shearbox
 {
+/// Lab tests whose normal stresses differ by at most this fraction are replicates of one stress.
+constexpr double lab_replicate_tolerance = 0.02;
+
 struct LabPeak
 {
   double normal_stress = 0.0;      ///< Pa

@@ -102,6 +102,18 @@ Parameters case_parameters(const StudyCase& c)
   return p;
 }
 
+ResolvedCase resolve_case(const StudyCase& c)
+{
+  try
+  {
+    return {case_parameters(c), {}};
+  }
+  catch (const std::exception& e)
+  {
+    return {std::nullopt, e.what()};
+  }
+}
+
 std::string format_case_value(const ParameterValue& value)
 {
   return std::visit(

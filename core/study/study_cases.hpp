@@ -4,6 +4,7 @@
 #include "study/study_spec.hpp"
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,16 @@ std::vector<StudyCase> expand_cases(const StudySpec& spec);
 
 /// The case's configuration: the base file with the overrides, validated. Throws ConfigError.
 Parameters case_parameters(const StudyCase& c);
+
+/// A case's configuration, read and checked once: its parameters, or why it has none.
+struct ResolvedCase
+{
+  std::optional<Parameters> parameters;
+  std::string error;
+};
+
+/// case_parameters, with the reason it failed kept instead of thrown.
+ResolvedCase resolve_case(const StudyCase& c);
 
 /// A value as it appears in a case name and in tables ("40000", "0.3", "true", "[0, 2, 4]").
 std::string format_case_value(const ParameterValue& value);

@@ -31,20 +31,12 @@ std::string csv_field(const std::string& text)
 } // namespace
 
 StudyIndex::StudyIndex(std::filesystem::path out, std::string study_file, std::vector<StudyCase> cases)
-  : out_(std::move(out)), study_file_(std::move(study_file)), cases_(std::move(cases)), wanted_(cases_.size()),
-    invalid_(cases_.size()), checked_(cases_.size())
+  : out_(std::move(out)), study_file_(std::move(study_file)), cases_(std::move(cases)), checked_(cases_.size())
 {
   // Resolved once, as the runner does: an edit of the base file while the study runs changes
   // neither what runs nor what the index expects.
-  for (std::size_t i = 0; i < cases_.size(); ++i)
-    try
-    {
-      wanted_[i] = case_parameters(cases_[i]);
-    }
-    catch (const ConfigError& e)
-    {
-      invalid_[i] = e.what();
-    }
+  for (const StudyCase& c : cases_)
+    wanted_.push_back(resolve_case(c));
 }
 
 const std::string& StudyIndex::mismatch(std::size_t i, const std::string& finished)
@@ -53,7 +45,8 @@ const std::string& StudyIndex::mismatch(std::size_t i, const std::string& finish
   if (!when || *when != finished)
   {
     const CaseFiles files(case_directory(out_, cases_[i]));
-    why = finished_case_mismatch(files, wanted_[i] ? &*wanted_[i] : nullptr, invalid_[i]);
+    const ResolvedCase& wanted = wanted_[i];
+    why = finished_case_mismatch(files, wanted.parameters ? &*wanted.parameters : nullptr, wanted.error);
     when = finished;
   }
   return why;

@@ -33,8 +33,7 @@ private:
   std::filesystem::path out_;
   std::string study_file_;
   std::vector<StudyCase> cases_;
-  std::vector<std::optional<Parameters>> wanted_;
-  std::vector<std::string> invalid_; ///< why a case's configuration could not be resolved
+  std::vector<ResolvedCase> wanted_;
   std::vector<std::pair<std::optional<std::string>, std::string>> checked_; ///< (finished, mismatch)
 };
 } // namespace shearbox

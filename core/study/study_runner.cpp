@@ -64,26 +64,6 @@ struct Slot // a case being run by a worker
   std::shared_ptr<CaseObserver> observer;
 };
 
-/// A case's configuration, read and checked once for the whole call: its parameters, or why it
-/// has none.
-struct ResolvedCase
-{
-  std::optional<Parameters> parameters;
-  std::string error;
-};
-
-ResolvedCase resolve(const StudyCase& c)
-{
-  try
-  {
-    return {case_parameters(c), {}};
-  }
-  catch (const std::exception& e)
-  {
-    return {std::nullopt, e.what()};
-  }
-}
-
 /// What makes two cases the same test: the resolved configuration and the outputs kept. A case
 /// whose configuration cannot be resolved is like no other (it fails on its own).
 std::string identity(const StudyCase& c, const ResolvedCase& resolved)
@@ -100,9 +80,9 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   if (todo.empty())
     for (const StudyCase& c : cases)
       todo.push_back(c.index);
-  std::map<std::size_t, ResolvedCase> resolved; // read-only once the workers start
+  std::map<std::size_t, ResolvedCase> resolved; // once for the whole call, read-only once the workers start
   for (std::size_t k : todo)
-    resolved.emplace(k, resolve(cases.at(k)));
+    resolved.emplace(k, resolve_case(cases.at(k)));
   std::vector<CaseOutcome> outcomes;
   std::vector<std::size_t> queue; // cases to run now
   StudyProgress progress;
