@@ -236,6 +236,26 @@ TEST(StudyCli, AnEditedStudyDoesNotTakeTheFinishedCasesOfItsOldConfiguration)
   EXPECT_FALSE(mentions(index, {",complete,"})) << index;
 }
 
+TEST(StudyCli, AFinishedCaseMovedByACaseAddedBeforeItIsPlacedAnew)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\n[[case]]\nname = \"c\"\n"
+                                                     "material.friction = 0.4\n"));
+  const Outcome first = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  ASSERT_EQ(first.exit_code, 0) << shown(first);
+  ASSERT_TRUE(mentions(read_file(dir / "out/cases/s/c/case.toml"), {"index = 1"}));
+  const std::string curve = read_file(dir / "out/cases/s/c/curves.csv");
+  // "b" goes between them: c is now case 2, and the report reads its place from case.toml.
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\n[[case]]\nname = \"b\"\n"
+                                                     "material.friction = 0.2\n[[case]]\nname = \"c\"\n"
+                                                     "material.friction = 0.4\n"));
+  const Outcome again = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  ASSERT_EQ(again.exit_code, 0) << shown(again);
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/c/case.toml"), {"index = 2", "name = 's/c'"}));
+  EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/b/case.toml"), {"index = 1"}));
+  EXPECT_EQ(read_file(dir / "out/cases/s/c/curves.csv"), curve) << "c was not run again";
+}
+
 TEST(StudyIndexFile, ExpectsWhatRunsAndChecksACaseAgainWhenItFinishesAgain)
 {
   const TempDir dir;

@@ -17,6 +17,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <sstream>
 
@@ -52,6 +53,8 @@ std::string finished_case_mismatch(const CaseFiles& files, const Parameters* wan
                      files.dir.string(), fmt::join(differ, "; "));
 }
 
+namespace
+{
 std::string case_description(const StudyCase& c)
 {
   toml::table varied;
@@ -64,6 +67,17 @@ std::string case_description(const StudyCase& c)
   text << "# Which case of which study this directory holds (shearbox study; read by shearbox report).\n"
        << root << "\n";
   return text.str();
+}
+} // namespace
+
+void describe_case(const StudyCase& c, const CaseFiles& files)
+{
+  const std::string text = case_description(c);
+  std::ifstream in(files.description, std::ios::binary);
+  if (in && std::string(std::istreambuf_iterator<char>(in), {}) == text)
+    return;
+  in.close();
+  write_atomically(files.description, true, [&](const fs::path& temp) { write_text_file(temp, text); });
 }
 
 namespace
@@ -82,7 +96,7 @@ void claim_directory(const StudyCase& c, const CaseFiles& files, const Parameter
   }
   write_atomically(files.config, true, [&](const fs::path& temp)
                    { write_text_file(temp, "# The resolved configuration of this case (shearbox study).\n" + to_toml(parameters)); });
-  write_atomically(files.description, true, [&](const fs::path& temp) { write_text_file(temp, case_description(c)); });
+  describe_case(c, files);
 }
 
 std::unique_ptr<DirectShearProtocol> start_or_continue(const CaseFiles& files, const Parameters& parameters,

@@ -25,9 +25,11 @@ struct CaseFiles
 /// `wanted` is the study's configuration of it, or null when that is invalid (`invalid` says why).
 std::string finished_case_mismatch(const CaseFiles& files, const Parameters* wanted, const std::string& invalid);
 
-/// What the report needs to place a case (its case.toml): index, name, study, [[case]] name,
-/// figure, panel_by, series_by and the varied values.
-std::string case_description(const StudyCase& c);
+/// Writes files.description (case.toml), what the report needs to place a case: index, name,
+/// study, [[case]] name, figure, panel_by, series_by and the varied values. Left alone when it
+/// already says so; rewritten when the case's place has moved (a case added before it in the
+/// study file, or a finished case brought from another study's output).
+void describe_case(const StudyCase& c, const CaseFiles& files);
 
 /// Runs (or continues) `c` with `parameters` into `files.dir`. A stop request of `observer` ends it
 /// with status "interrupted" and a checkpoint; a diverging or otherwise failing run ends with

@@ -92,6 +92,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     const CaseFiles files(case_directory(o.out, cases.at(k)));
     CaseOutcome outcome{k, {}, false};
     auto record = read_case_record(files.record);
+    bool another_configuration = false;
     // A finished case of another configuration (the study file was edited) is not this case:
     // refused, never taken for it and never overwritten.
     if (record && record->status == "complete")
@@ -100,6 +101,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       if (std::string error = finished_case_mismatch(files, r.parameters ? &*r.parameters : nullptr, r.error);
           !error.empty())
       {
+        another_configuration = true;
         record->status = "failed";
         record->error = std::move(error);
         if (o.on_case_end)
@@ -108,8 +110,8 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     }
     if (record && record->settled(o.retry_failed))
     {
-      if (!fs::exists(files.description)) // a case of a study run before case.toml existed
-        write_text_file(files.description, case_description(cases.at(k)));
+      if (!another_configuration) // its place as the study file now gives it
+        describe_case(cases.at(k), files);
       outcome.record = *record;
       progress.complete += record->status == "complete";
       progress.failed += record->status == "failed";
