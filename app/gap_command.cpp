@@ -327,6 +327,19 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
   return p.str();
 }
 
+/// What `out` holds that is not a diagnosis (or the re-run of an interrupted one): a few names.
+std::vector<std::string> foreign_files(const fs::path& out)
+{
+  std::vector<std::string> names;
+  std::error_code error;
+  if (!fs::is_directory(out, error) || fs::exists(out / "gap.json"))
+    return names;
+  for (const auto& entry : fs::directory_iterator(out, error))
+    if (entry.path().filename() != "rerun" && names.size() < 4)
+      names.push_back(entry.path().filename().string());
+  return names;
+}
+
 int gap(const GapCommandOptions& c)
 {
   const fs::path out = c.out;
@@ -334,6 +347,12 @@ int gap(const GapCommandOptions& c)
   {
     fmt::print(stderr, "error: {} already holds a diagnosis (gap.json); give --overwrite to replace it (its runs are kept "
                        "and reused)\n", out.string());
+    return file_error;
+  }
+  if (const auto foreign = foreign_files(out); !foreign.empty() && !c.overwrite && !c.prepare)
+  {
+    fmt::print(stderr, "error: {} holds files that are not a diagnosis ({}); give a new or empty --out, or "
+                       "--overwrite to write over them\n", out.string(), fmt::join(foreign, ", "));
     return file_error;
   }
   GapOptions o;
@@ -378,9 +397,10 @@ int gap(const GapCommandOptions& c)
   std::signal(SIGINT, on_gap_interrupt);
   std::signal(SIGTERM, on_gap_interrupt);
   GapDiagnosis g;
+  const bool out_is_new = !fs::exists(out);
   try
   {
-    fs::create_directories(out);
+    fs::create_directories(out); // before hours of work: an --out that cannot be made fails now
     g = diagnose_gap(o);
   }
   catch (const GapInterrupted& e)
@@ -390,6 +410,9 @@ int gap(const GapCommandOptions& c)
   }
   catch (...)
   {
+    std::error_code error;
+    if (out_is_new && fs::is_empty(out, error)) // a lab that cannot be used leaves no folder behind
+      fs::remove(out, error);
     return error_exit_code();
   }
   if (line_open)

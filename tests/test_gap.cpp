@@ -16,10 +16,12 @@
 #include "study/case_record.hpp"
 #include "util/error.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <random>
 #include <regex>
@@ -626,7 +628,7 @@ TEST(GapLab, TakesWhatTheLabKnowsInTheParametersOwnTypesAndCsvInAnyCase)
   const TempDir dir;
   write(dir / "lab/A.CSV", lab_csv(40));
   write(dir / "lab/b.csv", lab_csv(80));
-  write(dir / "lab/dataset.toml", "[specimen]\nscale = 3\n[test]\nshear_velocity = 1\n");
+  write(dir / "lab/dataset.toml", "[specimen]\nscale = 3\n[material]\ndensity = 2650\n");
   const LabDataset lab = read_lab_dataset(dir / "lab");
   EXPECT_EQ(lab.tests.size(), 2u) << "A.CSV is a test too";
   ASSERT_EQ(lab.known.size(), 2u);
@@ -645,7 +647,8 @@ TEST(GapLab, AnEnvelopePointMayLackItsResidual)
   EXPECT_LT(lab.tests[1].residual_shear_stress, 0.0) << "an empty cell: not given";
   EXPECT_LT(lab.tests[2].residual_shear_stress, 0.0) << "a row cut off before it: not given";
   write(dir / "bad.csv", "normal_stress_kPa,peak_shear_stress_kPa\n40,\n80,64\n");
-  EXPECT_TRUE(mentions(read_error(dir / "bad.csv"), {"bad.csv:2", "the header has 2 columns"})) << "the peak is needed";
+  EXPECT_TRUE(mentions(read_error(dir / "bad.csv"), {"bad.csv:2", "no value in column peak_shear_stress_kPa"}))
+    << "the peak is needed";
 }
 
 TEST(GapLab, NamesEveryProblemOfABadFolder)
@@ -670,6 +673,79 @@ TEST(GapLab, NamesEveryProblemOfABadFolder)
   fs::create_directories(dir / "empty");
   EXPECT_TRUE(mentions(read_error(dir / "empty"), {"holds no .csv"}));
   EXPECT_TRUE(mentions(read_error(dir / "missing"), {"does not exist"}));
+}
+
+/// lab_csv's test with one column changed by `edit(row, u_mm, tau, v, sigma)` (kPa, mm).
+std::string edited_lab_csv(double sigma_kpa, const std::function<void(int, double&, double&, double&, double&)>& edit)
+{
+  std::string text = "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n";
+  for (int k = 0; k <= 50; ++k)
+  {
+    double u = 0.1 * k, tau = 0.8 * sigma_kpa * std::min(1.0, k / 10.0), v = 0.02 * k, sigma = sigma_kpa;
+    edit(k, u, tau, v, sigma);
+    text += fmt::format("{},{},{},{}\n", u, tau, v, sigma);
+  }
+  return text;
+}
+
+TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
+{
+  const TempDir dir;
+  write(dir / "bad/ok.csv", lab_csv(160));
+  write(dir / "bad/cm.csv", edited_lab_csv(40, [](int, double& u, double&, double&, double&) { u /= 10; }));
+  write(dir / "bad/um.csv", edited_lab_csv(50, [](int, double&, double&, double& v, double&) { v *= 1000; }));
+  write(dir / "bad/tau_pa.csv", edited_lab_csv(60, [](int, double&, double& t, double&, double&) { t *= 1000; }));
+  write(dir / "bad/both_pa.csv", edited_lab_csv(65, [](int, double&, double& t, double&, double& s) { t *= 1000; s *= 1000; }));
+  write(dir / "bad/negative_tau.csv", edited_lab_csv(70, [](int, double&, double& t, double&, double&) { t = -t; }));
+  write(dir / "bad/negative_u.csv", edited_lab_csv(90, [](int, double& u, double&, double&, double&) { u = -u; }));
+  write(dir / "bad/dead_cap.csv", edited_lab_csv(100, [](int, double&, double&, double& v, double&) { v = 0; }));
+  write(dir / "bad/two_stresses.csv",
+        edited_lab_csv(110, [](int k, double&, double&, double&, double& s) { s = k < 25 ? 40 : 80; }));
+  write(dir / "bad/negative_sigma.csv", edited_lab_csv(120, [](int, double&, double&, double&, double& s) { s = -s; }));
+  write(dir / "bad/Dataset.toml", "[specimen]\nporosity = 0.4\n");
+  const std::string e = read_error(dir / "bad");
+  EXPECT_TRUE(mentions(e, {"cm.csv: the test shears only 0.5 mm", "centimetres"})) << e;
+  EXPECT_TRUE(mentions(e, {"um.csv: the vertical displacement reaches 1000 mm", "micrometres"})) << e;
+  EXPECT_TRUE(mentions(e, {"tau_pa.csv: the shear stress reaches 800 times the normal stress", "same unit"})) << e;
+  EXPECT_TRUE(mentions(e, {"both_pa.csv: a normal stress of 6.5e+04", "looks like pascals"})) << e;
+  EXPECT_TRUE(mentions(e, {"negative_tau.csv: the shear stress never exceeds 0 times", "negative"})) << e;
+  EXPECT_TRUE(mentions(e, {"negative_u.csv: the shear displacement runs from 0 to -5 mm", "reverse its sign"})) << e;
+  EXPECT_TRUE(mentions(e, {"dead_cap.csv: vertical_displacement_mm is 0 in every row"})) << e;
+  EXPECT_TRUE(mentions(e, {"two_stresses.csv: the normal stress varies from 40 to 80 kPa"})) << e;
+  EXPECT_TRUE(mentions(e, {"negative_sigma.csv: the normal stress is -120 kPa", "compression is positive"})) << e;
+  EXPECT_TRUE(mentions(e, {"Dataset.toml: not read", "exactly dataset.toml"})) << e;
+  EXPECT_FALSE(mentions(e, {"ok.csv"})) << e;
+
+  // What is not a slip: a ramp to the load at the start, servo wander, macOS's ._ files, a cap
+  // that only settles (a loose sand, noted), and box sizes in metres.
+  write(dir / "good/ramp.csv", edited_lab_csv(40, [](int k, double&, double&, double&, double& s) {
+    s = k < 5 ? 8.0 * k : s * (1.0 + 0.03 * std::sin(k)); }));
+  write(dir / "good/loose.csv", edited_lab_csv(80, [](int, double&, double&, double& v, double&) { v = -v / 4; }));
+  write(dir / "good/._ramp.csv", "\0\x05\x16\x07");
+  write(dir / "good/dataset.toml", "[box]\nlength = 0.06\n");
+  const LabDataset lab = read_lab_dataset(dir / "good");
+  ASSERT_EQ(lab.tests.size(), 2u);
+  EXPECT_NEAR(lab.tests[0].normal_stress, 40e3, 1.3e3) << "the median, not the mean with the ramp";
+  ASSERT_EQ(lab.notes.size(), 1u);
+  EXPECT_TRUE(mentions(lab.notes[0], {"loose.csv: the cap only goes down", "positive for dilation"})) << lab.notes[0];
+  write(dir / "good/dataset.toml", "[box]\nlength = 60\n[test]\nshear_velocity = 5\n");
+  const std::string toml_error = read_error(dir / "good");
+  EXPECT_TRUE(mentions(toml_error, {"dataset.toml: box.length = 60 m", "millimetres"})) << toml_error;
+  EXPECT_TRUE(mentions(toml_error, {"dataset.toml: test.shear_velocity = 5 m/s", "faster than any shear box"}))
+    << toml_error;
+}
+
+TEST(GapLab, AnEnvelopeThatNoSandGivesIsNamed)
+{
+  const TempDir dir;
+  write(dir / "e.csv", "normal_stress_kPa,peak_shear_stress_kPa,residual_shear_stress_kPa\n40,-36,\n80,64,70\n"
+                       "160,1440,\n");
+  const std::string e = read_error(dir / "e.csv");
+  EXPECT_TRUE(mentions(e, {"e.csv:2: a peak of -36 kPa"})) << e;
+  EXPECT_TRUE(mentions(e, {"e.csv:3: the residual (70 kPa) is above the peak (64 kPa)"})) << e;
+  EXPECT_TRUE(mentions(e, {"e.csv:4: a peak of 1440 kPa at 160 kPa is 9 times"})) << e;
+  write(dir / "h.csv", "normal_stress_kPa,peak_shear_stress_kPa\n");
+  EXPECT_TRUE(mentions(read_error(dir / "h.csv"), {"h.csv: no data rows"}));
 }
 
 TEST(GapCandidates, TheShippedFileHasTheNullCandidateAndKnownEffects)

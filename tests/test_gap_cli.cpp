@@ -240,6 +240,20 @@ TEST(GapCli, BadLabDataIsRefusedNamingTheProblem)
   std::ofstream(dir / "lab/a.csv") << "shear_displacement_mm,shear_stress_kPa\n0,1\n1,2\n";
   const Outcome o = run_shearbox(dir.path(), {"gap", "lab", "--out", "d"});
   EXPECT_EQ(o.exit_code, 1) << shown(o);
-  EXPECT_TRUE(mentions(o.err, {"a.csv", "no column", "normal_stress_kPa"})) << shown(o);
-  EXPECT_FALSE(fs::exists(dir / "d/gap.json"));
+  EXPECT_TRUE(mentions(o.err, {"a.csv", "no column", "normal_stress_kPa", "this file's header: shear_displacement_mm"}))
+    << shown(o);
+  EXPECT_FALSE(fs::exists(dir / "d")) << "a lab that cannot be used leaves no folder behind";
+}
+
+TEST(GapCli, AnOutFolderHoldingSomethingElseIsNotWrittenOver)
+{
+  const TempDir dir;
+  write_straight_lab(dir / "lab", {40, 80, 160});
+  fs::create_directories(dir / "d");
+  std::ofstream(dir / "d/index.html") << "someone's report";
+  const Outcome o = run_shearbox(dir.path(), {"gap", "lab", "--out", "d", "--cache", "cache"});
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"holds files that are not a diagnosis (index.html)", "--overwrite"})) << shown(o);
+  EXPECT_EQ(read_file(dir / "d/index.html"), "someone's report");
+  EXPECT_FALSE(fs::exists(dir / "cache")) << "nothing was prepared";
 }

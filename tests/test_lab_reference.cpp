@@ -90,6 +90,31 @@ TEST(LabReference, SpreadsheetExportsAreRead)
   EXPECT_NE(error_of(twice).find("column 'shear_displacement_mm' appears twice"), std::string::npos) << error_of(twice);
 }
 
+TEST(LabReference, ColumnsItDoesNotReadMayHoldAnythingAndNamesDifferOnlyInCase)
+{
+  // A time and a note beside the curve, empty cells in them, Excel's trailing ",,," rows.
+  const auto path = write_temp("shearbox_lab_k.csv", "time_s,Shear_Displacement_mm,SHEAR_STRESS_KPA,note\r\n"
+                                                     "0,0,0,start\r\n,1,40,\r\n2,2,45,peak?\r\n,,,\r\n");
+  const LabCurve c = read_lab_curve(path);
+  ASSERT_EQ(c.shear_stress.size(), 3u);
+  EXPECT_DOUBLE_EQ(c.shear_stress[2], 45e3);
+  EXPECT_DOUBLE_EQ(c.shear_displacement[1], 1e-3);
+}
+
+TEST(LabReference, AFileThatIsNotCommaSeparatedTextSaysWhatItIs)
+{
+  const std::string utf16("\xFF\xFEs\0h\0e\0a\0r\0,\0", 12);
+  EXPECT_NE(error_of(write_temp("shearbox_lab_l.csv", utf16)).find("save it as CSV (UTF-8)"), std::string::npos);
+  const std::string semicolons = error_of(write_temp("shearbox_lab_m.csv", "shear_displacement_mm;shear_stress_kPa\n0,5;40\n"));
+  EXPECT_NE(semicolons.find(":1: the columns are separated by ';'"), std::string::npos) << semicolons;
+  const std::string tabs = error_of(write_temp("shearbox_lab_n.csv", "shear_displacement_mm\tshear_stress_kPa\n0.5\t40\n"));
+  EXPECT_NE(tabs.find("separated by tabs"), std::string::npos) << tabs;
+  const std::string numbers = error_of(write_temp("shearbox_lab_o.csv", "0,0\n1,40\n"));
+  EXPECT_NE(numbers.find(":1: the first line holds numbers, not column names"), std::string::npos) << numbers;
+  const std::string binary = error_of(write_temp("shearbox_lab_p.csv", std::string("PK\x03\x04\x14", 5)));
+  EXPECT_NE(binary.find("is not a text file"), std::string::npos) << binary;
+}
+
 TEST(LabReference, NumbersIgnoreTheLocale)
 {
   // A GUI may switch LC_NUMERIC to a decimal-comma locale; files keep decimal points.
@@ -111,10 +136,12 @@ TEST(LabReference, BadFilesAreExplained)
   EXPECT_NE(error_of(missing).find("has no column 'shear_displacement_mm'"), std::string::npos)
     << error_of(missing);
   const auto nan = write_temp("shearbox_lab_d.csv", "shear_displacement_mm,shear_stress_kPa\n1,nan\n");
-  EXPECT_NE(error_of(nan).find(":2: 'nan' is not a finite number"), std::string::npos) << error_of(nan);
+  EXPECT_NE(error_of(nan).find(":2: column shear_stress_kPa: 'nan' is not a finite number"), std::string::npos)
+    << error_of(nan);
   const auto ragged = write_temp("shearbox_lab_e.csv", "shear_displacement_mm,shear_stress_kPa\n1\n");
-  EXPECT_NE(error_of(ragged).find(":2: 1 values, the header has 2 columns"), std::string::npos)
-    << error_of(ragged);
+  EXPECT_NE(error_of(ragged).find(":2: no value in column shear_stress_kPa"), std::string::npos) << error_of(ragged);
+  const auto longer = write_temp("shearbox_lab_j.csv", "shear_displacement_mm,shear_stress_kPa\n1,2,3\n");
+  EXPECT_NE(error_of(longer).find(":2: 3 values, the header has 2 columns"), std::string::npos) << error_of(longer);
   const auto empty = write_temp("shearbox_lab_f.csv", "shear_displacement_mm,shear_stress_kPa\n");
   EXPECT_NE(error_of(empty).find("has no data rows"), std::string::npos) << error_of(empty);
 }

@@ -576,6 +576,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   const auto started = std::chrono::steady_clock::now();
   GapDiagnosis g;
   g.lab = read_lab_dataset(o.lab);
+  g.notes = g.lab.notes;
   std::vector<Candidate> candidates =
     load_candidates(o.candidates.empty() ? default_candidates_path() : o.candidates);
   g.model_file = (o.model.empty() ? default_gap_model() : o.model).string();
@@ -673,6 +674,9 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   // Whole half millimetres, a curve that ends a hair beyond one not rounded up to the next.
   g.shear_distance = g.lab.envelope_only ? std::min(envelope_shear, o.max_shear)
                                          : std::min(o.max_shear, std::ceil(lab_end / 5e-4 - 0.02) * 5e-4);
+  if (!g.lab.envelope_only && lab_end > g.shear_distance + 1e-6)
+    g.notes.push_back(fmt::format("The lab's tests shear up to {:.3g} mm; the model is compared over the first "
+                                  "{:.3g} mm (--max-shear).", 1e3 * lab_end, 1e3 * g.shear_distance));
   model.set("test.shear_displacement", g.shear_distance);
   model.set("test.snapshot_displacements", std::vector<double>{0.0, g.shear_distance});
   model.validate();
@@ -701,6 +705,16 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   for (std::size_t i = 1; i + 1 < ns; i += 2)
     g.held_out[i] = true;
 
+  {
+    const auto groups = lab_stress_groups(g.lab);
+    std::vector<std::string> at;
+    for (std::size_t i = 0; i < ns; ++i)
+      at.push_back(fmt::format("{:g} kPa{}{}", g.stresses[i] / 1e3,
+                               groups[i].size() > 1 ? fmt::format(" ({} tests)", groups[i].size()) : "",
+                               g.held_out[i] ? " held out" : ""));
+    say(o, fmt::format("lab: {} {} at {}; compared over {:g} mm", g.lab.tests.size(),
+                       g.lab.envelope_only ? "envelope points" : "tests", fmt::join(at, ", "), 1e3 * g.shear_distance));
+  }
   SignatureRequest request{model, g.stresses, o.seeds, o.probe_seeds, candidates};
   g.signature_dir = o.cache / signature_key(request);
   g.seeds = o.seeds.size();

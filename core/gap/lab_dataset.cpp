@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <set>
 
 namespace shearbox
@@ -33,19 +34,89 @@ const std::set<std::string>& known_keys()
   return keys;
 }
 
-/// .csv in any case (spreadsheets on some systems write .CSV).
-bool is_csv(const fs::path& file)
+std::string lower(std::string text)
 {
-  std::string extension = file.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  return extension == ".csv";
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
 }
+
+/// .csv in any case (spreadsheets on some systems write .CSV).
+bool is_csv(const fs::path& file) { return lower(file.extension().string()) == ".csv"; }
 
 struct Problems
 {
   std::vector<std::string> list;
   void add(std::string text) { list.push_back(std::move(text)); }
 };
+
+std::string header_text(const LabTable& table) { return fmt::format("{}", fmt::join(table.header, ", ")); }
+
+double median(std::vector<double> values)
+{
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+/// The units and signs of one test's columns (mm, kPa, dilation positive), and that it is one
+/// test at one normal stress: every problem found is added, and false returned if there is one.
+bool check_curve(const fs::path& file, const LabTable& table, std::size_t iu, std::size_t itau, std::size_t iv,
+                 double sigma, Problems& problems)
+{
+  const std::size_t before = problems.list.size();
+  double u_max = 0.0, u_high = -std::numeric_limits<double>::infinity(), v_max = 0.0;
+  double ratio_max = -std::numeric_limits<double>::infinity();
+  double v_low = std::numeric_limits<double>::infinity(), v_high = -v_low;
+  for (const auto& row : table.rows)
+  {
+    u_max = std::max(u_max, std::abs(row[iu]));
+    u_high = std::max(u_high, row[iu]);
+    v_max = std::max(v_max, std::abs(row[iv]));
+    v_low = std::min(v_low, row[iv]);
+    v_high = std::max(v_high, row[iv]);
+    if (sigma > 0.0)
+      ratio_max = std::max(ratio_max, row[itau] / sigma);
+  }
+  const double u_first = table.rows.front()[iu] + 0.0, u_last = table.rows.back()[iu] + 0.0; // no "-0"
+  const double u_range = u_high - u_first; // how far it sheared (one that goes back is named later)
+  if (sigma <= 0.0)
+    problems.add(fmt::format("{}: the normal stress is {:.4g} kPa; compression is positive in normal_stress_kPa",
+                             file.string(), sigma));
+  else if (sigma > 1e4) // a high-pressure box reaches a few MPa
+    problems.add(fmt::format("{}: a normal stress of {:.4g} — this looks like pascals; the columns are in "
+                             "kilopascals", file.string(), sigma));
+  else if (sigma < 1.0)
+    problems.add(fmt::format("{}: a normal stress of {:.4g} kPa — this looks like megapascals", file.string(), sigma));
+  if (u_max < 0.1)
+    problems.add(fmt::format("{}: the shear displacement reaches only {:.4g} — this looks like metres; the column "
+                             "is in millimetres", file.string(), u_max));
+  else if (u_last < 0.0 && u_range <= 0.0)
+    problems.add(fmt::format("{}: the shear displacement runs from {:.4g} to {:.4g} mm; it is counted positive "
+                             "in the direction of shear (reverse its sign)", file.string(), u_first, u_last));
+  else if (u_range < 0.9)
+    problems.add(fmt::format("{}: the test shears only {:.3g} mm; a direct shear test runs several millimetres, "
+                             "past its peak (is the column in centimetres?)", file.string(), u_range));
+  if (v_max > 0.0 && v_max < 1e-3)
+    problems.add(fmt::format("{}: the vertical displacement stays within {:.3g} — this looks like metres; the "
+                             "column is in millimetres", file.string(), v_max));
+  else if (u_max >= 0.1 && v_max > u_max + 1.0)
+    problems.add(fmt::format("{}: the vertical displacement reaches {:.4g} mm over {:.4g} mm of shear, more than "
+                             "a sand can dilate or settle — is the column in micrometres? it is in millimetres",
+                             file.string(), v_max, u_max));
+  else if (v_high == v_low)
+    problems.add(fmt::format("{}: vertical_displacement_mm is {:g} in every row: the cap's movement was not "
+                             "measured, and the diagnosis compares it", file.string(), v_low));
+  const bool sigma_ok = sigma >= 1.0 && sigma <= 1e4;
+  if (sigma_ok && ratio_max < 0.05)
+    problems.add(fmt::format("{}: the shear stress never exceeds {:.2g} times the normal stress; a sand carries "
+                             "0.4 to 1.2 at its peak — is shear_stress_kPa counted negative, in another unit "
+                             "than normal_stress_kPa, or empty?", file.string(), std::max(ratio_max, 0.0) + 0.0));
+  else if (sigma_ok && ratio_max > 5.0)
+    problems.add(fmt::format("{}: the shear stress reaches {:.3g} times the normal stress, which no sand "
+                             "carries — are shear_stress_kPa and normal_stress_kPa in the same unit (kPa)?",
+                             file.string(), ratio_max));
+  return problems.list.size() == before;
+}
 
 void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& lab, Problems& problems)
 {
@@ -55,8 +126,10 @@ void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& la
       missing.push_back(c);
   if (!missing.empty())
   {
-    problems.add(fmt::format("{}: no column {} (a lab test has {}, {}, {} and {})", file.string(),
-                             fmt::join(missing, ", "), column_u, column_tau, column_v, column_sigma));
+    problems.add(fmt::format("{}: no column {} (a lab test has {}, {}, {} and {}; an envelope file has "
+                             "normal_stress_kPa and peak_shear_stress_kPa; this file's header: {})",
+                             file.string(), fmt::join(missing, ", "), column_u, column_tau, column_v, column_sigma,
+                             header_text(table)));
     return;
   }
   if (table.rows.size() < 5)
@@ -66,10 +139,28 @@ void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& la
   }
   const std::size_t iu = table.column.at(column_u), itau = table.column.at(column_tau),
                     iv = table.column.at(column_v), isigma = table.column.at(column_sigma);
+  std::vector<double> sigmas;
+  for (const auto& row : table.rows)
+    sigmas.push_back(row[isigma]);
+  // The median: a ramp to the load at the start, or the servo's wander, does not move it.
+  const double sigma = median(sigmas);
+  if (!check_curve(file, table, iu, itau, iv, sigma, problems))
+    return;
+  // One file is one test at one normal stress; two stresses in one file are not averaged.
+  const std::size_t off = std::count_if(sigmas.begin(), sigmas.end(),
+                                        [&](double s) { return std::abs(s - sigma) > 0.1 * std::abs(sigma); });
+  if (off > sigmas.size() / 5)
+  {
+    const auto [low, high] = std::minmax_element(sigmas.begin(), sigmas.end());
+    problems.add(fmt::format("{}: the normal stress varies from {:.4g} to {:.4g} kPa, {} of {} rows more than 10 % "
+                             "from its median {:.4g} kPa; one file is one test at one normal stress",
+                             file.string(), *low, *high, off, sigmas.size(), sigma));
+    return;
+  }
   LabTest test;
   test.file = file;
   test.label = file.stem().string();
-  double sigma_sum = 0.0, u_max = 0.0, v_max = 0.0, tau_max = 0.0;
+  double v_high = -std::numeric_limits<double>::infinity();
   for (std::size_t r = 0; r < table.rows.size(); ++r)
   {
     const auto& row = table.rows[r];
@@ -83,39 +174,13 @@ void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& la
     test.shear_displacement.push_back(1e-3 * row[iu]);
     test.shear_stress.push_back(1e3 * row[itau]);
     test.vertical_displacement.push_back(1e-3 * row[iv]);
-    sigma_sum += row[isigma];
-    u_max = std::max(u_max, std::abs(row[iu]));
-    v_max = std::max(v_max, std::abs(row[iv]));
-    tau_max = std::max(tau_max, std::abs(row[itau]));
+    v_high = std::max(v_high, row[iv] - table.rows.front()[iv]);
   }
-  const double sigma = sigma_sum / double(table.rows.size());
-  bool units_ok = true;
-  if (u_max < 0.1)
-  {
-    problems.add(fmt::format("{}: the shear displacement reaches only {} — this looks like metres; the "
-                             "column is in millimetres", file.string(), u_max));
-    units_ok = false;
-  }
-  if (v_max > 0.0 && v_max < 1e-3)
-  {
-    problems.add(fmt::format("{}: the vertical displacement stays within {} — this looks like metres; "
-                             "the column is in millimetres", file.string(), v_max));
-    units_ok = false;
-  }
-  if (sigma > 1e4 || tau_max > 1e4)
-  {
-    problems.add(fmt::format("{}: stresses up to {} — this looks like pascals; the columns are in "
-                             "kilopascals", file.string(), std::max(sigma, tau_max)));
-    units_ok = false;
-  }
-  else if (sigma < 1.0)
-  {
-    problems.add(fmt::format("{}: mean normal stress {} kPa — this looks like megapascals, or the "
-                             "column is empty", file.string(), sigma));
-    units_ok = false;
-  }
-  if (units_ok && u_max - std::abs(table.rows.front()[iu]) < 0.1)
-    problems.add(fmt::format("{}: the shear displacement does not increase", file.string()));
+  const double v_end = table.rows.back()[iv] - table.rows.front()[iv];
+  if (v_end < -0.05 && v_high < -0.1 * v_end) // down, and up by a tenth of that at most
+    lab.notes.push_back(fmt::format("{}: the cap only goes down (to {:.3g} mm): a loose sand, or settlement "
+                                    "counted positive? vertical_displacement_mm is positive for dilation",
+                                    file.string(), v_end));
   test.normal_stress = 1e3 * sigma;
   lab.tests.push_back(std::move(test));
 }
@@ -130,6 +195,11 @@ void read_envelope_file(const fs::path& file, const LabTable& table, LabDataset&
                                file.string(), c));
       return;
     }
+  if (table.rows.empty())
+  {
+    problems.add(fmt::format("{}: no data rows under its header", file.string()));
+    return;
+  }
   const auto residual = table.column.find("residual_shear_stress_kPa");
   for (std::size_t r = 0; r < table.rows.size(); ++r)
   {
@@ -142,12 +212,21 @@ void read_envelope_file(const fs::path& file, const LabTable& table, LabDataset&
     if (residual != table.column.end() && std::isfinite(row[residual->second]))
       point.residual_shear_stress = 1e3 * row[residual->second];
     point.label = fmt::format("{} kPa", row[table.column.at("normal_stress_kPa")]);
-    if (point.normal_stress > 1e7 || point.peak_shear_stress > 1e7)
-      problems.add(fmt::format("{}:{}: stresses of {} — this looks like pascals; the columns are in "
-                               "kilopascals", file.string(), table.line[r], point.normal_stress / 1e3));
-    else if (point.normal_stress < 1e3)
-      problems.add(fmt::format("{}:{}: normal stress {} kPa — this looks like megapascals", file.string(),
-                               table.line[r], point.normal_stress / 1e3));
+    const std::string where = fmt::format("{}:{}", file.string(), table.line[r]);
+    const double sigma = point.normal_stress / 1e3, peak = point.peak_shear_stress / 1e3;
+    if (sigma <= 0.0)
+      problems.add(fmt::format("{}: a normal stress of {:.4g} kPa; compression is positive", where, sigma));
+    else if (sigma > 1e4) // as a test's (read_curve_file)
+      problems.add(fmt::format("{}: stresses of {:.4g} — this looks like pascals; the columns are in kilopascals",
+                               where, std::max(sigma, peak)));
+    else if (sigma < 1.0)
+      problems.add(fmt::format("{}: a normal stress of {:.4g} kPa — this looks like megapascals", where, sigma));
+    else if (peak <= 0.05 * sigma || peak > 5.0 * sigma)
+      problems.add(fmt::format("{}: a peak of {:.4g} kPa at {:.4g} kPa is {:.3g} times the normal stress; a sand "
+                               "peaks at 0.4 to 1.2 times it", where, peak, sigma, peak / sigma));
+    else if (point.residual_shear_stress > point.peak_shear_stress)
+      problems.add(fmt::format("{}: the residual ({:.4g} kPa) is above the peak ({:.4g} kPa)", where,
+                               point.residual_shear_stress / 1e3, peak));
     lab.tests.push_back(std::move(point));
   }
 }
@@ -200,7 +279,18 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
       }
       try // the parameter's own limits, and its own type: 3 is 3.0
       {
-        lab.known.emplace_back(key, checked_parameter(file.string(), value, key));
+        ParameterValue checked = checked_parameter(file.string(), value, key);
+        const double* length = std::get_if<double>(&checked);
+        const bool is_length = key.rfind("box.", 0) == 0 || key.rfind("specimen.diameter", 0) == 0;
+        if (length && is_length && *length > (key.rfind("box.", 0) == 0 ? 1.0 : 0.1))
+          problems.add(fmt::format("{}: {} = {:g} m — this looks like millimetres; dataset.toml is in the "
+                                   "configuration's units (metres)", file.string(), key, *length));
+        else if (length && key == "test.shear_velocity" && *length > 0.2)
+          problems.add(fmt::format("{}: test.shear_velocity = {:g} m/s is faster than any shear box and than the "
+                                   "model can shear quasi-statically; it is in m/s (1 mm/min is 1.7e-5)",
+                                   file.string(), *length));
+        else
+          lab.known.emplace_back(key, std::move(checked));
       }
       catch (const ConfigError& e) // "FILE:LINE: why"
       {
@@ -256,8 +346,17 @@ LabDataset read_lab_dataset(const fs::path& source)
   if (fs::is_directory(source, error))
   {
     for (const auto& entry : fs::directory_iterator(source))
+    {
+      const std::string name = entry.path().filename().string();
+      if (name.empty() || name[0] == '.') // hidden: ._test.csv is macOS's, not a test
+        continue;
       if (entry.is_regular_file() && is_csv(entry.path()))
         csv.push_back(entry.path());
+      else if (name != "dataset.toml" && lower(name).rfind("dataset", 0) == 0 &&
+               lower(name).find(".toml") != std::string::npos)
+        problems.add(fmt::format("{}: not read; what the lab knows of its test is read from a file named "
+                                 "exactly dataset.toml", entry.path().string()));
+    }
     std::sort(csv.begin(), csv.end());
     if (csv.empty())
       throw ConfigError(fmt::format("lab folder '{}' holds no .csv file (one per test, with columns {}, {}, "
@@ -277,7 +376,9 @@ LabDataset read_lab_dataset(const fs::path& source)
     LabTable table;
     try
     {
-      table = read_lab_table(file, {"residual_shear_stress_kPa"}); // a point may lack its residual
+      table = read_lab_table(file, {column_u, column_tau, column_v, column_sigma, "peak_shear_stress_kPa",
+                                    "residual_shear_stress_kPa"},
+                             {"residual_shear_stress_kPa"}); // a point may lack its residual
     }
     catch (const ConfigError& e)
     {

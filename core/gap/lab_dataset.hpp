@@ -17,7 +17,7 @@ struct LabTest
 {
   std::filesystem::path file;
   std::string label;
-  double normal_stress = 0.0; ///< Pa: the mean of its normal_stress_kPa column
+  double normal_stress = 0.0; ///< Pa: the median of its normal_stress_kPa column
   std::vector<double> shear_displacement, shear_stress, vertical_displacement; ///< m, Pa, m
   bool has_curve = true;
   double peak_shear_stress = 0.0;     ///< Pa, envelope points only
@@ -39,6 +39,8 @@ struct LabDataset
   /// From dataset.toml: the test's box, grains, porosity and shear velocity in the config's keys.
   Overrides known;
   LabUncertainty uncertainty;
+  /// What a reader of the diagnosis should know of the data (a cap that only goes down).
+  std::vector<std::string> notes;
   /// Every file the reader opened (a blind benchmark checks that no answer key is among them).
   std::vector<std::filesystem::path> files_read;
 };

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -31,13 +32,35 @@ std::vector<std::string> split_csv(const std::string& line)
 
 } // namespace
 
-LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& optional)
+namespace
 {
-  std::ifstream in(path);
+std::string lower(std::string text)
+{
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
+}
+
+/// Why `line` is not a line of comma-separated text, or empty when it is.
+std::string not_text(const std::string& line)
+{
+  if (line.find('\0') != std::string::npos)
+    return "is not UTF-8 text (it holds NUL bytes, as a spreadsheet's \"Unicode text\" or UTF-16 does); save "
+           "it as CSV (UTF-8)";
+  for (unsigned char c : line)
+    if (c < 0x20 && c != '\t' && c != '\r')
+      return "is not a text file";
+  return {};
+}
+} // namespace
+
+LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& numeric,
+                        const std::set<std::string>& optional)
+{
+  std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ConfigError(fmt::format("cannot open lab data file '{}'", path.string()));
   LabTable table;
-  std::vector<std::string> names; // the header's columns in order
+  std::vector<bool> read; // per column: one of `numeric`
   std::string line;
   std::size_t line_number = 0;
   while (std::getline(in, line))
@@ -45,42 +68,64 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
     ++line_number;
     if (line_number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
       line.erase(0, 3); // a UTF-8 byte order mark, as spreadsheet programs write
+    if (const std::string why = not_text(line); !why.empty())
+      throw ConfigError(fmt::format("lab data file '{}' {}", path.string(), why));
     const auto first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#')
       continue;
     const auto fields = split_csv(line);
-    if (table.column.empty())
+    if (table.header.empty())
     {
-      for (std::size_t k = 0; k < fields.size(); ++k)
-        if (!table.column.emplace(fields[k], k).second)
-          throw ConfigError(fmt::format("{}:{}: column '{}' appears twice in the header",
-                                        path.string(), line_number, fields[k]));
-      names = fields;
+      if (fields.size() == 1 && line.find_first_of(";\t") != std::string::npos)
+        throw ConfigError(fmt::format("{}:{}: the columns are separated by {}; shearbox reads comma-separated "
+                                      "values with decimal points (save the sheet as CSV with commas)",
+                                      path.string(), line_number, line.find(';') != std::string::npos ? "';'" : "tabs"));
+      if (std::all_of(fields.begin(), fields.end(), [](const std::string& f) { return parse_finite_number(f).has_value(); }))
+        throw ConfigError(fmt::format("{}:{}: the first line holds numbers, not column names: the header line "
+                                      "is missing", path.string(), line_number));
+      for (std::string name : fields)
+      {
+        for (const std::string& wanted : numeric) // Shear_Stress_kPa is shear_stress_kPa
+          if (name != wanted && lower(name) == lower(wanted))
+            name = wanted;
+        if (!name.empty() && !table.column.emplace(name, table.header.size()).second)
+          throw ConfigError(fmt::format("{}:{}: column '{}' appears twice in the header", path.string(),
+                                        line_number, name));
+        read.push_back(numeric.count(name) > 0);
+        table.header.push_back(name);
+      }
       continue;
     }
-    std::vector<double> row;
-    for (std::size_t k = 0; k < fields.size(); ++k)
+    if (std::all_of(fields.begin(), fields.end(), [](const std::string& f) { return f.empty(); }))
+      continue; // a row of empty cells, as spreadsheets leave at the end
+    std::size_t filled = fields.size(); // cells up to the last non-empty one
+    while (filled > 0 && fields[filled - 1].empty())
+      --filled;
+    if (filled > table.header.size())
+      throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(), line_number,
+                                    filled, table.header.size()));
+    std::vector<double> row(table.header.size(), std::nan(""));
+    for (std::size_t k = 0; k < table.header.size(); ++k)
     {
-      if (fields[k].empty() && k < names.size() && optional.count(names[k]))
+      if (!read[k])
+        continue;
+      const std::string cell = k < fields.size() ? fields[k] : std::string();
+      if (cell.empty())
       {
-        row.push_back(std::nan(""));
+        if (!optional.count(table.header[k]))
+          throw ConfigError(fmt::format("{}:{}: no value in column {}", path.string(), line_number, table.header[k]));
         continue;
       }
-      const auto value = parse_finite_number(fields[k]);
+      const auto value = parse_finite_number(cell);
       if (!value)
-        throw ConfigError(fmt::format("{}:{}: '{}' is not a finite number", path.string(),
-                                      line_number, fields[k]));
-      row.push_back(*value);
+        throw ConfigError(fmt::format("{}:{}: column {}: '{}' is not a finite number", path.string(), line_number,
+                                      table.header[k], cell));
+      row[k] = *value;
     }
-    while (row.size() < names.size() && optional.count(names[row.size()])) // left off at the end
-      row.push_back(std::nan(""));
-    if (row.size() != table.column.size())
-      throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(),
-                                    line_number, row.size(), table.column.size()));
     table.rows.push_back(std::move(row));
     table.line.push_back(line_number);
   }
-  if (table.column.empty())
+  if (table.header.empty())
     throw ConfigError(fmt::format("lab data file '{}' is empty", path.string()));
   return table;
 }
@@ -99,7 +144,7 @@ std::size_t require_column(const LabTable& table, const std::string& name,
 
 std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path)
 {
-  const LabTable table = read_lab_table(path);
+  const LabTable table = read_lab_table(path, {"normal_stress_kPa", "peak_shear_stress_kPa"});
   const auto sigma = require_column(table, "normal_stress_kPa", path);
   const auto tau = require_column(table, "peak_shear_stress_kPa", path);
   std::vector<LabPeak> envelope;
@@ -131,7 +176,7 @@ std::optional<LabPeak> lab_peak_at(const std::vector<LabPeak>& envelope, double 
 
 LabCurve read_lab_curve(const std::filesystem::path& path)
 {
-  const LabTable table = read_lab_table(path);
+  const LabTable table = read_lab_table(path, {"shear_displacement_mm", "shear_stress_kPa", "vertical_displacement_mm"});
   const auto x = require_column(table, "shear_displacement_mm", path);
   const auto tau = require_column(table, "shear_stress_kPa", path);
   const auto dz = table.column.find("vertical_displacement_mm");

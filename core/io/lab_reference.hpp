@@ -31,14 +31,19 @@ struct LabCurve
 /// A CSV table of numbers: the header's column names and the rows.
 struct LabTable
 {
-  std::map<std::string, std::size_t> column;
-  std::vector<std::vector<double>> rows;
-  std::vector<std::size_t> line; ///< the file's line number of each row
+  std::vector<std::string> header;            ///< the column names in the file's order
+  std::map<std::string, std::size_t> column;  ///< name -> place in a row
+  std::vector<std::vector<double>> rows;      ///< NaN where a cell is empty or its column not read
+  std::vector<std::size_t> line;              ///< the file's line number of each row
 };
-/// Reads a CSV file with a header line ('#' lines and blank lines skipped). Throws ConfigError
-/// naming the file and line for a value that is not a finite number or a row of the wrong length.
-/// A column named in `optional` may be left empty (or cut off at the row's end): NaN there.
-LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& optional = {});
+/// Reads a CSV file with a header line ('#' lines, blank lines and rows of empty cells skipped).
+/// Only the columns named in `numeric` are read, as finite numbers; any other column may hold
+/// anything (a time, a note). A header name that differs from one of `numeric` only in case is
+/// taken as it. A cell may be empty (NaN) only in a column named in `optional`. Throws ConfigError
+/// naming the file, the line and the column for a value that is not a finite number, and the file
+/// for one that is not comma-separated text (UTF-16, binary, semicolons or tabs, no header line).
+LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& numeric,
+                        const std::set<std::string>& optional = {});
 
 /// Reads normal_stress_kPa,peak_shear_stress_kPa rows. Throws ConfigError naming the file and line.
 std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path);
