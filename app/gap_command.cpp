@@ -23,6 +23,7 @@
 #include <cmath>
 #include <csignal>
 #include <sstream>
+#include <regex>
 #include <thread>
 #include <unistd.h>
 
@@ -327,16 +328,26 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
   return p.str();
 }
 
-/// What `out` holds that is not a diagnosis (or the re-run of an interrupted one): a few names.
-std::vector<std::string> foreign_files(const fs::path& out)
+/// What `out` holds that no diagnosis writes (a few names): empty for a new or empty folder, one
+/// with a gap.json, or what an interrupted or failed one leaves (its re-run, its figures, a
+/// half-written file, the signature cache when it was put there; hidden files do not count).
+std::vector<std::string> foreign_files(const fs::path& out, const fs::path& cache)
 {
   std::vector<std::string> names;
   std::error_code error;
   if (!fs::is_directory(out, error) || fs::exists(out / "gap.json"))
     return names;
+  static const std::regex own(R"(rerun|gap_[0-9.e+-]+kPa\.png|.*\.partial-.*)");
+  const fs::path cache_path = fs::weakly_canonical(cache, error);
   for (const auto& entry : fs::directory_iterator(out, error))
-    if (entry.path().filename() != "rerun" && names.size() < 4)
-      names.push_back(entry.path().filename().string());
+  {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name[0] == '.' || std::regex_match(name, own) ||
+        (!cache_path.empty() && fs::weakly_canonical(entry.path(), error) == cache_path))
+      continue;
+    if (names.size() < 4)
+      names.push_back(name);
+  }
   return names;
 }
 
@@ -349,17 +360,19 @@ int gap(const GapCommandOptions& c)
                        "and reused)\n", out.string());
     return file_error;
   }
-  if (const auto foreign = foreign_files(out); !foreign.empty() && !c.overwrite && !c.prepare)
+  const fs::path cache = c.cache.empty() ? default_gap_cache() : fs::path(c.cache);
+  if (const auto foreign = foreign_files(out, cache); !foreign.empty() && !c.overwrite && !c.prepare)
   {
     fmt::print(stderr, "error: {} holds files that are not a diagnosis ({}); give a new or empty --out, or "
-                       "--overwrite to write over them\n", out.string(), fmt::join(foreign, ", "));
+                       "--overwrite to write the diagnosis beside them (files of its names are replaced)\n",
+               out.string(), fmt::join(foreign, ", "));
     return file_error;
   }
   GapOptions o;
   o.lab = c.lab;
   o.model = c.model;
   o.candidates = c.candidates;
-  o.cache = c.cache.empty() ? default_gap_cache() : fs::path(c.cache);
+  o.cache = cache;
   o.out = out;
   o.seeds = c.seeds;
   o.probe_seeds = c.probe_seeds;

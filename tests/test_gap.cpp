@@ -705,29 +705,44 @@ TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
   write(dir / "bad/Dataset.toml", "[specimen]\nporosity = 0.4\n");
   const std::string e = read_error(dir / "bad");
   EXPECT_TRUE(mentions(e, {"cm.csv: the test shears only 0.5 mm", "centimetres"})) << e;
-  EXPECT_TRUE(mentions(e, {"um.csv: the vertical displacement reaches 1000 mm", "micrometres"})) << e;
+  EXPECT_TRUE(mentions(e, {"um.csv: the vertical displacement moves 1000 mm over 5 mm", "micrometres"})) << e;
   EXPECT_TRUE(mentions(e, {"tau_pa.csv: the shear stress reaches 800 times the normal stress", "same unit"})) << e;
   EXPECT_TRUE(mentions(e, {"both_pa.csv: a normal stress of 6.5e+04", "looks like pascals"})) << e;
   EXPECT_TRUE(mentions(e, {"negative_tau.csv: the shear stress never exceeds 0 times", "negative"})) << e;
-  EXPECT_TRUE(mentions(e, {"negative_u.csv: the shear displacement runs from 0 to -5 mm", "reverse its sign"})) << e;
+  EXPECT_TRUE(mentions(e, {"negative_u.csv: the shear displacement runs from 0 down to -5 mm", "reverse its sign"})) << e;
   EXPECT_TRUE(mentions(e, {"dead_cap.csv: vertical_displacement_mm is 0 in every row"})) << e;
-  EXPECT_TRUE(mentions(e, {"two_stresses.csv: the normal stress varies from 40 to 80 kPa"})) << e;
+  EXPECT_TRUE(mentions(e, {"two_stresses.csv: the normal stress steps from 40 to 80 kPa"})) << e;
   EXPECT_TRUE(mentions(e, {"negative_sigma.csv: the normal stress is -120 kPa", "compression is positive"})) << e;
   EXPECT_TRUE(mentions(e, {"Dataset.toml: not read", "exactly dataset.toml"})) << e;
   EXPECT_FALSE(mentions(e, {"ok.csv"})) << e;
 
   // What is not a slip: a ramp to the load at the start, servo wander, macOS's ._ files, a cap
-  // that only settles (a loose sand, noted), and box sizes in metres.
+  // that only settles (a loose sand, noted), gauges that start far from zero, a load held over a
+  // shrinking area (noted), and box sizes in metres.
   write(dir / "good/ramp.csv", edited_lab_csv(40, [](int k, double&, double&, double&, double& s) {
     s = k < 5 ? 8.0 * k : s * (1.0 + 0.03 * std::sin(k)); }));
   write(dir / "good/loose.csv", edited_lab_csv(80, [](int, double&, double&, double& v, double&) { v = -v / 4; }));
-  write(dir / "good/._ramp.csv", "\0\x05\x16\x07");
+  write(dir / "good/gauges.csv", edited_lab_csv(120, [](int, double& u, double&, double& v, double&) {
+    u += 30.0;
+    v += 12.5; }));
+  write(dir / "good/shrinking_area.csv", edited_lab_csv(160, [](int, double& u, double&, double&, double& s) {
+    u *= 3.0; // 15 mm in a 60 mm box
+    s *= 60.0 / (60.0 - u); }));
+  write(dir / "good/._ramp.csv", std::string("\0\x05\x16\x07", 4));
   write(dir / "good/dataset.toml", "[box]\nlength = 0.06\n");
+  write(dir / "good/dataset.toml.bak", "[box]\nlength = 0.1\n");
   const LabDataset lab = read_lab_dataset(dir / "good");
-  ASSERT_EQ(lab.tests.size(), 2u);
+  ASSERT_EQ(lab.tests.size(), 4u);
   EXPECT_NEAR(lab.tests[0].normal_stress, 40e3, 1.3e3) << "the median, not the mean with the ramp";
-  ASSERT_EQ(lab.notes.size(), 1u);
-  EXPECT_TRUE(mentions(lab.notes[0], {"loose.csv: the cap only goes down", "positive for dilation"})) << lab.notes[0];
+  ASSERT_EQ(lab.notes.size(), 3u);
+  std::string notes;
+  for (const std::string& n : lab.notes)
+    notes += n + "\n";
+  EXPECT_TRUE(mentions(notes, {"loose.csv: the cap only goes down", "positive for dilation"})) << notes;
+  EXPECT_TRUE(mentions(notes, {"shrinking_area.csv: the normal stress drifts from", "a constant load over a shrinking area"}))
+    << notes;
+  EXPECT_TRUE(mentions(notes, {"dataset.toml.bak is not read (only dataset.toml is)"})) << notes;
+  EXPECT_FALSE(mentions(notes, {"gauges.csv"})) << notes;
   write(dir / "good/dataset.toml", "[box]\nlength = 60\n[test]\nshear_velocity = 5\n");
   const std::string toml_error = read_error(dir / "good");
   EXPECT_TRUE(mentions(toml_error, {"dataset.toml: box.length = 60 m", "millimetres"})) << toml_error;
@@ -746,6 +761,10 @@ TEST(GapLab, AnEnvelopeThatNoSandGivesIsNamed)
   EXPECT_TRUE(mentions(e, {"e.csv:4: a peak of 1440 kPa at 160 kPa is 9 times"})) << e;
   write(dir / "h.csv", "normal_stress_kPa,peak_shear_stress_kPa\n");
   EXPECT_TRUE(mentions(read_error(dir / "h.csv"), {"h.csv: no data rows"}));
+  // A column of where each peak came, left empty; a residual a hair above a peak read at a strain.
+  write(dir / "ok.csv", "normal_stress_kPa,peak_shear_stress_kPa,residual_shear_stress_kPa,shear_displacement_mm\n"
+                        "40,36,36.3,\n80,64,50,\n");
+  EXPECT_EQ(read_error(dir / "ok.csv"), "(no error)");
 }
 
 TEST(GapCandidates, TheShippedFileHasTheNullCandidateAndKnownEffects)

@@ -256,4 +256,14 @@ TEST(GapCli, AnOutFolderHoldingSomethingElseIsNotWrittenOver)
   EXPECT_TRUE(mentions(o.err, {"holds files that are not a diagnosis (index.html)", "--overwrite"})) << shown(o);
   EXPECT_EQ(read_file(dir / "d/index.html"), "someone's report");
   EXPECT_FALSE(fs::exists(dir / "cache")) << "nothing was prepared";
+  // What a diagnosis itself leaves in its folder, stopped or failed, is no reason to refuse it.
+  fs::create_directories(dir / "e/rerun");
+  fs::create_directories(dir / "e/cache");
+  std::ofstream(dir / "e/gap_40kPa.png") << "a figure drawn before gap.json was written";
+  std::ofstream(dir / "e/.DS_Store") << "";
+  const Outcome own = run_shearbox(dir.path(), {"gap", "lab", "--out", "e", "--cache", "e/cache", "--prepare", "-q"});
+  EXPECT_EQ(own.exit_code, 0) << shown(own);
+  fs::remove(dir / "d/index.html");
+  const Outcome empty = run_shearbox(dir.path(), {"gap", "lab", "--out", "d", "--cache", "cache", "--prepare", "-q"});
+  EXPECT_EQ(empty.exit_code, 0) << shown(empty);
 }

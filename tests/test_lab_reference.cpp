@@ -93,8 +93,8 @@ TEST(LabReference, SpreadsheetExportsAreRead)
 TEST(LabReference, ColumnsItDoesNotReadMayHoldAnythingAndNamesDifferOnlyInCase)
 {
   // A time and a note beside the curve, empty cells in them, Excel's trailing ",,," rows.
-  const auto path = write_temp("shearbox_lab_k.csv", "time_s,Shear_Displacement_mm,SHEAR_STRESS_KPA,note\r\n"
-                                                     "0,0,0,start\r\n,1,40,\r\n2,2,45,peak?\r\n,,,\r\n");
+  const auto path = write_temp("shearbox_lab_k.csv", ",,,\r\ntime_s,Shear_Displacement_mm,SHEAR_STRESS_KPA,note,note\r\n"
+                                                     "0,0,0,start\r\n,1,40,\r\n2,2,45,peak?,!\r\n,,,\r\n\x1A");
   const LabCurve c = read_lab_curve(path);
   ASSERT_EQ(c.shear_stress.size(), 3u);
   EXPECT_DOUBLE_EQ(c.shear_stress[2], 45e3);

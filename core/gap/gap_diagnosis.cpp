@@ -674,7 +674,7 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   // Whole half millimetres, a curve that ends a hair beyond one not rounded up to the next.
   g.shear_distance = g.lab.envelope_only ? std::min(envelope_shear, o.max_shear)
                                          : std::min(o.max_shear, std::ceil(lab_end / 5e-4 - 0.02) * 5e-4);
-  if (!g.lab.envelope_only && lab_end > g.shear_distance + 1e-6)
+  if (!g.lab.envelope_only && lab_end > o.max_shear + 1e-6)
     g.notes.push_back(fmt::format("The lab's tests shear up to {:.3g} mm; the model is compared over the first "
                                   "{:.3g} mm (--max-shear).", 1e3 * lab_end, 1e3 * g.shear_distance));
   model.set("test.shear_displacement", g.shear_distance);

@@ -23,6 +23,19 @@ const char* const column_u = "shear_displacement_mm";
 const char* const column_tau = "shear_stress_kPa";
 const char* const column_v = "vertical_displacement_mm";
 const char* const column_sigma = "normal_stress_kPa";
+const char* const column_peak = "peak_shear_stress_kPa";
+const char* const column_residual = "residual_shear_stress_kPa";
+
+/// The line of the first row whose `column` is empty, or 0 when every row has it.
+std::size_t first_empty_line(const LabTable& table, const char* column)
+{
+  const std::size_t k = table.column.at(column);
+  for (std::size_t r = 0; r < table.rows.size(); ++r)
+    if (std::isnan(table.rows[r][k]))
+      return table.line[r];
+  return 0;
+}
+
 
 /// What a lab can know of its own test: the apparatus, the grains, the state, the speed.
 const std::set<std::string>& known_keys()
@@ -49,6 +62,19 @@ struct Problems
   void add(std::string text) { list.push_back(std::move(text)); }
 };
 
+/// Whether every row has each of `columns`; if not, the first empty cell is named.
+bool all_filled(const fs::path& file, const LabTable& table, std::initializer_list<const char*> columns,
+                Problems& problems)
+{
+  for (const char* c : columns)
+    if (const std::size_t line = first_empty_line(table, c))
+    {
+      problems.add(fmt::format("{}:{}: no value in column {}", file.string(), line, c));
+      return false;
+    }
+  return true;
+}
+
 std::string header_text(const LabTable& table) { return fmt::format("{}", fmt::join(table.header, ", ")); }
 
 double median(std::vector<double> values)
@@ -64,48 +90,50 @@ bool check_curve(const fs::path& file, const LabTable& table, std::size_t iu, st
                  double sigma, Problems& problems)
 {
   const std::size_t before = problems.list.size();
-  double u_max = 0.0, u_high = -std::numeric_limits<double>::infinity(), v_max = 0.0;
-  double ratio_max = -std::numeric_limits<double>::infinity();
-  double v_low = std::numeric_limits<double>::infinity(), v_high = -v_low;
+  const double inf = std::numeric_limits<double>::infinity();
+  double u_low = inf, u_high = -inf, v_low = inf, v_high = -inf, ratio_max = -inf, v_change = 0.0;
+  const auto& first = table.rows.front();
   for (const auto& row : table.rows)
   {
-    u_max = std::max(u_max, std::abs(row[iu]));
+    u_low = std::min(u_low, row[iu]);
     u_high = std::max(u_high, row[iu]);
-    v_max = std::max(v_max, std::abs(row[iv]));
     v_low = std::min(v_low, row[iv]);
     v_high = std::max(v_high, row[iv]);
+    v_change = std::max(v_change, std::abs(row[iv] - first[iv])); // a gauge may start anywhere
     if (sigma > 0.0)
       ratio_max = std::max(ratio_max, row[itau] / sigma);
   }
-  const double u_first = table.rows.front()[iu] + 0.0, u_last = table.rows.back()[iu] + 0.0; // no "-0"
-  const double u_range = u_high - u_first; // how far it sheared (one that goes back is named later)
+  const double u_first = first[iu] + 0.0; // + 0.0: no "-0" in a message
+  const double forward = u_high - u_first, backward = u_first - u_low; // mm from the first row
   if (sigma <= 0.0)
     problems.add(fmt::format("{}: the normal stress is {:.4g} kPa; compression is positive in normal_stress_kPa",
-                             file.string(), sigma));
+                             file.string(), sigma + 0.0));
   else if (sigma > 1e4) // a high-pressure box reaches a few MPa
     problems.add(fmt::format("{}: a normal stress of {:.4g} — this looks like pascals; the columns are in "
                              "kilopascals", file.string(), sigma));
   else if (sigma < 1.0)
     problems.add(fmt::format("{}: a normal stress of {:.4g} kPa — this looks like megapascals", file.string(), sigma));
-  if (u_max < 0.1)
-    problems.add(fmt::format("{}: the shear displacement reaches only {:.4g} — this looks like metres; the column "
-                             "is in millimetres", file.string(), u_max));
-  else if (u_last < 0.0 && u_range <= 0.0)
-    problems.add(fmt::format("{}: the shear displacement runs from {:.4g} to {:.4g} mm; it is counted positive "
-                             "in the direction of shear (reverse its sign)", file.string(), u_first, u_last));
-  else if (u_range < 0.9)
+  const bool u_in_mm = std::max(forward, backward) >= 0.1;
+  if (!u_in_mm)
+    problems.add(fmt::format("{}: the shear displacement moves only {:.4g} — this looks like metres; the column "
+                             "is in millimetres", file.string(), std::max(forward, backward)));
+  else if (forward < 0.9 && backward >= 0.9)
+    problems.add(fmt::format("{}: the shear displacement runs from {:.4g} down to {:.4g} mm; it is counted "
+                             "positive in the direction of shear (reverse its sign)", file.string(), u_first,
+                             u_low + 0.0));
+  else if (forward < 0.9)
     problems.add(fmt::format("{}: the test shears only {:.3g} mm; a direct shear test runs several millimetres, "
-                             "past its peak (is the column in centimetres?)", file.string(), u_range));
-  if (v_max > 0.0 && v_max < 1e-3)
-    problems.add(fmt::format("{}: the vertical displacement stays within {:.3g} — this looks like metres; the "
-                             "column is in millimetres", file.string(), v_max));
-  else if (u_max >= 0.1 && v_max > u_max + 1.0)
-    problems.add(fmt::format("{}: the vertical displacement reaches {:.4g} mm over {:.4g} mm of shear, more than "
+                             "past its peak (is the column in centimetres?)", file.string(), forward));
+  if (v_change > 0.0 && v_change < 1e-3)
+    problems.add(fmt::format("{}: the vertical displacement moves only {:.3g} — this looks like metres; the "
+                             "column is in millimetres", file.string(), v_change));
+  else if (u_in_mm && v_change > forward + 1.0)
+    problems.add(fmt::format("{}: the vertical displacement moves {:.4g} mm over {:.4g} mm of shear, more than "
                              "a sand can dilate or settle — is the column in micrometres? it is in millimetres",
-                             file.string(), v_max, u_max));
+                             file.string(), v_change, forward));
   else if (v_high == v_low)
     problems.add(fmt::format("{}: vertical_displacement_mm is {:g} in every row: the cap's movement was not "
-                             "measured, and the diagnosis compares it", file.string(), v_low));
+                             "measured, and the diagnosis compares it", file.string(), v_low + 0.0));
   const bool sigma_ok = sigma >= 1.0 && sigma <= 1e4;
   if (sigma_ok && ratio_max < 0.05)
     problems.add(fmt::format("{}: the shear stress never exceeds {:.2g} times the normal stress; a sand carries "
@@ -137,6 +165,8 @@ void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& la
     problems.add(fmt::format("{}: {} data rows; a curve needs at least 5", file.string(), table.rows.size()));
     return;
   }
+  if (!all_filled(file, table, {column_u, column_tau, column_v, column_sigma}, problems))
+    return;
   const std::size_t iu = table.column.at(column_u), itau = table.column.at(column_tau),
                     iv = table.column.at(column_v), isigma = table.column.at(column_sigma);
   std::vector<double> sigmas;
@@ -146,17 +176,24 @@ void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& la
   const double sigma = median(sigmas);
   if (!check_curve(file, table, iu, itau, iv, sigma, problems))
     return;
-  // One file is one test at one normal stress; two stresses in one file are not averaged.
-  const std::size_t off = std::count_if(sigmas.begin(), sigmas.end(),
-                                        [&](double s) { return std::abs(s - sigma) > 0.1 * std::abs(sigma); });
-  if (off > sigmas.size() / 5)
-  {
-    const auto [low, high] = std::minmax_element(sigmas.begin(), sigmas.end());
-    problems.add(fmt::format("{}: the normal stress varies from {:.4g} to {:.4g} kPa, {} of {} rows more than 10 % "
-                             "from its median {:.4g} kPa; one file is one test at one normal stress",
-                             file.string(), *low, *high, off, sigmas.size(), sigma));
-    return;
-  }
+  // One file is one test at one normal stress: two stresses in one file (a step in the sorted
+  // values with a fifth of the rows or more on each side) are not averaged. A ramp to the load
+  // at the start is less than a fifth; a load held over a shrinking area drifts without a step.
+  std::vector<double> sorted = sigmas;
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size(), fifth = (n + 4) / 5;
+  for (std::size_t i = fifth; i + fifth <= n; ++i)
+    if (sorted[i] - sorted[i - 1] > 0.1 * sigma)
+    {
+      problems.add(fmt::format("{}: the normal stress steps from {:.4g} to {:.4g} kPa within the file ({} rows "
+                               "below, {} above); one file is one test at one normal stress",
+                               file.string(), sorted[i - 1], sorted[i], i, n - i));
+      return;
+    }
+  if (const double low = sorted[fifth - 1], high = sorted[n - fifth]; high - low > 0.1 * sigma)
+    lab.notes.push_back(fmt::format("{}: the normal stress drifts from {:.4g} to {:.4g} kPa along the test (a "
+                                    "constant load over a shrinking area?); the model holds {:.4g} kPa, its median, "
+                                    "over B (L - d)", file.string(), low, high, sigma));
   LabTest test;
   test.file = file;
   test.label = file.stem().string();
@@ -200,6 +237,8 @@ void read_envelope_file(const fs::path& file, const LabTable& table, LabDataset&
     problems.add(fmt::format("{}: no data rows under its header", file.string()));
     return;
   }
+  if (!all_filled(file, table, {column_sigma, column_peak}, problems))
+    return;
   const auto residual = table.column.find("residual_shear_stress_kPa");
   for (std::size_t r = 0; r < table.rows.size(); ++r)
   {
@@ -224,7 +263,7 @@ void read_envelope_file(const fs::path& file, const LabTable& table, LabDataset&
     else if (peak <= 0.05 * sigma || peak > 5.0 * sigma)
       problems.add(fmt::format("{}: a peak of {:.4g} kPa at {:.4g} kPa is {:.3g} times the normal stress; a sand "
                                "peaks at 0.4 to 1.2 times it", where, peak, sigma, peak / sigma));
-    else if (point.residual_shear_stress > point.peak_shear_stress)
+    else if (point.residual_shear_stress > 1.02 * point.peak_shear_stress) // a peak read at a strain may sit a hair below
       problems.add(fmt::format("{}: the residual ({:.4g} kPa) is above the peak ({:.4g} kPa)", where,
                                point.residual_shear_stress / 1e3, peak));
     lab.tests.push_back(std::move(point));
@@ -352,10 +391,11 @@ LabDataset read_lab_dataset(const fs::path& source)
         continue;
       if (entry.is_regular_file() && is_csv(entry.path()))
         csv.push_back(entry.path());
-      else if (name != "dataset.toml" && lower(name).rfind("dataset", 0) == 0 &&
-               lower(name).find(".toml") != std::string::npos)
+      else if (name != "dataset.toml" && lower(name) == "dataset.toml" && !fs::exists(source / "dataset.toml"))
         problems.add(fmt::format("{}: not read; what the lab knows of its test is read from a file named "
                                  "exactly dataset.toml", entry.path().string()));
+      else if (name != "dataset.toml" && lower(name).rfind("dataset", 0) == 0 && lower(name).find(".toml") != std::string::npos)
+        lab.notes.push_back(fmt::format("{} is not read (only dataset.toml is)", entry.path().string()));
     }
     std::sort(csv.begin(), csv.end());
     if (csv.empty())
@@ -376,9 +416,9 @@ LabDataset read_lab_dataset(const fs::path& source)
     LabTable table;
     try
     {
-      table = read_lab_table(file, {column_u, column_tau, column_v, column_sigma, "peak_shear_stress_kPa",
-                                    "residual_shear_stress_kPa"},
-                             {"residual_shear_stress_kPa"}); // a point may lack its residual
+      // Which cells must be filled depends on the kind of file, known from its header: checked below.
+      const std::set<std::string> known{column_u, column_tau, column_v, column_sigma, column_peak, column_residual};
+      table = read_lab_table(file, known, known);
     }
     catch (const ConfigError& e)
     {

@@ -23,8 +23,8 @@ std::vector<std::string> split_csv(const std::string& line)
   std::string field;
   while (std::getline(stream, field, ','))
   {
-    const auto first = field.find_first_not_of(" \t\r\"");
-    const auto last = field.find_last_not_of(" \t\r\"");
+    const auto first = field.find_first_not_of(" \t\r\"\x1A");
+    const auto last = field.find_last_not_of(" \t\r\"\x1A");
     fields.push_back(first == std::string::npos ? "" : field.substr(first, last - first + 1));
   }
   return fields;
@@ -47,7 +47,7 @@ std::string not_text(const std::string& line)
     return "is not UTF-8 text (it holds NUL bytes, as a spreadsheet's \"Unicode text\" or UTF-16 does); save "
            "it as CSV (UTF-8)";
   for (unsigned char c : line)
-    if (c < 0x20 && c != '\t' && c != '\r')
+    if (c < 0x20 && c != '\t' && c != '\r' && c != 0x1A) // 0x1A: the end-of-file mark of old DOS editors
       return "is not a text file";
   return {};
 }
@@ -70,10 +70,12 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
       line.erase(0, 3); // a UTF-8 byte order mark, as spreadsheet programs write
     if (const std::string why = not_text(line); !why.empty())
       throw ConfigError(fmt::format("lab data file '{}' {}", path.string(), why));
-    const auto first = line.find_first_not_of(" \t\r");
+    const auto first = line.find_first_not_of(" \t\r\x1A");
     if (first == std::string::npos || line[first] == '#')
       continue;
     const auto fields = split_csv(line);
+    if (std::all_of(fields.begin(), fields.end(), [](const std::string& f) { return f.empty(); }))
+      continue; // a row of empty cells, as spreadsheets leave
     if (table.header.empty())
     {
       if (fields.size() == 1 && line.find_first_of(";\t") != std::string::npos)
@@ -88,16 +90,16 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
         for (const std::string& wanted : numeric) // Shear_Stress_kPa is shear_stress_kPa
           if (name != wanted && lower(name) == lower(wanted))
             name = wanted;
-        if (!name.empty() && !table.column.emplace(name, table.header.size()).second)
+        const bool wanted = !name.empty() && numeric.count(name) > 0;
+        const bool first_of_its_name = !name.empty() && table.column.emplace(name, table.header.size()).second;
+        if (wanted && !first_of_its_name) // two of a column it reads; two "note" columns are no matter
           throw ConfigError(fmt::format("{}:{}: column '{}' appears twice in the header", path.string(),
                                         line_number, name));
-        read.push_back(numeric.count(name) > 0);
+        read.push_back(wanted);
         table.header.push_back(name);
       }
       continue;
     }
-    if (std::all_of(fields.begin(), fields.end(), [](const std::string& f) { return f.empty(); }))
-      continue; // a row of empty cells, as spreadsheets leave at the end
     std::size_t filled = fields.size(); // cells up to the last non-empty one
     while (filled > 0 && fields[filled - 1].empty())
       --filled;
