@@ -19,10 +19,13 @@
 #include <fmt/ranges.h>
 #include <toml++/toml.h>
 
+#include <cctype>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <string_view>
 
 namespace shearbox::app
 {
@@ -86,6 +89,22 @@ struct Figure
 
 /// One PNG per panel of each study: tau and the vertical displacement against the displacement,
 /// one colour per series, a series' replicates as their mean and range in its colour.
+/// A name made of study and panel names as a file name inside the report's folder: letters,
+/// digits and _ - . + = kept, anything else (a space, a '/' of a hand-edited case.toml) an '_'.
+std::string file_name_of(std::string name)
+{
+  for (char& ch : name)
+    if (!std::isalnum(static_cast<unsigned char>(ch)) && std::string_view("_-.+=").find(ch) == std::string_view::npos)
+      ch = '_';
+  return name.empty() || name.front() == '.' ? "_" + name : name;
+}
+
+/// A case's K for the reader: "?" for one whose case.toml could not say it.
+std::string k_of(const CaseResult& c)
+{
+  return c.index == std::numeric_limits<std::size_t>::max() ? "?" : std::to_string(c.index);
+}
+
 std::vector<Figure> curve_figures(const std::vector<CaseResult>& cases, const fs::path& dir, std::vector<std::string>& problems)
 {
   std::vector<Figure> figures;
@@ -142,8 +161,7 @@ std::vector<Figure> curve_figures(const std::vector<CaseResult>& cases, const fs
       const std::string title = figure_name.empty() || figure_name == "speed" ? study : "Fig. " + figure_name;
       r.stress_title = p.empty() ? title + ": shear stress" : title + ": shear stress, " + p;
       r.dilation_title = p.empty() ? title + ": dilation" : title + ": dilation, " + p;
-      std::string file = study + (p.empty() ? "" : "_" + p) + ".png";
-      std::replace(file.begin(), file.end(), ' ', '_');
+      const std::string file = file_name_of(study + (p.empty() ? "" : "_" + p)) + ".png";
       r.out = dir / file;
       try
       {
@@ -222,6 +240,7 @@ int report(const ReportOptions& o)
   try
   {
     cases = load_study_results(dir);
+    keep_to_the_index(cases, dir);
     lab = read_lab_envelope(o.lab.empty() ? default_lab_envelope_path() : fs::path(o.lab));
     fs::create_directories(dir / "report");
   }
@@ -232,7 +251,7 @@ int report(const ReportOptions& o)
   const fs::path out = dir / "report";
   for (const CaseResult& c : cases)
     if (!c.problem.empty())
-      fmt::print(stderr, "warning: case {} {}: {}; it is left out\n", c.index, c.name, c.problem);
+      fmt::print(stderr, "warning: case {} {}: {}; it is left out\n", k_of(c), c.name, c.problem);
   std::vector<std::string> problems;
   const std::vector<ClaimVerdict> claims = judge_claims(cases, lab);
   const Scatter scatter = replicate_scatter(cases);
@@ -361,8 +380,8 @@ int report(const ReportOptions& o)
   {
     if (!c.complete())
     {
-      page << fmt::format("<tr><td>{}</td><td class=l>{}</td><td>{}</td><td colspan=9 class=l>{}</td></tr>\n", c.index, html(c.name),
-                          !c.problem.empty() ? "unreadable" : c.record ? c.record->status : "not run",
+      page << fmt::format("<tr><td>{}</td><td class=l>{}</td><td>{}</td><td colspan=9 class=l>{}</td></tr>\n", k_of(c), html(c.name),
+                          !c.problem.empty() ? "left out" : c.record ? c.record->status : "not run",
                           !c.problem.empty() ? html(c.problem) : c.record ? html(c.record->error) : "");
       continue;
     }
@@ -380,7 +399,7 @@ int report(const ReportOptions& o)
   for (const CaseResult& c : cases)
     if (c.record)
       for (const std::string& warning : split_lines(c.record->warnings))
-        warned += fmt::format("<li>{} {}: {}</li>\n", c.index, html(c.name), html(warning));
+        warned += fmt::format("<li>{} {}: {}</li>\n", k_of(c), html(c.name), html(warning));
   if (!warned.empty())
     page << "<h3>Warnings</h3>\n<ul>\n" << warned << "</ul>\n";
 

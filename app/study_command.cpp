@@ -6,6 +6,8 @@
 #include "error_exit_code.hpp"
 #include "study_progress_line.hpp"
 
+#include "study/case_record.hpp"
+#include "study/case_runner.hpp"
 #include "study/study_cases.hpp"
 #include "study/study_index.hpp"
 #include "study/study_runner.hpp"
@@ -14,10 +16,15 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <thread>
+
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #ifdef SHEARBOX_HAVE_MPI
@@ -123,8 +130,14 @@ int run_study_command(const StudyOptions& o)
   {
     for (const StudyCase& c : cases)
     {
-      const auto record = read_case_record(out / "cases" / c.name / "status.toml");
-      fmt::print("{:4d}  {:<60} {}\n", c.index, c.name, record ? record->status : "pending");
+      const CaseFiles files(out / "cases" / c.name);
+      const auto record = read_case_record(files.record);
+      std::string status = record ? record->status : "pending";
+      if (record && record->status == "complete") // as a run would judge it
+        if (const ResolvedCase r = resolve_case(c);
+            !finished_case_mismatch(files, r.parameters ? &*r.parameters : nullptr, r.error).empty())
+          status = "complete for another configuration (a run refuses it)";
+      fmt::print("{:4d}  {:<60} {}\n", c.index, c.name, status);
     }
     return ok;
   }
@@ -199,6 +212,10 @@ int run_study_command(const StudyOptions& o)
       {
         fmt::print(stderr, "warning: {}\n", e.what());
       }
+      catch (const std::filesystem::filesystem_error& e) // the index is rewritten at the next case's end
+      {
+        fmt::print(stderr, "warning: the study index could not be written: {}\n", e.what());
+      }
     }
   };
 
@@ -207,6 +224,20 @@ int run_study_command(const StudyOptions& o)
   if (ec)
   {
     fmt::print(stderr, "error: cannot create output directory {}: {}\n", out.string(), ec.message());
+    return file_error;
+  }
+  // One study at a time into a folder: two would refuse or pool each other's cases. Under MPI the
+  // ranks are one study; rank 0 holds the lock for them.
+  const int lock = ranks.rank == 0 ? ::open((out / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644) : -1;
+  if (ranks.rank == 0 && lock < 0)
+  {
+    fmt::print(stderr, "error: cannot write into {}: {}\n", out.string(), std::strerror(errno));
+    return file_error;
+  }
+  if (ranks.rank == 0 && ::flock(lock, LOCK_EX | LOCK_NB) != 0)
+  {
+    fmt::print(stderr, "error: another shearbox study is running into {} (it holds {}); wait for it to end, or give "
+                       "another --out\n", out.string(), (out / "study.lock").string());
     return file_error;
   }
   std::signal(SIGINT, on_study_interrupt);
@@ -243,7 +274,7 @@ int run_study_command(const StudyOptions& o)
     }
     if (!o.quiet)
       fmt::print(stderr, "{}: index in {} and {}\n",
-                 code == ok ? "every case is complete"
+                 code == ok ? (o.only.empty() ? "every case is complete" : "the cases asked for are complete")
                  : code == interrupted ? "stopped; run the same command again to continue"
                                        : "some cases failed (see above and study.csv); the others are complete",
                  (out / "study.json").string(), (out / "study.csv").string());
@@ -258,8 +289,10 @@ void add_study_command(CLI::App& app, int& exit_code)
   CLI::App* cmd = app.add_subcommand("study", "Run the cases of a study file (a grid, named cases, seeds) over the cores, resumable");
   cmd->add_option("FILE", o->file, "Study file (see resources/studies/ and docs/studies.md)")->required();
   cmd->add_option("-o,--out", o->out, "Output directory: cases/<name>/ for each case, study.json and study.csv (default results/<study name>)");
-  cmd->add_option("-j,--jobs", o->jobs, "Cases run at once (default: the number of cores; 1 per rank under MPI)");
-  cmd->add_option("-t,--threads", o->threads, "Solver threads of each case (default: cores / jobs; results do not depend on it)");
+  cmd->add_option("-j,--jobs", o->jobs, "Cases run at once (default: the number of cores; 1 per rank under MPI)")
+    ->check(CLI::Range(1, 1024));
+  cmd->add_option("-t,--threads", o->threads, "Solver threads of each case (default: cores / jobs; results do not depend on it)")
+    ->check(CLI::Range(1, 1024));
   cmd->add_option("--case", o->only, "Run only case K (repeatable): one case per batch-array task, e.g. --case $SLURM_ARRAY_TASK_ID")
     ->delimiter(',')
     ->check(whole_number_check());

@@ -144,5 +144,26 @@ TEST(LabReference, BadFilesAreExplained)
   EXPECT_NE(error_of(longer).find(":2: 3 values, the header has 2 columns"), std::string::npos) << error_of(longer);
   const auto empty = write_temp("shearbox_lab_f.csv", "shear_displacement_mm,shear_stress_kPa\n");
   EXPECT_NE(error_of(empty).find("has no data rows"), std::string::npos) << error_of(empty);
+  EXPECT_NE(error_of(empty.parent_path()).find("is a folder, not a CSV file"), std::string::npos);
+}
+
+TEST(LabReference, AnEnvelopeWithoutPeaksOrWithNegativeOnesIsRefused)
+{
+  const auto envelope_error = [](const fs::path& path) {
+    try
+    {
+      (void)read_lab_envelope(path);
+    }
+    catch (const ConfigError& e)
+    {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto header = write_temp("shearbox_env_a.csv", "normal_stress_kPa,peak_shear_stress_kPa\n");
+  EXPECT_NE(envelope_error(header).find("has no data rows"), std::string::npos) << envelope_error(header);
+  const auto negative = write_temp("shearbox_env_b.csv", "normal_stress_kPa,peak_shear_stress_kPa\n40,36\n-40,30\n");
+  EXPECT_NE(envelope_error(negative).find(":3: a peak of 30 kPa at a normal stress of -40 kPa"), std::string::npos)
+    << envelope_error(negative);
 }
 } // namespace

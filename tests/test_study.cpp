@@ -13,7 +13,12 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <regex>
 #include <set>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 namespace
 {
@@ -161,6 +166,28 @@ TEST(StudyFile, MistakesAreNamedWithTheirLine)
   EXPECT_TRUE(mentions(error_of(write(dir, "keep.toml", "[study]\nkeep = [\"curves\"]\ninclude = [\"inner.toml\"]\n")),
                        {"keep.toml:2", "a study that includes others has no keep of its own"}));
   EXPECT_TRUE(mentions(error_of(dir / "missing.toml"), {"cannot open study file", "no such file"}));
+  // A value given two ways, where one would silently win.
+  EXPECT_TRUE(mentions(error_of(write(dir, "q.toml", study_text("q", "[grid]\n\"material.friction\" = [0.5]\n"
+                                                                  "material.friction = [0.6, 0.7]\n"))),
+                       {"q.toml:", "the grid gives material.friction twice"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "qs.toml", study_text("qs", "[set]\n\"material.friction\" = 0.5\n"
+                                                                   "material.friction = 0.6\n"))),
+                       {"material.friction is given twice"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "sg.toml", study_text("sg", "[set]\nmaterial.friction = 0.5\n"
+                                                                   "[grid]\nmaterial.friction = [0.6, 0.7]\n"))),
+                       {"the grid varies material.friction and [set] fixes it too"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "cg.toml", study_text("cg", "[grid]\nmaterial.friction = [0.6, 0.7]\n"
+                                                                   "[[case]]\nname = \"a\"\nmaterial.friction = 0.5\n"))),
+                       {"cg.toml:6", "case 'a' sets material.friction, which the grid varies"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "ss.toml", study_text("ss", "seeds = [1, 2]\n[set]\nspecimen.seed = 7\n"))),
+                       {"[set] fixes specimen.seed and study.seeds"}));
+  EXPECT_TRUE(mentions(error_of(write(dir, "cs.toml", study_text("cs", "seeds = [1, 2]\n[[case]]\nname = \"a\"\n"
+                                                                   "specimen.seed = 7\n"))),
+                       {"case 'a' sets specimen.seed"}));
+  // A name no file system takes as a directory.
+  EXPECT_TRUE(mentions(error_of(write(dir, "long.toml", study_text("long", "[[case]]\nname = \"" + std::string(300, 'a') +
+                                                                       "\"\n"))),
+                       {"case 0 (study 'long') would be a directory named", "300 characters"}));
 }
 
 TEST(CaseCost, FollowsTheRunTimesOfScaleAndSpeed)
@@ -234,6 +261,27 @@ TEST(StudyCli, AnEditedStudyDoesNotTakeTheFinishedCasesOfItsOldConfiguration)
   const std::string index = read_file(dir / "out/study.csv");
   EXPECT_TRUE(mentions(index, {",failed,", "another configuration"})) << index;
   EXPECT_FALSE(mentions(index, {",complete,"})) << index;
+  const Outcome list = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--list"});
+  EXPECT_TRUE(mentions(list.out, {"s/a", "complete for another configuration"})) << shown(list);
+}
+
+TEST(StudyCli, OneStudyAtATimeIntoAFolder)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", short_cases));
+  fs::create_directories(dir / "out");
+  const int held = ::open((dir / "out/study.lock").c_str(), O_RDWR | O_CREAT, 0644); // as a running study holds it
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  const Outcome second = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
+  EXPECT_EQ(second.exit_code, 3) << shown(second);
+  EXPECT_TRUE(mentions(second.err, {"another shearbox study is running into out"})) << shown(second);
+  EXPECT_FALSE(fs::exists(dir / "out/cases")) << "nothing was run";
+  ::close(held);
+  const Outcome after = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  EXPECT_EQ(after.exit_code, 0) << shown(after);
+  const Outcome none = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--jobs", "0"});
+  EXPECT_NE(none.exit_code, 0) << "no jobs is not the default: " << shown(none);
 }
 
 TEST(StudyCli, AFinishedCaseMovedByACaseAddedBeforeItIsPlacedAnew)
@@ -480,10 +528,34 @@ TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
   // A case whose files were damaged since is named and left out, never read against the defaults.
   std::ofstream(dir / "out/cases/s/normal_stress=80000_seed=1/config.toml", std::ios::app) << "[[[\n";
   std::ofstream(dir / "out/cases/s/normal_stress=160000_seed=2/curves.csv") << "hello world\n";
+  const fs::path cut = dir / "out/cases/s/normal_stress=160000_seed=1/curves.csv";
+  const std::string whole = read_file(cut);
+  std::ofstream(cut) << whole.substr(0, whole.size() / 2); // a copy that stopped half way
   const Outcome damaged = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
   ASSERT_EQ(damaged.exit_code, 0) << shown(damaged);
   EXPECT_TRUE(mentions(damaged.err, {"case 0 s/normal_stress=80000_seed=1: its config.toml cannot be read",
-                                     "case 3 s/normal_stress=160000_seed=2: its curves.csv cannot be read"}))
+                                     "case 3 s/normal_stress=160000_seed=2: its curves.csv cannot be read",
+                                     "case 2 s/normal_stress=160000_seed=1: its curves.csv ends at"}))
     << shown(damaged);
-  EXPECT_TRUE(mentions(read_file(dir / "out/report/index.html"), {"unreadable"}));
+  EXPECT_TRUE(mentions(read_file(dir / "out/report/index.html"), {"left out"}));
+
+  // A status.toml whose number was lost is not a 0; a garbled case.toml names its directory; a
+  // case left by an earlier study file in the same folder is not pooled with this one's.
+  const fs::path status = dir / "out/cases/s/normal_stress=80000_seed=2/status.toml";
+  std::string record = read_file(status);
+  record = std::regex_replace(record, std::regex("peak_stress_ratio = [^\n]*\n"), "");
+  std::ofstream(status) << record;
+  fs::create_directories(dir / "out/cases/s/old");
+  for (const char* f : {"status.toml", "config.toml", "curves.csv"})
+    fs::copy_file(dir / "out/cases/s/normal_stress=160000_seed=1" / f, dir / "out/cases/s/old" / f);
+  std::ofstream(dir / "out/cases/s/normal_stress=160000_seed=1/case.toml") << "index = [[\n";
+  std::ofstream(dir / "out/cases/s/old/case.toml") << "index = 7\nname = 's/old'\nstudy = 's'\nfigure = '5'\n";
+  const Outcome worse = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
+  ASSERT_EQ(worse.exit_code, 0) << shown(worse);
+  EXPECT_TRUE(mentions(worse.err, {"case 1 s/normal_stress=80000_seed=2: its status.toml is damaged",
+                                   "lacks summary.peak_stress_ratio",
+                                   "case 2 s/normal_stress=160000_seed=1: its case.toml cannot be read",
+                                   "s/old: it is not a case of the study as last run"}))
+    << shown(worse);
+  EXPECT_FALSE(mentions(read_file(dir / "out/claims.json"), {"s/old"}));
 }

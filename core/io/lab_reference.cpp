@@ -56,6 +56,8 @@ std::string not_text(const std::string& line)
 LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::string>& numeric,
                         const std::set<std::string>& optional)
 {
+  if (std::filesystem::is_directory(path))
+    throw ConfigError(fmt::format("lab data file '{}' is a folder, not a CSV file", path.string()));
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw ConfigError(fmt::format("cannot open lab data file '{}'", path.string()));
@@ -150,8 +152,16 @@ std::vector<LabPeak> read_lab_envelope(const std::filesystem::path& path)
   const auto sigma = require_column(table, "normal_stress_kPa", path);
   const auto tau = require_column(table, "peak_shear_stress_kPa", path);
   std::vector<LabPeak> envelope;
-  for (const auto& row : table.rows)
-    envelope.push_back({1e3 * row[sigma], 1e3 * row[tau]});
+  for (std::size_t r = 0; r < table.rows.size(); ++r)
+  {
+    const double s = table.rows[r][sigma], t = table.rows[r][tau];
+    if (s <= 0.0 || t <= 0.0)
+      throw ConfigError(fmt::format("{}:{}: a peak of {:g} kPa at a normal stress of {:g} kPa; both are positive, in kPa",
+                                    path.string(), table.line[r], t, s));
+    envelope.push_back({1e3 * s, 1e3 * t});
+  }
+  if (envelope.empty())
+    throw ConfigError(fmt::format("lab data file '{}' has no data rows", path.string()));
   return envelope;
 }
 

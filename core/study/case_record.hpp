@@ -31,6 +31,8 @@ struct CaseRecord
 /// Writes the record atomically. Throws ResultsFileError.
 void write_case_record(const std::filesystem::path& path, const CaseRecord& record);
 
-/// The record, or nothing if there is no file or it cannot be read (a case that never ended).
-std::optional<CaseRecord> read_case_record(const std::filesystem::path& path);
+/// The record, or nothing if there is no file (a case that never ended) or it cannot be used: not
+/// TOML, no status, or complete without every number of its summary. Then `why`, if given, says
+/// which (it is emptied when there is no file or the record is whole).
+std::optional<CaseRecord> read_case_record(const std::filesystem::path& path, std::string* why = nullptr);
 } // namespace shearbox

@@ -86,10 +86,18 @@ std::vector<StudyCase> expand_cases(const StudySpec& spec)
   // A case's name is its directory: two of one name would overwrite each other's results.
   std::map<std::string, std::size_t> first;
   for (const StudyCase& c : cases)
+  {
     if (const auto [it, fresh] = first.emplace(c.name, c.index); !fresh)
       throw ConfigError(fmt::format("{}: cases {} and {} (study '{}') are both named '{}' (a grid value listed twice, two values "
                                     "alike to six digits, or one study included twice): their results would share "
                                     "a directory", spec.file.string(), it->second, c.index, c.study, c.name));
+    for (const auto& part : std::filesystem::path(c.name)) // a file system takes names of 255 bytes at most
+      if (part.string().size() > 200)
+        throw ConfigError(fmt::format("{}: case {} (study '{}') would be a directory named '{}...', {} characters; "
+                                      "name its [[case]] or shorten the study's name (at most 200)",
+                                      spec.file.string(), c.index, c.study, part.string().substr(0, 40),
+                                      part.string().size()));
+  }
   return cases;
 }
 

@@ -4,11 +4,15 @@
 #include "io/curves_csv.hpp"
 #include "io/toml_value.hpp"
 #include "util/error.hpp"
+#include "util/parse_number.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <fstream>
+#include <limits>
+#include <map>
 
 namespace shearbox
 {
@@ -61,18 +65,25 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
       // toml++ keeps keys sorted; the seed goes last, as in the case's name.
       std::stable_partition(c.varied.begin(), c.varied.end(), [](const auto& kv) { return kv.first != "specimen.seed"; });
     }
-    catch (const std::exception&)
+    catch (const std::exception& e) // a damaged case.toml: the case is named by its directory
     {
-      continue; // not a case this shearbox can read
+      c = CaseResult{};
+      c.dir = entry.path().parent_path();
+      c.index = std::numeric_limits<std::size_t>::max();
+      c.name = fs::relative(c.dir, out / "cases").generic_string();
+      c.problem = fmt::format("its case.toml cannot be read ({})", e.what());
     }
-    c.record = read_case_record(c.dir / "status.toml");
+    std::string damage;
+    c.record = read_case_record(c.dir / "status.toml", &damage);
+    if (!damage.empty() && c.problem.empty())
+      c.problem = "its status.toml is damaged: " + damage;
     try
     {
       c.parameters = load_config(c.dir / "config.toml");
     }
     catch (const ConfigError& e) // its numbers would be read against the defaults: not taken
     {
-      if (c.record)
+      if (c.record && c.problem.empty())
         c.problem = fmt::format("its config.toml cannot be read ({})", e.what());
     }
     if (c.complete() && fs::exists(c.dir / "curves.csv"))
@@ -80,6 +91,12 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
       try
       {
         c.curve = read_curves_csv(c.dir / "curves.csv");
+        // A file cut short (a copy that stopped, a full disk) ends before the shear did.
+        const double sheared = c.record->summary.final_shear_displacement;
+        const double last = c.curve.empty() ? 0.0 : c.curve.back().shear_displacement;
+        if (c.record->summary.has_shear && last < sheared - std::max(1e-5, 0.01 * sheared))
+          c.problem = fmt::format("its curves.csv ends at {:.3f} mm of the {:.3f} mm it sheared (cut short?)", 1e3 * last,
+                                  1e3 * sheared);
       }
       catch (const ResultsFileError& e)
       {
@@ -92,5 +109,31 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
     throw ResultsFileError(fmt::format("{} holds no case of a study yet", out.string()));
   std::sort(cases.begin(), cases.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
   return cases;
+}
+
+void keep_to_the_index(std::vector<CaseResult>& cases, const fs::path& out)
+{
+  // study.csv's first two columns are the index and the name; names are plain (no comma, no quote).
+  std::ifstream in(out / "study.csv");
+  std::string line;
+  if (!std::getline(in, line) || line.rfind("index,name,", 0) != 0)
+    return;
+  std::map<std::string, std::size_t> place;
+  while (std::getline(in, line))
+  {
+    const auto a = line.find(','), b = a == std::string::npos ? a : line.find(',', a + 1);
+    if (b == std::string::npos)
+      return; // not an index this shearbox wrote: nothing is judged by it
+    const std::optional<double> k = parse_finite_number(line.substr(0, a));
+    if (!k || *k < 0)
+      return;
+    place[line.substr(a + 1, b - a - 1)] = static_cast<std::size_t>(*k);
+  }
+  for (CaseResult& c : cases)
+    if (const auto it = place.find(c.name); it != place.end())
+      c.index = it->second;
+    else // the first thing to know of it, whatever else is wrong
+      c.problem = "it is not a case of the study as last run (study.csv): left over from an earlier study file";
+  std::stable_sort(cases.begin(), cases.end(), [](const CaseResult& a, const CaseResult& b) { return a.index < b.index; });
 }
 } // namespace shearbox

@@ -35,4 +35,9 @@ struct CaseResult
 /// Every case under DIR/cases (found by its case.toml), in index order. Throws ResultsFileError
 /// naming DIR if it holds no case; a case whose files cannot be read is returned without them.
 std::vector<CaseResult> load_study_results(const std::filesystem::path& out);
+
+/// The cases of the study as it last ran, as DIR/study.csv lists them: each takes its index (K)
+/// from there, and a case not listed (left by an earlier study file in the same DIR) gets a
+/// problem, so that its numbers are not taken. Without an index nothing changes.
+void keep_to_the_index(std::vector<CaseResult>& cases, const std::filesystem::path& out);
 } // namespace shearbox

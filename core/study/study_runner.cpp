@@ -29,7 +29,11 @@ namespace
 class CaseObserver : public RunObserver
 {
 public:
-  CaseObserver(const fs::path& log, const std::atomic<bool>* stop) : log_(log, std::ios::app), stop_(stop) {}
+  /// `stop`: the caller's request; `halt`: the study's own, when it ends on an error.
+  CaseObserver(const fs::path& log, const std::atomic<bool>* stop, const std::atomic<bool>* halt)
+    : log_(log, std::ios::app), stop_(stop), halt_(halt)
+  {
+  }
   void on_message(const std::string& text) override
   {
     std::lock_guard lock(mutex_);
@@ -41,7 +45,7 @@ public:
     std::lock_guard lock(mutex_);
     latest_ = p;
   }
-  bool stop_requested() override { return stop_ != nullptr && stop_->load(); }
+  bool stop_requested() override { return (stop_ != nullptr && stop_->load()) || halt_->load(); }
   RunningCase running(const std::string& name)
   {
     std::lock_guard lock(mutex_);
@@ -56,6 +60,7 @@ private:
   std::ofstream log_;
   Progress latest_;
   const std::atomic<bool>* stop_;
+  const std::atomic<bool>* halt_;
 };
 
 struct Slot // a case being run by a worker
@@ -179,6 +184,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     queue = costliest_first(std::move(queue), [&](std::size_t k) { return cost.at(k); });
 
   std::mutex mutex;
+  std::atomic<bool> halt{false};
   std::condition_variable changed;
   std::size_t next = 0;
   std::vector<Slot> running;
@@ -192,13 +198,13 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
       std::shared_ptr<CaseObserver> observer;
       {
         std::lock_guard lock(mutex);
-        if (next >= queue.size() || (o.stop && o.stop->load()))
+        if (next >= queue.size() || (o.stop && o.stop->load()) || halt)
           return;
         k = queue[next++];
         const CaseFiles files(case_directory(o.out, cases[k]));
         std::error_code ec;
         fs::create_directories(files.dir, ec);
-        observer = std::make_shared<CaseObserver>(files.log, o.stop);
+        observer = std::make_shared<CaseObserver>(files.log, o.stop, &halt);
         running.push_back({k, observer});
       }
       const StudyCase& c = cases[k];
@@ -227,6 +233,20 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     }
   };
   std::vector<std::thread> workers;
+  // Whatever leaves this function (a callback that throws), the workers are stopped and joined
+  // first: a running std::thread destroyed would end the program.
+  struct JoinWorkers
+  {
+    std::vector<std::thread>& workers;
+    std::atomic<bool>& halt;
+    ~JoinWorkers()
+    {
+      halt = true; // running cases checkpoint and end, and no other starts
+      for (std::thread& t : workers)
+        if (t.joinable())
+          t.join();
+    }
+  } join_workers{workers, halt};
   for (int j = 0; j < std::max(1, o.jobs) && j < static_cast<int>(queue.size()); ++j)
     workers.emplace_back(worker);
 
@@ -292,8 +312,6 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     if (done)
       break;
   }
-  for (std::thread& t : workers)
-    t.join();
   return outcomes;
 }
 } // namespace shearbox

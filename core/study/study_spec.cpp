@@ -30,6 +30,10 @@ struct Reader
                  const std::set<std::string>& skip = {}) const
   {
     flatten_parameters(origin, table, prefix, out, skip);
+    std::set<std::string> seen;
+    for (const auto& [key, value] : out) // "material.friction" = 0.5 and material.friction = 0.6
+      if (!seen.insert(key).second)
+        fail(table, fmt::format("{} is given twice (once as a quoted \"{}\" and once as a dotted key or table)", key, key));
   }
 
   ParameterValue checked(const toml::node& node, const std::string& key) const
@@ -70,6 +74,11 @@ struct Reader
   {
     std::vector<GridList> lists;
     grid(table, "", lists);
+    std::set<std::string> seen;
+    for (const GridList& l : lists)
+      if (!seen.insert(l.key).second)
+        fail(table, fmt::format("the grid gives {} twice (once as a quoted \"{}\" and once as a dotted key or table)",
+                                l.key, l.key));
     std::stable_sort(lists.begin(), lists.end(), [](const GridList& a, const GridList& b)
                      { return std::pair(a.at.line, a.at.column) < std::pair(b.at.line, b.at.column); });
     std::vector<std::pair<std::string, std::vector<ParameterValue>>> out;
@@ -235,10 +244,19 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
       r.fail(*grid, "[grid] must be a table of parameter lists");
     spec.grid = r.grid_in_file_order(*grid->as_table());
     for (const auto& [key, values] : spec.grid)
+    {
       if (key == "specimen.seed" && !spec.seeds.empty())
         r.fail(*grid, "the grid varies specimen.seed and study.seeds (or replicates) sets it too: give the packings "
                       "one way");
+      for (const auto& [fixed, value] : spec.fixed)
+        if (fixed == key)
+          r.fail(*grid, fmt::format("the grid varies {} and [set] fixes it too: give it one way", key));
+    }
   }
+  for (const auto& [key, value] : spec.fixed)
+    if (key == "specimen.seed" && !spec.seeds.empty())
+      r.fail(*root.get("set"), "[set] fixes specimen.seed and study.seeds (or replicates) gives the packings: give "
+                               "them one way");
   if (const toml::node* cases = root.get("case"))
   {
     const toml::array* list = cases->as_array();
@@ -256,6 +274,16 @@ StudySpec load(const fs::path& file, std::vector<fs::path>& including)
       if (!names.insert(named.name).second)
         r.fail(c, fmt::format("two cases are named '{}'", named.name));
       r.overrides(t, "", named.overrides, {"name"});
+      for (const auto& [key, value] : named.overrides)
+      {
+        if (key == "specimen.seed" && !spec.seeds.empty())
+          r.fail(c, fmt::format("case '{}' sets specimen.seed and study.seeds (or replicates) gives the packings: give "
+                                "them one way", named.name));
+        for (const auto& [varied, values] : spec.grid)
+          if (varied == key)
+            r.fail(c, fmt::format("case '{}' sets {}, which the grid varies: the grid would win; give it one way",
+                                  named.name, key));
+      }
       spec.cases.push_back(std::move(named));
     }
   }
