@@ -277,13 +277,14 @@ int report(const ReportOptions& o)
   const std::vector<Figure> curves = curve_figures(cases, out, problems);
   const std::vector<Figure> snapshots = snapshot_figures(cases, out, problems);
 
-  std::size_t complete = 0, failed = 0;
+  std::size_t complete = 0, failed = 0, left_out = 0;
   double wall = 0.0;
   for (const CaseResult& c : cases)
   {
     complete += c.complete();
-    failed += c.record && c.record->status == "failed";
-    wall += c.record ? c.record->wall_seconds : 0.0;
+    left_out += !c.problem.empty();
+    failed += c.problem.empty() && c.record && c.record->status == "failed";
+    wall += c.complete() ? c.record->wall_seconds : 0.0;
   }
   std::ostringstream page;
   page << "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>shearbox study report</title><style>"
@@ -292,9 +293,11 @@ int report(const ReportOptions& o)
           "text-align:right}th{background:#eee}td.l,th.l{text-align:left}.holds{color:#146c2e;font-weight:bold}"
           ".does{color:#a11;font-weight:bold}.not{color:#777;font-weight:bold}img{max-width:100%;border:1px solid #ddd}"
           "</style></head><body>\n";
-  page << fmt::format("<h1>Study report: {}</h1>\n<p>{} cases: {} complete, {} failed, {} not run or unfinished; {:.0f} "
-                      "core-minutes of simulation. Written {} by shearbox {}.</p>\n",
-                      html(fs::absolute(dir).string()), cases.size(), complete, failed, cases.size() - complete - failed,
+  page << fmt::format("<h1>Study report: {}</h1>\n<p>{} cases: {} complete, {} failed, {} not run or unfinished{}; "
+                      "{:.0f} core-minutes of simulation. Written {} by shearbox {}.</p>\n",
+                      html(fs::absolute(dir).string()), cases.size() - left_out, complete, failed,
+                      cases.size() - left_out - complete - failed,
+                      left_out ? fmt::format(" ({} more found and left out: see the table of cases)", left_out) : "",
                       wall / 60.0, iso_time_now(), SHEARBOX_VERSION);
   if (const auto odd = implausible(cases); !odd.empty())
   {

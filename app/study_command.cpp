@@ -131,7 +131,7 @@ int run_study_command(const StudyOptions& o)
     for (const StudyCase& c : cases)
     {
       const CaseFiles files(out / "cases" / c.name);
-      const auto record = read_case_record(files.record);
+      const auto record = read_case_outcome(files.record);
       std::string status = record ? record->status : "pending";
       if (record && record->status == "complete") // as a run would judge it
         if (const ResolvedCase r = resolve_case(c);
@@ -156,7 +156,7 @@ int run_study_command(const StudyOptions& o)
   std::size_t left = 0;
   for (std::size_t k : mine)
   {
-    const auto record = read_case_record(out / "cases" / cases.at(k).name / "status.toml");
+    const auto record = read_case_outcome(out / "cases" / cases.at(k).name / "status.toml");
     left += !record || !record->settled(o.retry_failed);
   }
   run.jobs = std::min(run.jobs, static_cast<int>(std::max<std::size_t>(1, left)));
@@ -226,20 +226,43 @@ int run_study_command(const StudyOptions& o)
     fmt::print(stderr, "error: cannot create output directory {}: {}\n", out.string(), ec.message());
     return file_error;
   }
-  // One study at a time into a folder: two would refuse or pool each other's cases. Under MPI the
-  // ranks are one study; rank 0 holds the lock for them.
-  const int lock = ranks.rank == 0 ? ::open((out / "study.lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644) : -1;
-  if (ranks.rank == 0 && lock < 0)
+  // One study at a time into a folder: two would refuse or pool each other's cases. The tasks of
+  // a batch array (--case) share the folder, as MPI ranks do (rank 0 holds the lock for them); a
+  // file system without locks (some cluster mounts) runs unlocked, with a warning.
+  int locked = ok;
+  if (ranks.rank == 0)
   {
-    fmt::print(stderr, "error: cannot write into {}: {}\n", out.string(), std::strerror(errno));
-    return file_error;
+    const fs::path lock_file = out / "study.lock";
+    const int lock = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644); // held to the end
+    if (lock < 0)
+    {
+      fmt::print(stderr, "error: cannot write into {}: {}\n", out.string(), std::strerror(errno));
+      locked = file_error;
+    }
+    else if (::flock(lock, (o.only.empty() ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0)
+    {
+      if (errno == EWOULDBLOCK)
+      {
+        fmt::print(stderr, "error: another shearbox study is running into {} (it holds {}); wait for it to end, or give "
+                           "another --out\n", out.string(), lock_file.string());
+        locked = file_error;
+      }
+      else
+        fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second study into it\n",
+                   lock_file.string(), std::strerror(errno));
+    }
   }
-  if (ranks.rank == 0 && ::flock(lock, LOCK_EX | LOCK_NB) != 0)
-  {
-    fmt::print(stderr, "error: another shearbox study is running into {} (it holds {}); wait for it to end, or give "
-                       "another --out\n", out.string(), (out / "study.lock").string());
+  if (ranks.worst(locked) != ok) // every rank stops, not only rank 0
     return file_error;
-  }
+  if (ranks.rank == 0) // the index of the study as it is now, before a case ends (a report may read it)
+    try
+    {
+      index.write();
+    }
+    catch (const std::exception& e)
+    {
+      fmt::print(stderr, "warning: the study index could not be written: {}\n", e.what());
+    }
   std::signal(SIGINT, on_study_interrupt);
   std::signal(SIGTERM, on_study_interrupt);
   if (!o.quiet && ranks.rank == 0)

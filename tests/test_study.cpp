@@ -278,8 +278,29 @@ TEST(StudyCli, OneStudyAtATimeIntoAFolder)
   EXPECT_TRUE(mentions(second.err, {"another shearbox study is running into out"})) << shown(second);
   EXPECT_FALSE(fs::exists(dir / "out/cases")) << "nothing was run";
   ::close(held);
+  // The tasks of a batch array share the folder: a --case run beside another goes on.
+  const int task = ::open((dir / "out/study.lock").c_str(), O_RDWR);
+  ASSERT_EQ(::flock(task, LOCK_SH | LOCK_NB), 0);
+  const Outcome beside = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "0", "-q"});
+  EXPECT_EQ(beside.exit_code, 0) << shown(beside);
+  ::close(task);
   const Outcome after = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
   EXPECT_EQ(after.exit_code, 0) << shown(after);
+
+  // A finished case whose status.toml lost a number is neither taken nor run again over its files
+  // without being asked.
+  const fs::path status = dir / "out/cases/s/base/status.toml";
+  const std::string whole = read_file(status);
+  std::ofstream(status) << std::regex_replace(whole, std::regex("residual_stress_ratio = [^\n]*\n"), "");
+  const std::string curve = read_file(dir / "out/cases/s/base/curves.csv");
+  const Outcome damaged = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
+  EXPECT_EQ(damaged.exit_code, 2) << shown(damaged);
+  EXPECT_TRUE(mentions(read_file(dir / "out/study.csv"), {",failed,", "lacks summary.residual_stress_ratio",
+                                                          "--retry-failed"}));
+  EXPECT_EQ(read_file(dir / "out/cases/s/base/curves.csv"), curve);
+  const Outcome retried = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--retry-failed", "-q"});
+  EXPECT_EQ(retried.exit_code, 0) << shown(retried);
+  EXPECT_TRUE(mentions(read_file(status), {"residual_stress_ratio"}));
   const Outcome none = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--jobs", "0"});
   EXPECT_NE(none.exit_code, 0) << "no jobs is not the default: " << shown(none);
 }
@@ -525,12 +546,28 @@ TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
   EXPECT_EQ(nothing.exit_code, 3);
   EXPECT_TRUE(mentions(nothing.err, {"holds no study"}));
 
+  // A case an earlier study file left in the folder (a replicate that would change the scatter
+  // the claims are judged by) is named and not pooled: the verdicts are those of the study.
+  fs::create_directories(dir / "out/cases/s/old");
+  for (const char* f : {"status.toml", "config.toml", "curves.csv"})
+    fs::copy_file(dir / "out/cases/s/normal_stress=160000_seed=1" / f, dir / "out/cases/s/old" / f);
+  std::ofstream(dir / "out/cases/s/old/case.toml") << "index = 7\nname = 's/old'\nstudy = 's'\nfigure = '5'\n"
+                                                       "[varied]\n'test.normal_stress' = 160000.0\n";
+  const Outcome with_old = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
+  ASSERT_EQ(with_old.exit_code, 0) << shown(with_old);
+  EXPECT_TRUE(mentions(with_old.err, {"s/old: it is not a case of the study as last run"})) << shown(with_old);
+  EXPECT_EQ(read_file(dir / "out/claims.json"), claims) << "the left-over case changed the verdicts";
+  fs::rename(dir / "out/study.csv", dir / "study.csv.kept");
+  (void)run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
+  EXPECT_NE(read_file(dir / "out/claims.json"), claims) << "without an index it is pooled: the check above could fail";
+  fs::rename(dir / "study.csv.kept", dir / "out/study.csv");
+
   // A case whose files were damaged since is named and left out, never read against the defaults.
   std::ofstream(dir / "out/cases/s/normal_stress=80000_seed=1/config.toml", std::ios::app) << "[[[\n";
   std::ofstream(dir / "out/cases/s/normal_stress=160000_seed=2/curves.csv") << "hello world\n";
   const fs::path cut = dir / "out/cases/s/normal_stress=160000_seed=1/curves.csv";
   const std::string whole = read_file(cut);
-  std::ofstream(cut) << whole.substr(0, whole.size() / 2); // a copy that stopped half way
+  std::ofstream(cut) << whole.substr(0, whole.rfind('\n', whole.size() / 2) + 1); // a copy that stopped half way
   const Outcome damaged = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
   ASSERT_EQ(damaged.exit_code, 0) << shown(damaged);
   EXPECT_TRUE(mentions(damaged.err, {"case 0 s/normal_stress=80000_seed=1: its config.toml cannot be read",
@@ -545,11 +582,7 @@ TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
   std::string record = read_file(status);
   record = std::regex_replace(record, std::regex("peak_stress_ratio = [^\n]*\n"), "");
   std::ofstream(status) << record;
-  fs::create_directories(dir / "out/cases/s/old");
-  for (const char* f : {"status.toml", "config.toml", "curves.csv"})
-    fs::copy_file(dir / "out/cases/s/normal_stress=160000_seed=1" / f, dir / "out/cases/s/old" / f);
   std::ofstream(dir / "out/cases/s/normal_stress=160000_seed=1/case.toml") << "index = [[\n";
-  std::ofstream(dir / "out/cases/s/old/case.toml") << "index = 7\nname = 's/old'\nstudy = 's'\nfigure = '5'\n";
   const Outcome worse = run_shearbox(dir.path(), {"report", "out"}, "env -u DISPLAY ");
   ASSERT_EQ(worse.exit_code, 0) << shown(worse);
   EXPECT_TRUE(mentions(worse.err, {"case 1 s/normal_stress=80000_seed=2: its status.toml is damaged",
@@ -557,5 +590,4 @@ TEST(StudyCli, AReportGivesEveryClaimAVerdictAndDrawsTheCurves)
                                    "case 2 s/normal_stress=160000_seed=1: its case.toml cannot be read",
                                    "s/old: it is not a case of the study as last run"}))
     << shown(worse);
-  EXPECT_FALSE(mentions(read_file(dir / "out/claims.json"), {"s/old"}));
 }

@@ -155,10 +155,10 @@ SignatureRuns read_signature_runs(const SignatureRequest& r, const fs::path& dir
   const auto test_of = [&](const std::string& name) {
     SimulatedTest t;
     const auto found = by_name.find(name);
-    if (found == by_name.end() || !found->second->record)
-      t.error = "not run";
-    else if (!found->second->problem.empty())
+    if (found != by_name.end() && !found->second->problem.empty())
       t.error = found->second->problem;
+    else if (found == by_name.end() || !found->second->record)
+      t.error = "not run";
     else if (!found->second->complete())
       t.error = found->second->record->error.empty() ? found->second->record->status : found->second->record->error;
     else

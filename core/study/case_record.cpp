@@ -105,4 +105,16 @@ std::optional<CaseRecord> read_case_record(const std::filesystem::path& path, st
     return damaged(fmt::format("{} says complete but lacks summary.{}", path.string(), fmt::join(missing, ", summary.")));
   return r;
 }
+
+std::optional<CaseRecord> read_case_outcome(const std::filesystem::path& path)
+{
+  std::string why;
+  std::optional<CaseRecord> record = read_case_record(path, &why);
+  if (record || why.empty())
+    return record;
+  CaseRecord damaged;
+  damaged.status = "failed";
+  damaged.error = fmt::format("{}; --retry-failed runs it again (over its files)", why);
+  return damaged;
+}
 } // namespace shearbox

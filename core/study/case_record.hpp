@@ -35,4 +35,9 @@ void write_case_record(const std::filesystem::path& path, const CaseRecord& reco
 /// TOML, no status, or complete without every number of its summary. Then `why`, if given, says
 /// which (it is emptied when there is no file or the record is whole).
 std::optional<CaseRecord> read_case_record(const std::filesystem::path& path, std::string* why = nullptr);
+
+/// What a study makes of a case's status.toml: its record; one that cannot be used read as a
+/// failed case that says so (a study neither takes its numbers nor runs it again over its files
+/// unless failed cases are to be retried); nothing when the case never ended.
+std::optional<CaseRecord> read_case_outcome(const std::filesystem::path& path);
 } // namespace shearbox

@@ -75,7 +75,7 @@ void StudyIndex::write()
   {
     const StudyCase& c = cases[i];
     const CaseFiles files(case_directory(out, c));
-    auto record = read_case_record(files.record);
+    auto record = read_case_outcome(files.record);
     if (record && record->status == "complete") // of this study as it is now, not as it was
       if (const std::string& error = mismatch(i, record->finished); !error.empty())
       {

@@ -13,6 +13,9 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <optional>
+#include <utility>
+#include <vector>
 
 namespace shearbox
 {
@@ -111,9 +114,46 @@ std::vector<CaseResult> load_study_results(const fs::path& out)
   return cases;
 }
 
+namespace
+{
+/// The first two fields of a study.csv row (the index and the name); a field may be quoted, as
+/// the index quotes a name that holds a comma (a list value, "[0,0.002]").
+std::optional<std::pair<std::string, std::string>> index_and_name(const std::string& line)
+{
+  std::vector<std::string> fields;
+  std::size_t i = 0;
+  while (fields.size() < 2 && i <= line.size())
+  {
+    std::string field;
+    if (i < line.size() && line[i] == '"')
+    {
+      for (++i; i < line.size(); ++i)
+        if (line[i] == '"' && i + 1 < line.size() && line[i + 1] == '"')
+          field += line[++i];
+        else if (line[i] == '"')
+          break;
+        else
+          field += line[i];
+      if (i >= line.size())
+        return std::nullopt; // a quote never closed
+      ++i;
+    }
+    else
+      while (i < line.size() && line[i] != ',')
+        field += line[i++];
+    if (i < line.size() && line[i] != ',')
+      return std::nullopt;
+    fields.push_back(std::move(field));
+    ++i;
+  }
+  if (fields.size() < 2)
+    return std::nullopt;
+  return std::pair(fields[0], fields[1]);
+}
+} // namespace
+
 void keep_to_the_index(std::vector<CaseResult>& cases, const fs::path& out)
 {
-  // study.csv's first two columns are the index and the name; names are plain (no comma, no quote).
   std::ifstream in(out / "study.csv");
   std::string line;
   if (!std::getline(in, line) || line.rfind("index,name,", 0) != 0)
@@ -121,13 +161,11 @@ void keep_to_the_index(std::vector<CaseResult>& cases, const fs::path& out)
   std::map<std::string, std::size_t> place;
   while (std::getline(in, line))
   {
-    const auto a = line.find(','), b = a == std::string::npos ? a : line.find(',', a + 1);
-    if (b == std::string::npos)
-      return; // not an index this shearbox wrote: nothing is judged by it
-    const std::optional<double> k = parse_finite_number(line.substr(0, a));
+    const auto fields = index_and_name(line);
+    const std::optional<double> k = fields ? parse_finite_number(fields->first) : std::nullopt;
     if (!k || *k < 0)
-      return;
-    place[line.substr(a + 1, b - a - 1)] = static_cast<std::size_t>(*k);
+      return; // not an index this shearbox wrote: nothing is judged by it
+    place[fields->second] = static_cast<std::size_t>(*k);
   }
   for (CaseResult& c : cases)
     if (const auto it = place.find(c.name); it != place.end())

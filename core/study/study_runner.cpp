@@ -96,7 +96,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
   {
     const CaseFiles files(case_directory(o.out, cases.at(k)));
     CaseOutcome outcome{k, {}, false};
-    auto record = read_case_record(files.record);
+    auto record = read_case_outcome(files.record);
     bool another_configuration = false;
     // A finished case of another configuration (the study file was edited) is not this case:
     // refused, never taken for it and never overwritten.
