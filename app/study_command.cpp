@@ -194,9 +194,9 @@ int run_study_command(const StudyOptions& o)
   {
     end_line();
     if (r.status == "complete")
-      fmt::print(stderr, "{}case {} {}: complete in {}, peak tau/sigma_n {:.3f} at {:.2f} mm, residual {:.3f}\n", who,
-                 c.index, c.name, duration(r.wall_seconds), r.summary.peak_stress_ratio,
-                 1e3 * r.summary.peak_displacement, r.summary.residual_stress_ratio);
+      fmt::print(stderr, "{}case {} {}: complete{} in {}, peak tau/sigma_n {:.3f} at {:.2f} mm, residual {:.3f}\n", who,
+                 c.index, c.name, r.warnings.empty() ? "" : " (warned: see its log.txt)", duration(r.wall_seconds),
+                 r.summary.peak_stress_ratio, 1e3 * r.summary.peak_displacement, r.summary.residual_stress_ratio);
     else if (r.status == "failed")
       fmt::print(stderr, "{}case {} {}: FAILED: {}\n", who, c.index, c.name, r.error);
     else

@@ -413,8 +413,9 @@ TEST(StudyCli, ACaseThatWarnedSaysSoInTheIndexTheSummaryTheResultsAndTheReport)
   const TempDir dir;
   // Equilibration given 100 steps: it stops short of equilibrium, says so, and the case goes on.
   write(dir, "s.toml", study_text("s", short_cases + "specimen.max_equilibrium_steps = 100\n[[case]]\nname = \"hurried\"\n"));
-  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "-q"});
+  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
   ASSERT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"case 0 s/hurried: complete (warned: see its log.txt)"})) << shown(o);
   const std::string csv = read_file(dir / "out/study.csv");
   EXPECT_TRUE(mentions(csv, {"wall_seconds,warnings,error\n", "s/hurried,s,hurried,complete", "equilibration stopped after"})) << csv;
   EXPECT_TRUE(mentions(read_file(dir / "out/cases/s/hurried/log.txt"), {"warning: equilibration stopped after"}));

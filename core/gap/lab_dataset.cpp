@@ -3,6 +3,7 @@
 #include "io/lab_reference.hpp"
 #include "io/toml_value.hpp"
 #include "util/error.hpp"
+#include "util/parse_number.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -47,14 +48,8 @@ const std::set<std::string>& known_keys()
   return keys;
 }
 
-std::string lower(std::string text)
-{
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return text;
-}
-
 /// .csv in any case (spreadsheets on some systems write .CSV).
-bool is_csv(const fs::path& file) { return lower(file.extension().string()) == ".csv"; }
+bool is_csv(const fs::path& file) { return lowercase(file.extension().string()) == ".csv"; }
 
 struct Problems
 {
@@ -391,10 +386,10 @@ LabDataset read_lab_dataset(const fs::path& source)
         continue;
       if (entry.is_regular_file() && is_csv(entry.path()))
         csv.push_back(entry.path());
-      else if (name != "dataset.toml" && lower(name) == "dataset.toml" && !fs::exists(source / "dataset.toml"))
+      else if (name != "dataset.toml" && lowercase(name) == "dataset.toml" && !fs::exists(source / "dataset.toml"))
         problems.add(fmt::format("{}: not read; what the lab knows of its test is read from a file named "
                                  "exactly dataset.toml", entry.path().string()));
-      else if (name != "dataset.toml" && lower(name).rfind("dataset", 0) == 0 && lower(name).find(".toml") != std::string::npos)
+      else if (name != "dataset.toml" && lowercase(name).rfind("dataset", 0) == 0 && lowercase(name).find(".toml") != std::string::npos)
         lab.notes.push_back(fmt::format("{} is not read (only dataset.toml is)", entry.path().string()));
     }
     std::sort(csv.begin(), csv.end());

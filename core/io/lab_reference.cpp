@@ -34,12 +34,6 @@ std::vector<std::string> split_csv(const std::string& line)
 
 namespace
 {
-std::string lower(std::string text)
-{
-  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return text;
-}
-
 /// Why `line` is not a line of comma-separated text, or empty when it is.
 std::string not_text(const std::string& line)
 {
@@ -90,7 +84,7 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
       for (std::string name : fields)
       {
         for (const std::string& wanted : numeric) // Shear_Stress_kPa is shear_stress_kPa
-          if (name != wanted && lower(name) == lower(wanted))
+          if (name != wanted && lowercase(name) == lowercase(wanted))
             name = wanted;
         const bool wanted = !name.empty() && numeric.count(name) > 0;
         const bool first_of_its_name = !name.empty() && table.column.emplace(name, table.header.size()).second;

@@ -1,6 +1,8 @@
 #pragma once
 // Text to a finite number, all of it or nothing: "2.5", " 2.5 " -> 2.5; "2.5mm", "", "nan" -> nullopt.
 // std::from_chars ignores the C locale (a GUI may set LC_NUMERIC to one with a decimal comma).
+// With it, the two text helpers readers of numbers need: trimmed and lowercase.
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -8,6 +10,14 @@
 
 namespace shearbox
 {
+/// `text` in lower case (ASCII): "Shear_Stress_kPa" -> "shear_stress_kpa".
+inline std::string lowercase(std::string text)
+{
+  for (char& c : text)
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
 /// `text` without its leading and trailing blanks (spaces, tabs).
 inline std::string trimmed(const std::string& text)
 {
