@@ -476,3 +476,36 @@ TEST(Claims, LargerGrainsFluctuateAndDilateMore)
   EXPECT_EQ(judge(0.01, 1.5).verdict, "does not hold") << "x4 steadier than x3";
   EXPECT_EQ(judge(0.05, 1.1).verdict, "does not hold") << "dilation within the scatter";
 }
+
+TEST(Claims, WithAnUnscaledCaseX2MustDilateAsX1)
+{
+  const auto judge = [](double final_x2_mm)
+  {
+    std::vector<CaseResult> cases = calibration();
+    for (const auto& [scale, amplitude, final_mm] :
+         {std::tuple{1.0, 0.005, 1.0}, std::tuple{2.0, 0.02, final_x2_mm}, std::tuple{3.0, 0.05, 2.0}})
+    {
+      Made m;
+      m.figure = "11";
+      m.final_mm = final_mm;
+      m.set = {{"specimen.scale", scale}};
+      CaseResult c = made(m);
+      for (int k = 0; k <= 400; ++k)
+      {
+        CurvePoint p;
+        p.shear_displacement = 2e-5 * k;
+        p.normal_stress = 160e3;
+        p.shear_stress = 160e3 * (0.8 + amplitude * std::sin(k * 1.3));
+        c.curve.push_back(p);
+      }
+      cases.push_back(std::move(c));
+    }
+    return claim(judge_claims(cases, lab), 8);
+  };
+  const ClaimVerdict holds = judge(1.05);
+  EXPECT_EQ(holds.verdict, "holds");
+  const ClaimVerdict apart = judge(1.6);
+  EXPECT_EQ(apart.verdict, "does not hold");
+  EXPECT_NE(apart.findings.back().find("no: final dilation x2 1.600 mm against x1 1.000 mm"), std::string::npos)
+      << apart.findings.back();
+}

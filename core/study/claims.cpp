@@ -540,7 +540,9 @@ ClaimVerdict claim_8(const std::vector<CaseResult>& cases, const Scatter& s)
          fmt::format("final dilation x{:g} {:.3f} mm against x{:g} {:.3f} mm (must exceed it by a replicate difference, {:.3f} mm)",
                      g.back().first, 1e3 * last, g[g.size() - 2].first, 1e3 * before, 1e3 * single(s.dilation)));
   if (g.front().first == 1.0 && g.size() >= 3 && g[1].first == 2.0)
-    j.part(std::abs(final_dilation(g[0].second) - final_dilation(g[1].second)) <= single(s.dilation), "x2 dilates about as x1");
+    j.part(std::abs(final_dilation(g[0].second) - final_dilation(g[1].second)) <= single(s.dilation),
+           fmt::format("final dilation x2 {:.3f} mm against x1 {:.3f} mm (within a replicate difference, {:.3f} mm)",
+                       1e3 * final_dilation(g[1].second), 1e3 * final_dilation(g[0].second), 1e3 * single(s.dilation)));
   else
   {
     std::string scales;
