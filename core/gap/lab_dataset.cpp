@@ -37,7 +37,6 @@ std::size_t first_empty_line(const LabTable& table, const char* column)
   return 0;
 }
 
-
 /// What a lab can know of its own test: the apparatus, the grains, the state, the speed.
 const std::set<std::string>& known_keys()
 {

@@ -55,9 +55,12 @@ double mean_normal_stress(const std::vector<const LabTest*>& group);
 /// The normal stresses of the dataset's tests, ascending: each group's mean (lab_stress_groups).
 std::vector<double> lab_normal_stresses(const LabDataset& lab);
 
-/// Reads a lab folder (every *.csv in it, and dataset.toml if present) or one envelope CSV file.
-/// Throws ConfigError naming every problem found, one per line: no tests, a missing column,
-/// displacements that do not increase, values that look like metres instead of millimetres or
-/// pascals instead of kilopascals, a single normal stress, an unknown dataset.toml key.
+/// Reads a lab folder (every *.csv in it but hidden files, and dataset.toml if present) or one
+/// envelope CSV file. Throws ConfigError naming every problem found, one per line: no tests, a
+/// missing column or value, displacements that do not increase, the slips of unit and sign that
+/// would change what the model runs (metres, centimetres or micrometres for millimetres, pascals
+/// or megapascals for kilopascals, a shear counted negative, two stresses in one file, ...), a
+/// single normal stress, an unknown dataset.toml key (docs/gap.md, "The lab data", lists them).
+/// What is read but should be known goes to `notes`.
 LabDataset read_lab_dataset(const std::filesystem::path& source);
 } // namespace shearbox
