@@ -409,6 +409,7 @@ int gap(const GapCommandOptions& c)
   };
   std::signal(SIGINT, on_gap_interrupt);
   std::signal(SIGTERM, on_gap_interrupt);
+  std::signal(SIGHUP, on_gap_interrupt);
   GapDiagnosis g;
   const bool out_is_new = !fs::exists(out);
   try

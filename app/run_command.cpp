@@ -17,9 +17,15 @@
 
 #include <atomic>
 #include <chrono>
+#include <cerrno>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <memory>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 namespace shearbox::app
 {
@@ -146,9 +152,50 @@ int run_test(const RunOptions& o)
     fmt::print(stderr, "error: cannot create output directory {}: {}\n", dir.string(), ec.message());
     return file_error;
   }
+  // One run at a time into a folder, and a folder it can write into, both known before the run:
+  // two runs started at once would both pass the check above and one result would be lost.
+  const fs::path lock_file = dir / "run.lock";
+  const int lock = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock < 0)
+  {
+    fmt::print(stderr, "error: cannot write into {}: {}\n", dir.string(), std::strerror(errno));
+    return file_error;
+  }
+  struct HeldLock // held to the end of the run, and then removed: the folder keeps only the results
+  {
+    int fd;
+    fs::path file;
+    bool ours = false;
+    ~HeldLock()
+    {
+      if (ours)
+        ::unlink(file.c_str());
+      ::close(fd);
+    }
+  } held{lock, lock_file};
+  if (::flock(lock, LOCK_EX | LOCK_NB) == 0)
+    held.ours = true;
+  else
+  {
+    if (errno == EWOULDBLOCK)
+    {
+      fmt::print(stderr, "error: another shearbox run is writing into {} (it holds {}); wait for it, or give another "
+                         "--out\n", dir.string(), lock_file.string());
+      return file_error;
+    }
+    fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second run into it\n",
+               lock_file.string(), std::strerror(errno));
+    held.ours = true; // no lock to keep for another run: the file goes at the end all the same
+  }
+  if (const std::string why = refuse_existing(files, o); !why.empty()) // again: one may have ended meanwhile
+  {
+    fmt::print(stderr, "error: {}\n", why);
+    return file_error;
+  }
 
   std::signal(SIGINT, on_interrupt);
   std::signal(SIGTERM, on_interrupt);
+  std::signal(SIGHUP, on_interrupt); // a closed terminal or a dropped connection: a checkpoint too
   RunResult result;
   {
     TerminalProgress progress(o.quiet, &interrupt_requested);

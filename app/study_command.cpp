@@ -265,6 +265,7 @@ int run_study_command(const StudyOptions& o)
     }
   std::signal(SIGINT, on_study_interrupt);
   std::signal(SIGTERM, on_study_interrupt);
+  std::signal(SIGHUP, on_study_interrupt);
   if (!o.quiet && ranks.rank == 0)
     fmt::print(stderr, "study {}: {} cases{}, {} at a time, {} thread(s) each, into {}\n", spec.name, cases.size(),
                ranks.mpi ? fmt::format(" over {} ranks", ranks.size) : std::string(), run.jobs,

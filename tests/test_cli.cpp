@@ -24,6 +24,10 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 namespace
 {
 namespace fs = std::filesystem;
@@ -306,6 +310,20 @@ TEST_F(CliRun, RerunWithoutOverwriteIsRefusedAndLeavesTheFilesAlone)
   EXPECT_EQ(read_file(out() / "results.h5"), h5) << "results.h5 changed";
   EXPECT_EQ(read_file(out() / "curves.csv"), csv) << "curves.csv changed";
   EXPECT_LT(o.seconds, 5.0) << "the existing file must be detected before simulating";
+}
+
+TEST_F(CliRun, OneRunAtATimeIntoAFolder)
+{
+  fs::create_directories(dir_->path() / "busy");
+  const int held = ::open((dir_->path() / "busy" / "run.lock").c_str(), O_RDWR | O_CREAT, 0644); // as a running run holds it
+  ASSERT_GE(held, 0);
+  ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
+  const Outcome o = run_shearbox(dir_->path(), short_run("busy"));
+  ::close(held);
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "another shearbox run is writing into" })) << shown(o);
+  EXPECT_FALSE(fs::exists(dir_->path() / "busy" / "results.h5"));
+  EXPECT_LT(o.seconds, 5.0) << "refused before simulating";
 }
 
 TEST_F(CliRun, RerunWithOverwriteReplacesTheFiles)

@@ -5,6 +5,8 @@
 #include "io/results_file.hpp"
 
 #include <gtest/gtest.h>
+
+#include <fstream>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkPointData.h>
@@ -103,6 +105,13 @@ TEST(ParaViewExport, SecondExportNeedsOverwrite)
   // Nothing but the export is left behind (no temporary folder).
   for (const auto& entry : fs::directory_iterator(dir / "vtk"))
     EXPECT_NE(entry.path().filename().string().rfind(".export-tmp", 0), 0u) << entry.path();
+  // An earlier export of more snapshots: its numbered files beyond this one's would join the
+  // series ParaView reads, so --overwrite removes them, and nothing else.
+  std::ofstream(dir / "vtk" / "particles_050.vtp") << "an older export's";
+  std::ofstream(dir / "vtk" / "notes.txt") << "mine";
+  ASSERT_EQ(run_shearbox(dir.path(), {"export", fixture().string(), "--vtk", "vtk", "--overwrite"}).exit_code, 0);
+  EXPECT_FALSE(fs::exists(dir / "vtk" / "particles_050.vtp"));
+  EXPECT_TRUE(fs::exists(dir / "vtk" / "notes.txt"));
 }
 
 TEST(ParaViewExport, FileWithoutSnapshotsIsRefused)

@@ -17,7 +17,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
+#include <regex>
 
 namespace shearbox::paraview
 {
@@ -202,6 +204,8 @@ ExportReport export_snapshots(const std::vector<Snapshot>& snapshots, const fs::
 
   const fs::path temp = directory / fmt::format(".export-tmp-{}", getpid());
   fs::create_directories(temp, error);
+  if (error)
+    throw ExportError(fmt::format("cannot write into '{}': {}", directory.string(), error.message()));
   try
   {
     std::vector<std::pair<double, std::string>> particles, contacts, walls;
@@ -238,6 +242,14 @@ ExportReport export_snapshots(const std::vector<Snapshot>& snapshots, const fs::
     fs::remove_all(temp, error);
     throw ExportError(e.what());
   }
+  // An earlier export of more snapshots leaves numbered files beyond these: they would join the
+  // new ones in ParaView's file series, so --overwrite removes them (only files of the export's own names).
+  static const std::regex earlier(R"((particles|contacts|walls)_[0-9]{3,}\.vtp)");
+  if (overwrite)
+    for (const auto& entry : fs::directory_iterator(directory, error))
+      if (const std::string name = entry.path().filename().string();
+          std::regex_match(name, earlier) && std::find(names.begin(), names.end(), name) == names.end())
+        fs::remove(entry.path(), error);
   for (const auto& name : names)
   {
     fs::rename(temp / name, directory / name, error);
