@@ -5,6 +5,7 @@
 
 #include "protocol/direct_shear_protocol.hpp"
 #include "util/error.hpp"
+#include "util/parse_number.hpp"
 
 #include <fmt/format.h>
 
@@ -199,9 +200,15 @@ void add_bench_command(CLI::App& app, int& exit_code)
   CLI::App* cmd = app.add_subcommand("bench", "Measure throughput on a dense real-size packing (static cap and shearing)");
   cmd->add_option("-j,--threads", o->threads, "Worker threads (0 = all cores)");
   cmd->add_flag("--json", o->json, "Print one JSON object");
-  cmd->add_option("--steps", o->steps, "Timed steps for each phase")->check(CLI::PositiveNumber);
+  cmd->add_option("--steps", o->steps, "Timed steps for each phase (1 to 10^8)")->check(CLI::Range(std::int64_t(1), std::int64_t(100000000)));
   cmd->add_option("--scale", o->scale, "Particle scale factor (1 = real size, ~19 000 spheres)")->check(CLI::Range(1.0, 5.0));
-  cmd->add_option("--dt", o->time_step, "Time step at real size, s (scaled with --scale)")->check(CLI::PositiveNumber);
+  cmd->add_option("--dt", o->time_step, "Time step at real size, s (scaled with --scale; above 0, at most 1e-5)")
+    ->check(CLI::Validator(
+      [](std::string& text) -> std::string {
+        const auto value = parse_finite_number(text);
+        return value && *value > 0.0 && *value <= 1e-5 ? "" : "must be a time step above 0 and at most 1e-5 s";
+      },
+      "SECONDS"));
   cmd->add_flag("--compare-kernels", o->compare_kernels,
                 "Time the scalar and the vector kernels (AVX2, AVX-512 where the CPU has it) on one packing, alternating (JSON)");
   cmd->callback(
