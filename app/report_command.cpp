@@ -87,8 +87,6 @@ struct Figure
   std::string file, caption;
 };
 
-/// One PNG per panel of each study: tau and the vertical displacement against the displacement,
-/// one colour per series, a series' replicates as their mean and range in its colour.
 /// A name made of study and panel names as a file name inside the report's folder: letters,
 /// digits and _ - . + = kept, anything else (a space, a '/' of a hand-edited case.toml) an '_'.
 std::string file_name_of(std::string name)
@@ -105,6 +103,8 @@ std::string k_of(const CaseResult& c)
   return c.index == std::numeric_limits<std::size_t>::max() ? "?" : std::to_string(c.index);
 }
 
+/// One PNG per panel of each study: tau and the vertical displacement against the displacement,
+/// one colour per series, a series' replicates as their mean and range in its colour.
 std::vector<Figure> curve_figures(const std::vector<CaseResult>& cases, const fs::path& dir, std::vector<std::string>& problems)
 {
   std::vector<Figure> figures;

@@ -134,8 +134,7 @@ int run_study_command(const StudyOptions& o)
       const auto record = read_case_outcome(files.record);
       std::string status = record ? record->status : "pending";
       if (record && record->status == "complete") // as a run would judge it
-        if (const ResolvedCase r = resolve_case(c);
-            !finished_case_mismatch(files, r.parameters ? &*r.parameters : nullptr, r.error).empty())
+        if (!finished_case_mismatch(files, resolve_case(c)).empty())
           status = "complete for another configuration (a run refuses it)";
       fmt::print("{:4d}  {:<60} {}\n", c.index, c.name, status);
     }

@@ -445,30 +445,38 @@ TEST(Claims, FrictionSweepsNeedEveryPart)
   EXPECT_NE(late.findings.back().find("no: mean displacement at the peak"), std::string::npos);
 }
 
+namespace
+{
+/// Claim 8 judged on Fig. 11 cases beside the calibration: one per (scale, amplitude of the
+/// fluctuation of tau/sigma_n, final dilation in mm).
+ClaimVerdict judge_scales(const std::vector<std::tuple<double, double, double>>& scales)
+{
+  std::vector<CaseResult> cases = calibration();
+  for (const auto& [scale, amplitude, final_mm] : scales)
+  {
+    Made m;
+    m.figure = "11";
+    m.final_mm = final_mm;
+    m.set = {{"specimen.scale", scale}};
+    CaseResult c = made(m);
+    for (int k = 0; k <= 400; ++k)
+    {
+      CurvePoint p;
+      p.shear_displacement = 2e-5 * k;
+      p.normal_stress = 160e3;
+      p.shear_stress = 160e3 * (0.8 + amplitude * std::sin(k * 1.3));
+      c.curve.push_back(p);
+    }
+    cases.push_back(std::move(c));
+  }
+  return claim(judge_claims(cases, lab), 8);
+}
+} // namespace
+
 TEST(Claims, LargerGrainsFluctuateAndDilateMore)
 {
   const auto judge = [](double amplitude_x4, double final_x4_mm)
-  {
-    std::vector<CaseResult> cases = calibration();
-    for (const auto& [scale, amplitude, final_mm] : {std::tuple{3.0, 0.02, 1.0}, std::tuple{4.0, amplitude_x4, final_x4_mm}})
-    {
-      Made m;
-      m.figure = "11";
-      m.final_mm = final_mm;
-      m.set = {{"specimen.scale", scale}};
-      CaseResult c = made(m);
-      for (int k = 0; k <= 400; ++k)
-      {
-        CurvePoint p;
-        p.shear_displacement = 2e-5 * k;
-        p.normal_stress = 160e3;
-        p.shear_stress = 160e3 * (0.8 + amplitude * std::sin(k * 1.3));
-        c.curve.push_back(p);
-      }
-      cases.push_back(std::move(c));
-    }
-    return claim(judge_claims(cases, lab), 8);
-  };
+  { return judge_scales({{3.0, 0.02, 1.0}, {4.0, amplitude_x4, final_x4_mm}}); };
   const ClaimVerdict holds = judge(0.05, 1.5);
   EXPECT_EQ(holds.verdict, "holds");
   EXPECT_NE(holds.findings.back().find("proxy: the scales run are x3, x4"), std::string::npos)
@@ -480,28 +488,7 @@ TEST(Claims, LargerGrainsFluctuateAndDilateMore)
 TEST(Claims, WithAnUnscaledCaseX2MustDilateAsX1)
 {
   const auto judge = [](double final_x2_mm)
-  {
-    std::vector<CaseResult> cases = calibration();
-    for (const auto& [scale, amplitude, final_mm] :
-         {std::tuple{1.0, 0.005, 1.0}, std::tuple{2.0, 0.02, final_x2_mm}, std::tuple{3.0, 0.05, 2.0}})
-    {
-      Made m;
-      m.figure = "11";
-      m.final_mm = final_mm;
-      m.set = {{"specimen.scale", scale}};
-      CaseResult c = made(m);
-      for (int k = 0; k <= 400; ++k)
-      {
-        CurvePoint p;
-        p.shear_displacement = 2e-5 * k;
-        p.normal_stress = 160e3;
-        p.shear_stress = 160e3 * (0.8 + amplitude * std::sin(k * 1.3));
-        c.curve.push_back(p);
-      }
-      cases.push_back(std::move(c));
-    }
-    return claim(judge_claims(cases, lab), 8);
-  };
+  { return judge_scales({{1.0, 0.005, 1.0}, {2.0, 0.02, final_x2_mm}, {3.0, 0.05, 2.0}}); };
   const ClaimVerdict holds = judge(1.05);
   EXPECT_EQ(holds.verdict, "holds");
   const ClaimVerdict apart = judge(1.6);

@@ -32,15 +32,15 @@ CaseFiles::CaseFiles(const fs::path& case_dir)
 {
 }
 
-std::string finished_case_mismatch(const CaseFiles& files, const Parameters* wanted, const std::string& invalid)
+std::string finished_case_mismatch(const CaseFiles& files, const ResolvedCase& wanted)
 {
   std::vector<std::string> differ;
-  if (wanted == nullptr)
-    differ = {fmt::format("the study's configuration of it is invalid: {}", invalid)};
+  if (!wanted.parameters)
+    differ = {fmt::format("the study's configuration of it is invalid: {}", wanted.error)};
   else
     try
     {
-      differ = differing_parameters(load_config(files.config), *wanted);
+      differ = differing_parameters(load_config(files.config), *wanted.parameters);
     }
     catch (const ConfigError& e)
     {

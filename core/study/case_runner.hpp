@@ -22,8 +22,8 @@ struct CaseFiles
 
 /// Why the finished case in `files` is not the case the study now describes (its file was edited
 /// since it ran), as an error naming the directory and what differs; empty when it is that case.
-/// `wanted` is the study's configuration of it, or null when that is invalid (`invalid` says why).
-std::string finished_case_mismatch(const CaseFiles& files, const Parameters* wanted, const std::string& invalid);
+/// `wanted` is the study's configuration of it (or why that is invalid).
+std::string finished_case_mismatch(const CaseFiles& files, const ResolvedCase& wanted);
 
 /// Writes files.description (case.toml), what the report needs to place a case: index, name,
 /// study, [[case]] name, figure, panel_by, series_by and the varied values. Left alone when it

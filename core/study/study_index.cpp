@@ -45,8 +45,7 @@ const std::string& StudyIndex::mismatch(std::size_t i, const std::string& finish
   if (!when || *when != finished)
   {
     const CaseFiles files(case_directory(out_, cases_[i]));
-    const ResolvedCase& wanted = wanted_[i];
-    why = finished_case_mismatch(files, wanted.parameters ? &*wanted.parameters : nullptr, wanted.error);
+    why = finished_case_mismatch(files, wanted_[i]);
     when = finished;
   }
   return why;

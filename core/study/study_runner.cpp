@@ -102,9 +102,7 @@ std::vector<CaseOutcome> run_study(const std::vector<StudyCase>& cases, const St
     // refused, never taken for it and never overwritten.
     if (record && record->status == "complete")
     {
-      const ResolvedCase& r = resolved.at(k);
-      if (std::string error = finished_case_mismatch(files, r.parameters ? &*r.parameters : nullptr, r.error);
-          !error.empty())
+      if (std::string error = finished_case_mismatch(files, resolved.at(k)); !error.empty())
       {
         another_configuration = true;
         record->status = "failed";
