@@ -2,7 +2,7 @@
 # figure export and a launcher for the desktop app).
 add_executable(shearbox main.cpp run_command.cpp info_command.cpp bench_command.cpp
   params_command.cpp study_command.cpp study_progress_line.cpp gap_command.cpp terminal_progress.cpp
-  error_exit_code.cpp)
+  error_exit_code.cpp folder_lock.cpp)
 target_link_libraries(shearbox PRIVATE shearbox_core CLI11::CLI11)
 # MPI (OpenMPI from Debian) lets `mpirun -np N shearbox study` share a study's cases over ranks.
 if(MPI_CXX_FOUND)

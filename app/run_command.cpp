@@ -3,6 +3,7 @@
 // (--resume) after Ctrl-C, kill -9 or a power cut.
 #include "commands.hpp"
 #include "error_exit_code.hpp"
+#include "folder_lock.hpp"
 #include "terminal_progress.hpp"
 
 #include "io/checkpoint_file.hpp"
@@ -17,15 +18,10 @@
 
 #include <atomic>
 #include <chrono>
-#include <cerrno>
 #include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <memory>
 
-#include <fcntl.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 namespace shearbox::app
 {
@@ -154,39 +150,22 @@ int run_test(const RunOptions& o)
   }
   // One run at a time into a folder, and a folder it can write into, both known before the run:
   // two runs started at once would both pass the check above and one result would be lost.
-  const fs::path lock_file = dir / "run.lock";
-  const int lock = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (lock < 0)
+  FolderLock lock(dir / "run.lock", false);
+  lock.remove_at_end(); // the folder keeps only the results
+  if (lock.state() == FolderLock::State::cannot_open)
   {
-    fmt::print(stderr, "error: cannot write into {}: {}\n", dir.string(), std::strerror(errno));
+    fmt::print(stderr, "error: cannot write into {}: {}\n", dir.string(), lock.why());
     return file_error;
   }
-  struct HeldLock // held to the end of the run, and then removed: the folder keeps only the results
+  if (lock.state() == FolderLock::State::busy)
   {
-    int fd;
-    fs::path file;
-    bool ours = false;
-    ~HeldLock()
-    {
-      if (ours)
-        ::unlink(file.c_str());
-      ::close(fd);
-    }
-  } held{lock, lock_file};
-  if (::flock(lock, LOCK_EX | LOCK_NB) == 0)
-    held.ours = true;
-  else
-  {
-    if (errno == EWOULDBLOCK)
-    {
-      fmt::print(stderr, "error: another shearbox run is writing into {} (it holds {}); wait for it, or give another "
-                         "--out\n", dir.string(), lock_file.string());
-      return file_error;
-    }
-    fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second run into it\n",
-               lock_file.string(), std::strerror(errno));
-    held.ours = true; // no lock to keep for another run: the file goes at the end all the same
+    fmt::print(stderr, "error: another shearbox run is writing into {} (it holds {}); wait for it, or give another "
+                       "--out\n", dir.string(), lock.file().string());
+    return file_error;
   }
+  if (lock.state() == FolderLock::State::unsupported)
+    fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second run into it\n",
+               lock.file().string(), lock.why());
   if (const std::string why = refuse_existing(files, o); !why.empty()) // again: one may have ended meanwhile
   {
     fmt::print(stderr, "error: {}\n", why);

@@ -4,6 +4,7 @@
 #include "commands.hpp"
 #include "whole_number_check.hpp"
 #include "error_exit_code.hpp"
+#include "folder_lock.hpp"
 #include "study_progress_line.hpp"
 
 #include "study/case_record.hpp"
@@ -16,15 +17,12 @@
 #include <fmt/format.h>
 
 #include <atomic>
-#include <cerrno>
 #include <csignal>
 #include <cstdlib>
-#include <cstring>
 #include <mutex>
+#include <optional>
 #include <thread>
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #ifdef SHEARBOX_HAVE_MPI
@@ -229,27 +227,24 @@ int run_study_command(const StudyOptions& o)
   // a batch array (--case) share the folder, as MPI ranks do (rank 0 holds the lock for them); a
   // file system without locks (some cluster mounts) runs unlocked, with a warning.
   int locked = ok;
+  std::optional<FolderLock> lock;
   if (ranks.rank == 0)
   {
-    const fs::path lock_file = out / "study.lock";
-    const int lock = ::open(lock_file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644); // held to the end
-    if (lock < 0)
+    lock.emplace(out / "study.lock", !o.only.empty());
+    if (lock->state() == FolderLock::State::cannot_open)
     {
-      fmt::print(stderr, "error: cannot write into {}: {}\n", out.string(), std::strerror(errno));
+      fmt::print(stderr, "error: cannot write into {}: {}\n", out.string(), lock->why());
       locked = file_error;
     }
-    else if (::flock(lock, (o.only.empty() ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0)
+    else if (lock->state() == FolderLock::State::busy)
     {
-      if (errno == EWOULDBLOCK)
-      {
-        fmt::print(stderr, "error: another shearbox study is running into {} (it holds {}); wait for it to end, or give "
-                           "another --out\n", out.string(), lock_file.string());
-        locked = file_error;
-      }
-      else
-        fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second study into it\n",
-                   lock_file.string(), std::strerror(errno));
+      fmt::print(stderr, "error: another shearbox study is running into {} (it holds {}); wait for it to end, or give "
+                         "another --out\n", out.string(), lock->file().string());
+      locked = file_error;
     }
+    else if (lock->state() == FolderLock::State::unsupported)
+      fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second study into it\n",
+                 lock->file().string(), lock->why());
   }
   if (ranks.worst(locked) != ok) // every rank stops, not only rank 0
     return file_error;
