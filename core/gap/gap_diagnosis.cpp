@@ -686,7 +686,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
 
   // Each stress is its tests' mean to 0.1 kPa (three digits below 10 kPa: 6.25 kPa), so that labs
   // whose servo held 39.98 and 40.02 kPa share a signature and a low stress keeps its name.
-  for (const auto& group : lab_stress_groups(g.lab))
+  const auto stress_groups = lab_stress_groups(g.lab);
+  for (const auto& group : stress_groups)
   {
     const double mean = mean_normal_stress(group);
     const double unit = std::min(100.0, std::pow(10.0, std::floor(std::log10(mean)) - 2.0));
@@ -705,16 +706,13 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
   for (std::size_t i = 1; i + 1 < ns; i += 2)
     g.held_out[i] = true;
 
-  {
-    const auto groups = lab_stress_groups(g.lab);
-    std::vector<std::string> at;
-    for (std::size_t i = 0; i < ns; ++i)
-      at.push_back(fmt::format("{:g} kPa{}{}", g.stresses[i] / 1e3,
-                               groups[i].size() > 1 ? fmt::format(" ({} tests)", groups[i].size()) : "",
-                               g.held_out[i] ? " held out" : ""));
-    say(o, fmt::format("lab: {} {} at {}; compared over {:g} mm", g.lab.tests.size(),
-                       g.lab.envelope_only ? "envelope points" : "tests", fmt::join(at, ", "), 1e3 * g.shear_distance));
-  }
+  std::vector<std::string> read_at; // what the diagnosis read, said before anything runs
+  for (std::size_t i = 0; i < ns; ++i)
+    read_at.push_back(fmt::format("{:g} kPa{}{}", g.stresses[i] / 1e3,
+                                  stress_groups[i].size() > 1 ? fmt::format(" ({} tests)", stress_groups[i].size()) : "",
+                                  g.held_out[i] ? " held out" : ""));
+  say(o, fmt::format("lab: {} {} at {}; compared over {:g} mm", g.lab.tests.size(),
+                     g.lab.envelope_only ? "envelope points" : "tests", fmt::join(read_at, ", "), 1e3 * g.shear_distance));
   SignatureRequest request{model, g.stresses, o.seeds, o.probe_seeds, candidates};
   g.signature_dir = o.cache / signature_key(request);
   g.seeds = o.seeds.size();
