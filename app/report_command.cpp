@@ -310,11 +310,12 @@ int report(const ReportOptions& o)
   }
 
   page << "<h2>Claims of the reference study</h2>\n";
+  const std::string scales = scales_text(scatter.scales);
   page << fmt::format("<p>Replicate scatter (pooled standard deviation over the packing seeds of the calibration cases, "
-                      "{} normal stresses): peak tau/sigma_n {:.3f}, residual {:.3f}, displacement at the peak {:.2f} mm, "
+                      "{} normal stresses, grains at {}): peak tau/sigma_n {:.3f}, residual {:.3f}, displacement at the peak {:.2f} mm, "
                       "contraction {:.3f} mm, final dilation {:.3f} mm. A difference between two single runs counts "
                       "beyond 2&radic;2 of these.</p>\n",
-                      scatter.replicate_groups, scatter.peak, scatter.residual, 1e3 * scatter.peak_displacement,
+                      scatter.replicate_groups, scales.empty() ? "-" : scales, scatter.peak, scatter.residual, 1e3 * scatter.peak_displacement,
                       1e3 * scatter.contraction, 1e3 * scatter.dilation);
   page << "<table><tr><th>claim</th><th class=l>statement</th><th>verdict</th><th class=l>criterion and findings</th></tr>\n";
   for (const ClaimVerdict& v : claims)

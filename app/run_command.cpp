@@ -102,7 +102,7 @@ RunCheckpoint checkpoint_to_resume(const RunFiles& files, const Parameters& requ
   if (!fs::exists(files.checkpoint))
     throw ResultsFileError(fmt::format(
       "no checkpoint to resume in {} (the run finished, or stopped before its first checkpoint: "
-      "one is written every output.checkpoint_interval seconds and at Ctrl-C)",
+      "one is written every output.checkpoint_interval seconds and at Ctrl-C, none when it is 0)",
       files.checkpoint.parent_path().string()));
   RunCheckpoint c = read_checkpoint(files.checkpoint);
   const std::vector<std::string> differ = differing_parameters(c.parameters, requested);
@@ -287,7 +287,7 @@ void add_run_command(CLI::App& app, int& exit_code)
   cmd->add_option("-j,--threads", o->threads, "Worker threads (0 = all cores); same as --set solver.threads=N");
   cmd->add_flag("-q,--quiet", o->quiet, "No progress line");
   cmd->footer(parameter_help() +
-              "\nExit status: 0 complete, 1 bad configuration, 2 simulation diverged, 3 file problem, 130 interrupted (Ctrl-C: results so far and a checkpoint are saved).");
+              "\nExit status: 0 complete, 1 bad configuration, 2 simulation diverged, 3 file problem, 130 interrupted (Ctrl-C: the results so far are saved, and a checkpoint unless output.checkpoint_interval = 0).");
   cmd->callback([o, &exit_code] { exit_code = run_test(*o); });
 }
 } // namespace shearbox::app

@@ -90,6 +90,47 @@ TEST(Claims, ReplicateScatterIsThePooledStandardDeviationOverSeeds)
   EXPECT_NEAR(s.dilation, 0.1e-3 / std::sqrt(2.0), 1e-15);
 }
 
+TEST(Claims, SeedsAreReplicatesOnlyAtOneGrainScaleAndASweepAtAnotherSaysSo)
+{
+  // Seed 1 at x3 and seed 2 at x1 at each stress: no two runs of one setting, so no scatter.
+  std::vector<CaseResult> mixed = calibration();
+  for (std::size_t k = 0; k < mixed.size(); ++k)
+    mixed[k].parameters.set("specimen.scale", k % 2 == 0 ? 3.0 : 1.0);
+  EXPECT_EQ(replicate_scatter(mixed).replicate_groups, 0);
+
+  std::vector<CaseResult> x3 = calibration();
+  for (CaseResult& c : x3)
+    c.parameters.set("specimen.scale", 3.0);
+  const Scatter s = replicate_scatter(x3);
+  EXPECT_EQ(s.scales, std::vector<double>{3.0});
+  EXPECT_NEAR(s.peak, 0.05 / std::sqrt(2.0), 1e-12);
+
+  const auto note_on_8b = [&](double sweep_scale)
+  {
+    std::vector<CaseResult> cases = x3;
+    for (const double mu_r : {0.1, 0.5, 0.9})
+    {
+      Made m;
+      m.figure = "8b";
+      m.peak = 0.8 + 0.5 * mu_r;
+      m.residual = 0.6;
+      m.final_mm = 0.5 + mu_r;
+      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r}, {"specimen.scale", sweep_scale}};
+      cases.push_back(made(m));
+    }
+    const ClaimVerdict v = claim(judge_claims(cases, lab), 5);
+    EXPECT_EQ(v.verdict, "holds") << "a note is no part of the verdict";
+    for (const std::string& f : v.findings)
+      if (mentions_text(f, "note: "))
+        return f;
+    return std::string();
+  };
+  EXPECT_EQ(note_on_8b(3.0), "");
+  const std::string note = note_on_8b(1.0);
+  EXPECT_TRUE(mentions_text(note, "calibration cases at x3")) << note;
+  EXPECT_TRUE(mentions_text(note, "these cases are at x1, a scale whose scatter is not measured here")) << note;
+}
+
 TEST(Claims, TheSpeedCheckPairsEachFastCaseWithTheCalibrationCaseOfItsStressAndPacking)
 {
   std::vector<CaseResult> cases = calibration(0.77);

@@ -47,6 +47,7 @@ double residual(const CaseResult* c) { return summary(c).residual_stress_ratio; 
 double contraction(const CaseResult* c) { return summary(c).max_contraction; }
 double final_dilation(const CaseResult* c) { return summary(c).final_vertical_displacement; }
 double peak_at(const CaseResult* c) { return summary(c).peak_displacement; }
+double grain_scale(const CaseResult* c) { return as_number(c->value("specimen.scale")); }
 
 /// A case whose curve numbers are the means over `runs` (the replicates of one setting: its packing
 /// seeds), with the first run's settings; the run itself where there is one.
@@ -160,6 +161,24 @@ std::map<double, std::vector<const CaseResult*>> by_stress(const std::vector<con
 }
 
 std::string kpa(double pa) { return fmt::format("{:g} kPa", pa / 1e3); }
+
+/// Says so where a figure's cases are at another grain scale than the calibration replicates its
+/// limits come from: the scatter, and so what counts as a trend, depends on the grain scale.
+void note_scatter_scale(Judge& j, const Scatter& s, const std::vector<const CaseResult*>& g)
+{
+  std::vector<double> judged;
+  for (const CaseResult* c : g)
+    if (std::find(judged.begin(), judged.end(), grain_scale(c)) == judged.end())
+      judged.push_back(grain_scale(c));
+  std::sort(judged.begin(), judged.end());
+  if (judged.empty() || judged == s.scales)
+    return;
+  const bool measured = std::includes(s.scales.begin(), s.scales.end(), judged.begin(), judged.end());
+  j.v.findings.push_back(fmt::format("note: the limits {} the replicate scatter of calibration cases at {}; these "
+                                     "cases are at {}{}",
+                                     measured ? "pool" : "come from", scales_text(s.scales), scales_text(judged),
+                                     measured ? "" : ", a scale whose scatter is not measured here"));
+}
 } // namespace
 
 Scatter replicate_scatter(const std::vector<CaseResult>& cases)
@@ -171,11 +190,17 @@ Scatter replicate_scatter(const std::vector<CaseResult>& cases)
     int groups = 0;
   };
   std::map<std::string, Sum> sums;
-  for (const auto& [stress, g] : by_stress(figure(cases, "5")))
+  // Seeds are replicates only at one stress and one grain scale: up-scaled grains scatter more.
+  std::map<std::pair<double, double>, std::vector<const CaseResult*>> groups;
+  for (const CaseResult* c : figure(cases, "5"))
+    groups[{as_number(c->value("test.normal_stress")), grain_scale(c)}].push_back(c);
+  for (const auto& [place, g] : groups)
   {
     if (g.size() < 2)
       continue;
     ++s.replicate_groups;
+    if (std::find(s.scales.begin(), s.scales.end(), place.second) == s.scales.end())
+      s.scales.push_back(place.second);
     const auto add = [&](const char* name, double (*metric)(const CaseResult*))
     {
       const double m = mean_of(g, metric);
@@ -201,7 +226,16 @@ Scatter replicate_scatter(const std::vector<CaseResult>& cases)
   s.contraction = pooled("contraction");
   s.dilation = pooled("dilation");
   s.dilation_rate = pooled("dilation_rate");
+  std::sort(s.scales.begin(), s.scales.end());
   return s;
+}
+
+std::string scales_text(const std::vector<double>& scales)
+{
+  std::string out;
+  for (const double x : scales)
+    out += fmt::format("{}x{:g}", out.empty() ? "" : ", ", x);
+  return out;
 }
 
 double stress_ratio_fluctuation(const std::vector<CurvePoint>& curve)
@@ -389,6 +423,7 @@ ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& s)
     j.evidence(fmt::format("mu_r={:g}_peak", x), peak(c));
     j.evidence(fmt::format("mu_r={:g}_residual", x), residual(c));
   }
+  note_scatter_scale(j, s, figure(cases, "8a"));
   return j.done();
 }
 
@@ -413,6 +448,7 @@ ClaimVerdict claim_5(const std::vector<CaseResult>& cases, const Scatter& s)
          fmt::format("final dilation {} mm (step {:.3f} mm)", sweep_text(g, final_dilation, 1e3), 1e3 * single(s.dilation)));
   for (const auto& [x, c] : g)
     j.evidence(fmt::format("mu_r={:g}_peak", x), peak(c));
+  note_scatter_scale(j, s, figure(cases, "8b"));
   return j.done();
 }
 
@@ -457,6 +493,8 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
          fmt::format("mean displacement at the peak {:.2f} mm at mu_r 0.6 against {:.2f} mm at mu_r 0.2", 1e3 * pb, 1e3 * pa));
   j.evidence("peak_displacement_mm_mu_r_0.2", 1e3 * pa);
   j.evidence("peak_displacement_mm_mu_r_0.6", 1e3 * pb);
+  ga.insert(ga.end(), gb.begin(), gb.end());
+  note_scatter_scale(j, s, ga);
   return j.done();
 }
 
@@ -506,6 +544,7 @@ ClaimVerdict claim_7(const std::vector<CaseResult>& cases, const Scatter& s)
            summary(medium).max_dilation_rate > summary(loose).max_dilation_rate,
          fmt::format("steepest dilation rate {:.3f}, {:.3f}, {:.3f}", summary(dense).max_dilation_rate,
                      summary(medium).max_dilation_rate, summary(loose).max_dilation_rate));
+  note_scatter_scale(j, s, g);
   return j.done();
 }
 
@@ -545,10 +584,10 @@ ClaimVerdict claim_8(const std::vector<CaseResult>& cases, const Scatter& s)
                        1e3 * final_dilation(g[1].second), 1e3 * final_dilation(g[0].second), 1e3 * single(s.dilation)));
   else
   {
-    std::string scales;
+    std::vector<double> scales;
     for (const auto& [x, c] : g)
-      scales += fmt::format("{}x{:g}", scales.empty() ? "" : ", ", x);
-    j.v.findings.push_back("proxy: the scales run are " + scales +
+      scales.push_back(x);
+    j.v.findings.push_back("proxy: the scales run are " + scales_text(scales) +
                            "; the x2-as-unscaled part needs x1, x2 and x3 and is not tested");
   }
   return j.done();

@@ -23,16 +23,21 @@ struct ClaimVerdict
 };
 
 /// The replicate scatter: the pooled standard deviation of each curve number over the packing
-/// seeds of the calibration cases (figure "5") at each normal stress; 0 where there are none.
+/// seeds of the calibration cases (figure "5") at each normal stress and grain scale; 0 where
+/// there are none.
 struct Scatter
 {
   double peak = 0.0, residual = 0.0, softening = 0.0; ///< tau / sigma_n
   double peak_displacement = 0.0;                     ///< m
   double contraction = 0.0, dilation = 0.0;           ///< m (max contraction, final vertical displacement)
   double dilation_rate = 0.0;
-  int replicate_groups = 0; ///< normal stresses with two or more complete seeds
+  int replicate_groups = 0;  ///< normal stresses (and scales) with two or more complete seeds
+  std::vector<double> scales; ///< the grain scales (specimen.scale) of those groups, ascending
 };
 Scatter replicate_scatter(const std::vector<CaseResult>& cases);
+
+/// Grain scales as a reader writes them: "x1, x3".
+std::string scales_text(const std::vector<double>& scales);
 
 /// How much tau / sigma_n wanders about its own 1 mm running mean over the shear (its RMS): the
 /// fluctuation the reference sees grow with larger grains.
