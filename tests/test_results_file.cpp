@@ -1,5 +1,6 @@
 // Results file: HDF5 round trip, atomic writing, overwrite rule, damaged files, the CSV curves and
 // several writers and readers in one process.
+#include "io/hdf5_attributes.hpp"
 #include "io/results_file.hpp"
 #include "util/error.hpp"
 
@@ -575,6 +576,34 @@ TEST_F(ResultsFileTest, SnapshotArrayOfWrongLengthIsAnError)
   }
   const std::string message = error_message([&] { read_results(path); });
   EXPECT_NE(message.find("/snapshots/0001"), std::string::npos) << message;
+}
+
+TEST_F(ResultsFileTest, ASnapshotWithANaNTimeOrOutOfOrderIsAnError)
+{
+  const fs::path path = file("results.h5");
+  write_results(path, make_result(), false);
+  const auto with_attribute = [&](const char* snapshot, const char* name, double value)
+  {
+    const fs::path changed = file(std::string("changed_") + name + ".h5");
+    fs::copy_file(path, changed, fs::copy_options::overwrite_existing);
+    {
+      H5::H5File h5(changed.string(), H5F_ACC_RDWR);
+      H5::Group g = h5.openGroup(std::string("snapshots/") + snapshot);
+      g.removeAttr(name);
+      if (std::string(name) == "step")
+        hdf5::write_int_attr(g, name, std::int64_t(value));
+      else
+        hdf5::write_real_attr(g, name, value);
+    }
+    return error_message([&] { read_results(changed); });
+  };
+  const std::string nan = with_attribute("0001", "shear_displacement", std::nan(""));
+  EXPECT_NE(nan.find("/snapshots/0001"), std::string::npos) << nan;
+  EXPECT_NE(nan.find("shear_displacement"), std::string::npos) << nan;
+  const std::string order = with_attribute("0000", "step", 1e6); // later than snapshot 0001's 700
+  EXPECT_NE(order.find("out of order"), std::string::npos) << order;
+  EXPECT_NE(order.find("/snapshots/0001 (step 700"), std::string::npos) << order;
+  EXPECT_NO_THROW(read_results(path));
 }
 
 TEST_F(ResultsFileTest, MissingDatasetIsAnError)

@@ -55,6 +55,9 @@ std::string snapshot_problem(const Snapshot& snapshot)
       return problem;
 
   // Values a figure or a measure would draw from: a damaged file must not give a picture.
+  if (!(std::isfinite(snapshot.time) && snapshot.time >= 0.0) || !std::isfinite(snapshot.shear_displacement))
+    return fmt::format("its time ({} s) or shear_displacement ({} m) is not a finite number, or the time is negative",
+                       snapshot.time, snapshot.shear_displacement);
   for (std::size_t i = 0; i < particles; ++i)
   {
     if (!(std::isfinite(snapshot.radius[i]) && snapshot.radius[i] > 0.0))
