@@ -376,6 +376,22 @@ TEST(UnitWarnings, EachSuspiciousValueIsReportedOnceAndTypicalValuesAreNot)
   EXPECT_TRUE(mentions(warnings[1], { "test.snapshot_displacements", "millimetres" }));
 }
 
+TEST(UnitWarnings, ABoxOfAHandfulOfGrainsIsFlagged)
+{
+  Parameters p;
+  for (const char* key : { "box.length", "box.width", "box.height" })
+    p.set(key, 6e-3); // every value usual, but about 48 grains of the reference sand
+  p.set("test.shear_displacement", 2e-3);
+  p.set("test.snapshot_displacements", std::vector<double>{ 0.0, 2e-3 });
+  EXPECT_NO_THROW(p.validate());
+  const std::vector<std::string> warnings = p.unit_warnings();
+  ASSERT_EQ(warnings.size(), 1U);
+  EXPECT_TRUE(mentions(warnings[0], { "about 48 grains", "too few" })) << warnings[0];
+  p.set("box.length", 20e-3);
+  p.set("box.width", 20e-3);
+  EXPECT_EQ(p.unit_warnings(), std::vector<std::string>{}); // about 530
+}
+
 // ---------------------------------------------------------------------------------------------
 // Cross-parameter checks of validate()
 

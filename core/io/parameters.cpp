@@ -612,6 +612,12 @@ std::vector<std::string> Parameters::unit_warnings() const
         break;
       }
   }
+  // Each value may be usual and the box still hold a handful of grains, which is no sand.
+  if (const double grains = expected_grains(*this); warnings.empty() && grains > 0.0 && grains < 100.0)
+    warnings.push_back(fmt::format("the box would hold only about {:.0f} grains (the reference's holds about 19 000, "
+                                   "x3 grains about 700): too few to form a shear band; check specimen.scale, the "
+                                   "diameters and the box",
+                                   grains));
   return warnings;
 }
 
