@@ -90,24 +90,35 @@ TEST(Claims, ReplicateScatterIsThePooledStandardDeviationOverSeeds)
   EXPECT_NEAR(s.dilation, 0.1e-3 / std::sqrt(2.0), 1e-15);
 }
 
-TEST(Claims, SeedsAreReplicatesOnlyAtOneGrainScaleAndASweepAtAnotherSaysSo)
+TEST(Claims, SeedsAreReplicatesOnlyAtOneGrainScaleAndASweepIsJudgedByItsOwnScale)
 {
+  const auto at_scale = [](std::vector<CaseResult> cases, double scale)
+  {
+    for (CaseResult& c : cases)
+      c.parameters.set("specimen.scale", scale);
+    return cases;
+  };
   // Seed 1 at x3 and seed 2 at x1 at each stress: no two runs of one setting, so no scatter.
   std::vector<CaseResult> mixed = calibration();
   for (std::size_t k = 0; k < mixed.size(); ++k)
     mixed[k].parameters.set("specimen.scale", k % 2 == 0 ? 3.0 : 1.0);
   EXPECT_EQ(replicate_scatter(mixed).replicate_groups, 0);
+  for (const int k : {1, 2, 3})
+  {
+    const ClaimVerdict v = claim(judge_claims(mixed, lab), k);
+    EXPECT_EQ(v.verdict, "not run");
+    EXPECT_TRUE(mentions_text(v.findings.back(), "two or more grain scales (x1, x3)")) << v.findings.back();
+  }
 
-  std::vector<CaseResult> x3 = calibration();
-  for (CaseResult& c : x3)
-    c.parameters.set("specimen.scale", 3.0);
+  const std::vector<CaseResult> x3 = at_scale(calibration(), 3.0);
   const Scatter s = replicate_scatter(x3);
   EXPECT_EQ(s.scales, std::vector<double>{3.0});
   EXPECT_NEAR(s.peak, 0.05 / std::sqrt(2.0), 1e-12);
 
-  const auto note_on_8b = [&](double sweep_scale)
+  // Figure 8b at `sweep_scale` (one of them at `odd_scale`), beside the calibration `base`.
+  const auto judge_8b = [&](const std::vector<CaseResult>& base, double sweep_scale, double odd_scale)
   {
-    std::vector<CaseResult> cases = x3;
+    std::vector<CaseResult> cases = base;
     for (const double mu_r : {0.1, 0.5, 0.9})
     {
       Made m;
@@ -115,20 +126,57 @@ TEST(Claims, SeedsAreReplicatesOnlyAtOneGrainScaleAndASweepAtAnotherSaysSo)
       m.peak = 0.8 + 0.5 * mu_r;
       m.residual = 0.6;
       m.final_mm = 0.5 + mu_r;
-      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r}, {"specimen.scale", sweep_scale}};
+      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r},
+               {"specimen.scale", mu_r == 0.9 ? odd_scale : sweep_scale}};
       cases.push_back(made(m));
     }
-    const ClaimVerdict v = claim(judge_claims(cases, lab), 5);
-    EXPECT_EQ(v.verdict, "holds") << "a note is no part of the verdict";
+    return claim(judge_claims(cases, lab), 5);
+  };
+  const auto note = [](const ClaimVerdict& v)
+  {
     for (const std::string& f : v.findings)
       if (mentions_text(f, "note: "))
         return f;
     return std::string();
   };
-  EXPECT_EQ(note_on_8b(3.0), "");
-  const std::string note = note_on_8b(1.0);
-  EXPECT_TRUE(mentions_text(note, "calibration cases at x3")) << note;
-  EXPECT_TRUE(mentions_text(note, "these cases are at x1, a scale whose scatter is not measured here")) << note;
+  EXPECT_EQ(judge_8b(x3, 3.0, 3.0).verdict, "holds");
+  EXPECT_EQ(note(judge_8b(x3, 3.0, 3.0)), "");
+  const ClaimVerdict at_x1 = judge_8b(x3, 1.0, 1.0);
+  EXPECT_EQ(at_x1.verdict, "holds") << "a note is no part of the verdict";
+  EXPECT_TRUE(mentions_text(note(at_x1), "no calibration replicates at x1: the limits come from the replicate scatter at x3"))
+    << note(at_x1);
+  const ClaimVerdict two_scales = judge_8b(x3, 1.0, 3.0);
+  EXPECT_EQ(two_scales.verdict, "not run");
+  EXPECT_TRUE(mentions_text(two_scales.findings.back(), "figure 8b's cases are at two or more grain scales (x1, x3)"));
+
+  // x1 calibration replicates four times as tight as x3's: an x1 sweep is judged by them, and a
+  // step of 0.05 in the peak (inside x3's limit 0.1, beyond x1's 0.025) counts.
+  std::vector<CaseResult> x1 = at_scale(calibration(), 1.0);
+  for (CaseResult& c : x1)
+  {
+    CurveSummary& r = c.record->summary;
+    r.peak_stress_ratio = 0.8 + (r.peak_stress_ratio - 0.8) / 4.0;
+  }
+  std::vector<CaseResult> both = x3;
+  both.insert(both.end(), x1.begin(), x1.end());
+  const auto small_steps = [&](const std::vector<CaseResult>& base)
+  {
+    std::vector<CaseResult> cases = base;
+    for (const double mu_r : {0.1, 0.5, 0.9})
+    {
+      Made m;
+      m.figure = "8b";
+      m.peak = 0.8 + 0.0625 * (mu_r - 0.1); // 0.05 from the first to the last
+      m.residual = 0.6;
+      m.final_mm = 0.5 + mu_r;
+      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r}, {"specimen.scale", 1.0}};
+      cases.push_back(made(m));
+    }
+    return claim(judge_claims(cases, lab), 5);
+  };
+  EXPECT_EQ(small_steps(both).verdict, "holds") << "judged by the x1 replicates";
+  EXPECT_EQ(note(small_steps(both)), "");
+  EXPECT_EQ(small_steps(x3).verdict, "does not hold") << "judged by the x3 replicates";
 }
 
 TEST(Claims, TheSpeedCheckPairsEachFastCaseWithTheCalibrationCaseOfItsStressAndPacking)

@@ -387,6 +387,9 @@ TEST(UnitWarnings, ABoxOfAHandfulOfGrainsIsFlagged)
   const std::vector<std::string> warnings = p.unit_warnings();
   ASSERT_EQ(warnings.size(), 1U);
   EXPECT_TRUE(mentions(warnings[0], { "about 48 grains", "too few" })) << warnings[0];
+  Parameters also_kpa = p;
+  also_kpa.set("test.normal_stress", 160.0); // another slip hides nothing
+  EXPECT_EQ(also_kpa.unit_warnings().size(), 2U);
   p.set("box.length", 20e-3);
   p.set("box.width", 20e-3);
   EXPECT_EQ(p.unit_warnings(), std::vector<std::string>{}); // about 530

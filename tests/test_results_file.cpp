@@ -604,6 +604,12 @@ TEST_F(ResultsFileTest, ASnapshotWithANaNTimeOrOutOfOrderIsAnError)
   EXPECT_NE(order.find("out of order"), std::string::npos) << order;
   EXPECT_NE(order.find("/snapshots/0001 (step 700"), std::string::npos) << order;
   EXPECT_NO_THROW(read_results(path));
+  // Nor is such a file ever written.
+  RunResult swapped = make_result();
+  std::swap(swapped.snapshots[0], swapped.snapshots[1]);
+  const std::string refused = error_message([&] { write_results(file("swapped.h5"), swapped, false); });
+  EXPECT_NE(refused.find("out of order"), std::string::npos) << refused;
+  EXPECT_FALSE(fs::exists(file("swapped.h5")));
 }
 
 TEST_F(ResultsFileTest, MissingDatasetIsAnError)

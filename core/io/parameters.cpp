@@ -593,6 +593,7 @@ void Parameters::validate() const
 std::vector<std::string> Parameters::unit_warnings() const
 {
   std::vector<std::string> warnings;
+  bool grains_warned = false; // a key of the grain count below already looks like a unit slip
   for (const ParameterSpec& spec : parameter_table())
   {
     if (!is_number_type(spec.type))
@@ -609,11 +610,13 @@ std::vector<std::string> Parameters::unit_warnings() const
           spec.unit_hint.empty() ? std::string("unusual value") : spec.unit_hint;
         warnings.push_back(fmt::format("{} = {} {} is outside the usual range [{}, {}]: {}", spec.key,
                                        x, spec.unit, spec.typical_min, spec.typical_max, hint));
+        grains_warned = grains_warned || spec.key.rfind("box.", 0) == 0 || spec.key == "specimen.scale" ||
+                        spec.key == "specimen.porosity" || spec.key.rfind("specimen.diameter_", 0) == 0;
         break;
       }
   }
   // Each value may be usual and the box still hold a handful of grains, which is no sand.
-  if (const double grains = expected_grains(*this); warnings.empty() && grains > 0.0 && grains < 100.0)
+  if (const double grains = expected_grains(*this); !grains_warned && grains > 0.0 && grains < 100.0)
     warnings.push_back(fmt::format("the box would hold only about {:.0f} grains (the reference's holds about 19 000, "
                                    "x3 grains about 700): too few to form a shear band; check specimen.scale, the "
                                    "diameters and the box",

@@ -222,12 +222,9 @@ std::vector<Snapshot> read_snapshots(const H5::Group& root, std::int64_t version
   for (std::size_t i = 0; i < count; ++i)
   {
     snapshots.push_back(read_snapshot(open_group(group, results_schema::snapshot_name(i)), version));
-    // The figures and the export number them in this order, as the run took them.
-    if (i > 0 && (snapshots[i].step < snapshots[i - 1].step || snapshots[i].time < snapshots[i - 1].time))
-      throw FileProblem(fmt::format("/snapshots/{} (step {}, {} s) comes before /snapshots/{} (step {}, {} s): "
-                                    "the snapshots are out of order",
-                                    results_schema::snapshot_name(i), snapshots[i].step, snapshots[i].time,
-                                    results_schema::snapshot_name(i - 1), snapshots[i - 1].step, snapshots[i - 1].time));
+    if (i > 0)
+      if (const std::string p = results_schema::snapshot_order_problem(snapshots[i - 1], i - 1, snapshots[i], i); !p.empty())
+        throw FileProblem(p);
   }
   return snapshots;
 }

@@ -55,9 +55,10 @@ std::string snapshot_problem(const Snapshot& snapshot)
       return problem;
 
   // Values a figure or a measure would draw from: a damaged file must not give a picture.
-  if (!(std::isfinite(snapshot.time) && snapshot.time >= 0.0) || !std::isfinite(snapshot.shear_displacement))
-    return fmt::format("its time ({} s) or shear_displacement ({} m) is not a finite number, or the time is negative",
-                       snapshot.time, snapshot.shear_displacement);
+  if (snapshot.step < 0 || !(std::isfinite(snapshot.time) && snapshot.time >= 0.0) ||
+      !std::isfinite(snapshot.shear_displacement))
+    return fmt::format("its step ({}), time ({} s) or shear_displacement ({} m) is negative or not a finite number",
+                       snapshot.step, snapshot.time, snapshot.shear_displacement);
   for (std::size_t i = 0; i < particles; ++i)
   {
     if (!(std::isfinite(snapshot.radius[i]) && snapshot.radius[i] > 0.0))
@@ -89,6 +90,18 @@ std::string snapshot_problem(const Snapshot& snapshot)
                          snapshot.walls.size());
   }
   return {};
+}
+
+std::string snapshot_order_problem(const Snapshot& earlier, std::size_t earlier_index, const Snapshot& later,
+                                   std::size_t later_index)
+{
+  // The figures and the export number the snapshots in the order the run took them.
+  if (later.step >= earlier.step && later.time >= earlier.time)
+    return {};
+  return fmt::format("/snapshots/{} (step {}, {} s) is earlier than /snapshots/{} (step {}, {} s), which is stored "
+                     "before it: the snapshots are out of order",
+                     snapshot_name(later_index), later.step, later.time, snapshot_name(earlier_index), earlier.step,
+                     earlier.time);
 }
 
 std::string curve_problem(const std::vector<CurvePoint>& curve)

@@ -25,6 +25,10 @@ bool is_integer_column(std::string_view name);
 /// Why `snapshot` cannot be stored (arrays of different lengths, ids out of range), or "".
 std::string snapshot_problem(const Snapshot& snapshot);
 
+/// Why snapshot `later` cannot follow snapshot `earlier` (taken before it in steps or time), or "".
+std::string snapshot_order_problem(const Snapshot& earlier, std::size_t earlier_index, const Snapshot& later,
+                                   std::size_t later_index);
+
 /// Why `curve` cannot be stored (a stage index that names no stage), or "".
 std::string curve_problem(const std::vector<CurvePoint>& curve);
 

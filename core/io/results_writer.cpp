@@ -198,6 +198,8 @@ std::string results_content::problem(const RunResult& result)
   for (std::size_t i = 0; i < result.snapshots.size() && problem.empty(); ++i)
     if (const std::string p = results_schema::snapshot_problem(result.snapshots[i]); !p.empty())
       problem = fmt::format("snapshot {}: {}", i, p);
+    else if (i > 0)
+      problem = results_schema::snapshot_order_problem(result.snapshots[i - 1], i - 1, result.snapshots[i], i);
   return problem;
 }
 

@@ -139,6 +139,12 @@ struct Judge
     all = all && held;
   }
   void evidence(const std::string& name, double value) { v.evidence.emplace_back(name, value); }
+  /// A finding that is no part of the criterion (empty: none).
+  void note(const std::string& text)
+  {
+    if (!text.empty())
+      v.findings.push_back(text);
+  }
   ClaimVerdict done()
   {
     v.verdict = all ? "holds" : "does not hold";
@@ -162,26 +168,60 @@ std::map<double, std::vector<const CaseResult*>> by_stress(const std::vector<con
 
 std::string kpa(double pa) { return fmt::format("{:g} kPa", pa / 1e3); }
 
-/// Says so where a figure's cases are at another grain scale than the calibration replicates its
-/// limits come from: the scatter, and so what counts as a trend, depends on the grain scale.
-void note_scatter_scale(Judge& j, const Scatter& s, const std::vector<const CaseResult*>& g)
+/// The grain scales (specimen.scale) of the cases, ascending, each once.
+std::vector<double> scales_of(const std::vector<const CaseResult*>& g)
 {
-  std::vector<double> judged;
+  std::vector<double> out;
   for (const CaseResult* c : g)
-    if (std::find(judged.begin(), judged.end(), grain_scale(c)) == judged.end())
-      judged.push_back(grain_scale(c));
-  std::sort(judged.begin(), judged.end());
-  if (judged.empty() || judged == s.scales)
-    return;
-  const bool measured = std::includes(s.scales.begin(), s.scales.end(), judged.begin(), judged.end());
-  j.v.findings.push_back(fmt::format("note: the limits {} the replicate scatter of calibration cases at {}; these "
-                                     "cases are at {}{}",
-                                     measured ? "pool" : "come from", scales_text(s.scales), scales_text(judged),
-                                     measured ? "" : ", a scale whose scatter is not measured here"));
+    if (std::find(out.begin(), out.end(), grain_scale(c)) == out.end())
+      out.push_back(grain_scale(c));
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// The limits a figure's cases are judged by: the replicate scatter of the calibration cases at
+/// their grain scale, where there are such replicates; else that of every scale, with a note that
+/// says so (the scatter, and so what counts as a trend, depends on the grain scale). Cases at two
+/// scales in one figure make no trend: `mixed` says why.
+struct ScaleLimits
+{
+  Scatter scatter;
+  std::string note, mixed;
+};
+
+/// Why the calibration's means cannot be taken (cases at two or more grain scales); empty if they can.
+std::string mixed_calibration(const std::vector<CaseResult>& cases)
+{
+  const std::vector<double> scales = scales_of(figure(cases, "5"));
+  return scales.size() < 2 ? std::string()
+                           : fmt::format("the calibration cases are at two or more grain scales ({}): their means would "
+                                         "mix scales; run each scale's study into its own folder",
+                                         scales_text(scales));
+}
+
+ScaleLimits scale_limits(const std::vector<CaseResult>& cases, const std::vector<const CaseResult*>& g, const Scatter& all,
+                         const std::string& what)
+{
+  ScaleLimits out{all, {}, {}};
+  const std::vector<double> judged = scales_of(g);
+  if (judged.size() > 1)
+    out.mixed = fmt::format("{} are at two or more grain scales ({}): a trend across them would mix scales; run each "
+                            "scale's study into its own folder",
+                            what, scales_text(judged));
+  else if (judged.size() == 1 && judged != all.scales)
+  {
+    if (const Scatter own = replicate_scatter(cases, judged.front()); own.replicate_groups > 0)
+      out.scatter = own;
+    else if (all.replicate_groups > 0)
+      out.note = fmt::format("note: no calibration replicates at {}: the limits come from the replicate scatter at {}, "
+                             "which need not be that of {}",
+                             scales_text(judged), scales_text(all.scales), scales_text(judged));
+  }
+  return out;
 }
 } // namespace
 
-Scatter replicate_scatter(const std::vector<CaseResult>& cases)
+Scatter replicate_scatter(const std::vector<CaseResult>& cases, std::optional<double> scale)
 {
   Scatter s;
   struct Sum
@@ -193,7 +233,8 @@ Scatter replicate_scatter(const std::vector<CaseResult>& cases)
   // Seeds are replicates only at one stress and one grain scale: up-scaled grains scatter more.
   std::map<std::pair<double, double>, std::vector<const CaseResult*>> groups;
   for (const CaseResult* c : figure(cases, "5"))
-    groups[{as_number(c->value("test.normal_stress")), grain_scale(c)}].push_back(c);
+    if (!scale || grain_scale(c) == *scale)
+      groups[{as_number(c->value("test.normal_stress")), grain_scale(c)}].push_back(c);
   for (const auto& [place, g] : groups)
   {
     if (g.size() < 2)
@@ -302,6 +343,8 @@ ClaimVerdict claim_1_2(int claim, const std::vector<CaseResult>& cases, const st
   Judge j;
   j.v.claim = claim;
   const auto groups = by_stress(figure(cases, "5"));
+  if (const std::string mixed = mixed_calibration(cases); !mixed.empty())
+    return j.not_run(mixed);
   if (claim == 1)
   {
     j.v.statement = "The calibrated model (mu 0.3, mu_r 0.25, n 0.41) follows the 160 kPa lab peak and residual.";
@@ -362,6 +405,8 @@ ClaimVerdict claim_3(const std::vector<CaseResult>& cases, const Scatter& s)
                   "standard errors of the replicates. (The lab dilation curves are not known as numbers: whether "
                   "the model under-predicts it at low confinement is not judged.)";
   const auto groups = by_stress(figure(cases, "5"));
+  if (const std::string mixed = mixed_calibration(cases); !mixed.empty())
+    return j.not_run(mixed);
   if (groups.size() < 2 || s.replicate_groups == 0)
     return j.not_run("calibration cases at fewer than two normal stresses, or without replicates");
   bool every = true;
@@ -396,7 +441,7 @@ std::string sweep_text(const std::vector<std::pair<double, const CaseResult*>>& 
   return out;
 }
 
-ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& s)
+ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& all)
 {
   Judge j;
   j.v.claim = 4;
@@ -405,6 +450,10 @@ ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& s)
   j.v.criterion = "Figure 8a's cases: none softens (peak minus residual tau/sigma_n) by more than a replicate "
                   "difference (2 sqrt 2 standard deviations); the residuals of the cases with mu_r > mu span less "
                   "than a replicate difference; the final dilations span less than a replicate difference.";
+  const ScaleLimits limits = scale_limits(cases, figure(cases, "8a"), all, "figure 8a's cases");
+  if (!limits.mixed.empty())
+    return j.not_run(limits.mixed);
+  const Scatter& s = limits.scatter;
   const auto g = sweep(figure(cases, "8a"), "material.rolling_friction");
   if (g.size() < 2 || s.replicate_groups == 0)
     return j.not_run("figure 8a needs complete cases at two or more values and the calibration replicates");
@@ -423,11 +472,11 @@ ClaimVerdict claim_4(const std::vector<CaseResult>& cases, const Scatter& s)
     j.evidence(fmt::format("mu_r={:g}_peak", x), peak(c));
     j.evidence(fmt::format("mu_r={:g}_residual", x), residual(c));
   }
-  note_scatter_scale(j, s, figure(cases, "8a"));
+  j.note(limits.note);
   return j.done();
 }
 
-ClaimVerdict claim_5(const std::vector<CaseResult>& cases, const Scatter& s)
+ClaimVerdict claim_5(const std::vector<CaseResult>& cases, const Scatter& all)
 {
   Judge j;
   j.v.claim = 5;
@@ -437,6 +486,10 @@ ClaimVerdict claim_5(const std::vector<CaseResult>& cases, const Scatter& s)
                   "than a replicate difference (2 sqrt 2 standard deviations) and never falls by more; the residuals "
                   "span less than a replicate difference or half the span of the peaks; the final dilation rises the "
                   "same way.";
+  const ScaleLimits limits = scale_limits(cases, figure(cases, "8b"), all, "figure 8b's cases");
+  if (!limits.mixed.empty())
+    return j.not_run(limits.mixed);
+  const Scatter& s = limits.scatter;
   const auto g = sweep(figure(cases, "8b"), "material.rolling_friction");
   if (g.size() < 2 || s.replicate_groups == 0)
     return j.not_run("figure 8b needs complete cases at two or more values and the calibration replicates");
@@ -448,11 +501,11 @@ ClaimVerdict claim_5(const std::vector<CaseResult>& cases, const Scatter& s)
          fmt::format("final dilation {} mm (step {:.3f} mm)", sweep_text(g, final_dilation, 1e3), 1e3 * single(s.dilation)));
   for (const auto& [x, c] : g)
     j.evidence(fmt::format("mu_r={:g}_peak", x), peak(c));
-  note_scatter_scale(j, s, figure(cases, "8b"));
+  j.note(limits.note);
   return j.done();
 }
 
-ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
+ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& all)
 {
   Judge j;
   j.v.claim = 6;
@@ -463,6 +516,13 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
                   "of the largest by more than a replicate difference; at mu_r 0.2 the residuals of mu >= mu_r span less "
                   "than one; the mean displacement at the peak is smaller at mu_r 0.6 by more than two standard errors; "
                   "the final dilation rises with mu (both).";
+  std::vector<const CaseResult*> both = figure(cases, "9a");
+  for (const CaseResult* c : figure(cases, "9b"))
+    both.push_back(c);
+  const ScaleLimits limits = scale_limits(cases, both, all, "figures 9a and 9b's cases");
+  if (!limits.mixed.empty())
+    return j.not_run(limits.mixed);
+  const Scatter& s = limits.scatter;
   const auto a = sweep(figure(cases, "9a"), "material.friction");
   const auto b = sweep(figure(cases, "9b"), "material.friction");
   if (a.size() < 2 || b.size() < 2 || s.replicate_groups == 0)
@@ -493,12 +553,11 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& s)
          fmt::format("mean displacement at the peak {:.2f} mm at mu_r 0.6 against {:.2f} mm at mu_r 0.2", 1e3 * pb, 1e3 * pa));
   j.evidence("peak_displacement_mm_mu_r_0.2", 1e3 * pa);
   j.evidence("peak_displacement_mm_mu_r_0.6", 1e3 * pb);
-  ga.insert(ga.end(), gb.begin(), gb.end());
-  note_scatter_scale(j, s, ga);
+  j.note(limits.note);
   return j.done();
 }
 
-ClaimVerdict claim_7(const std::vector<CaseResult>& cases, const Scatter& s)
+ClaimVerdict claim_7(const std::vector<CaseResult>& cases, const Scatter& all)
 {
   Judge j;
   j.v.claim = 7;
@@ -509,6 +568,10 @@ ClaimVerdict claim_7(const std::vector<CaseResult>& cases, const Scatter& s)
                   "a quarter of their largest rise and end above the start; loose rises by less than a quarter of its "
                   "largest sinking and ends below the start; the steepest dilation rate falls from dense to medium to loose.";
   const auto g = figure(cases, "10");
+  const ScaleLimits limits = scale_limits(cases, g, all, "figure 10's cases");
+  if (!limits.mixed.empty())
+    return j.not_run(limits.mixed);
+  const Scatter& s = limits.scatter;
   std::deque<CaseResult> means;
   const auto find = [&](const char* name) -> const CaseResult* // the mean of its replicates
   {
@@ -544,7 +607,7 @@ ClaimVerdict claim_7(const std::vector<CaseResult>& cases, const Scatter& s)
            summary(medium).max_dilation_rate > summary(loose).max_dilation_rate,
          fmt::format("steepest dilation rate {:.3f}, {:.3f}, {:.3f}", summary(dense).max_dilation_rate,
                      summary(medium).max_dilation_rate, summary(loose).max_dilation_rate));
-  note_scatter_scale(j, s, g);
+  j.note(limits.note);
   return j.done();
 }
 
@@ -560,6 +623,13 @@ ClaimVerdict claim_8(const std::vector<CaseResult>& cases, const Scatter& s)
   const auto g = sweep(figure(cases, "11"), "specimen.scale");
   if (g.size() < 2 || s.replicate_groups == 0)
     return j.not_run("figure 11 needs two or more complete scales and the calibration replicates");
+  std::vector<double> unmeasured;
+  for (const auto& [x, c] : g)
+    if (std::find(s.scales.begin(), s.scales.end(), x) == s.scales.end())
+      unmeasured.push_back(x);
+  if (!unmeasured.empty())
+    j.note(fmt::format("note: no calibration replicates at {}: the limits come from the replicate scatter at {}",
+                       scales_text(unmeasured), scales_text(s.scales)));
   std::vector<double> fluctuation;
   for (std::size_t k = 0; k < g.size(); ++k)
   {

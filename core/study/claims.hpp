@@ -6,6 +6,7 @@
 #include "protocol/run_result.hpp"
 #include "study/study_results.hpp"
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,7 +35,8 @@ struct Scatter
   int replicate_groups = 0;  ///< normal stresses (and scales) with two or more complete seeds
   std::vector<double> scales; ///< the grain scales (specimen.scale) of those groups, ascending
 };
-Scatter replicate_scatter(const std::vector<CaseResult>& cases);
+/// With `scale`, only the calibration cases at that grain scale.
+Scatter replicate_scatter(const std::vector<CaseResult>& cases, std::optional<double> scale = std::nullopt);
 
 /// Grain scales as a reader writes them: "x1, x3".
 std::string scales_text(const std::vector<double>& scales);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <tuple>
 
 namespace shearbox
 {
@@ -37,20 +38,24 @@ bool SpeedComparison::within() const
 
 std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases, const Scatter& scatter)
 {
-  // The speed cases by stress and speed (a study may check several speeds), the calibration's by stress.
-  std::map<std::pair<double, double>, std::vector<const CaseResult*>> checks;
-  std::map<double, std::vector<const CaseResult*>> calibrations;
+  // The speed cases by stress, grain scale and speed (a study may check several speeds), the
+  // calibration's by stress and grain scale.
+  std::map<std::tuple<double, double, double>, std::vector<const CaseResult*>> checks;
+  std::map<std::pair<double, double>, std::vector<const CaseResult*>> calibrations;
   for (const CaseResult& c : cases)
+  {
+    const double stress = as_number(c.value("test.normal_stress")), scale = as_number(c.value("specimen.scale"));
     if (c.complete() && c.figure == "speed")
-      checks[{as_number(c.value("test.normal_stress")), as_number(c.value("test.shear_velocity"))}].push_back(&c);
+      checks[{stress, scale, as_number(c.value("test.shear_velocity"))}].push_back(&c);
     else if (c.complete() && c.figure == "5")
-      calibrations[as_number(c.value("test.normal_stress"))].push_back(&c);
+      calibrations[{stress, scale}].push_back(&c);
+  }
 
   std::vector<SpeedComparison> out;
   for (const auto& [at, check] : checks)
   {
-    const double stress = at.first;
-    const auto found = calibrations.find(stress);
+    const double stress = std::get<0>(at), scale = std::get<1>(at);
+    const auto found = calibrations.find({stress, scale});
     if (found == calibrations.end())
       continue;
     std::vector<const CaseResult*> paired;
@@ -63,6 +68,7 @@ std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases
     const Means a = means(check), b = means(calibration);
     SpeedComparison row;
     row.normal_stress = stress;
+    row.grain_scale = scale;
     row.check_velocity = a.velocity;
     row.calibration_velocity = b.velocity;
     row.check_cases = check.size();

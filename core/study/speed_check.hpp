@@ -13,6 +13,7 @@ namespace shearbox
 struct SpeedComparison
 {
   double normal_stress = 0.0;                                   ///< Pa
+  double grain_scale = 1.0;                                     ///< specimen.scale of both sides
   double check_velocity = 0.0, calibration_velocity = 0.0;      ///< m/s
   std::size_t check_cases = 0, calibration_cases = 0;
   /// Means of the check's cases minus means of the calibration's (tau / sigma_n, tau / sigma_n, m).
@@ -24,8 +25,8 @@ struct SpeedComparison
   [[nodiscard]] bool within() const;
 };
 
-/// One comparison per normal stress and speed of the speed cases at which the calibration has
-/// complete cases, lowest first. The calibration cases taken are those on the check's packing
+/// One comparison per normal stress, grain scale and speed of the speed cases at which the
+/// calibration has complete cases, lowest first. The calibration cases taken are those on the check's packing
 /// seeds where there are any (a paired comparison), else all of that stress.
 std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases, const Scatter& scatter);
 } // namespace shearbox
