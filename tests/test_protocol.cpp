@@ -95,6 +95,27 @@ TEST(DirectShearProtocol, ServoReachesAndHoldsTheTargetWithinOnePercent)
   EXPECT_LT(c.porosity, 0.46);
 }
 
+TEST(DirectShearProtocol, AServoThatCannotFollowTheDilationIsWarnedAbout)
+{
+  // The quick box (x3, 0.05 m/s) dilates at up to about 0.3 mm per mm: a cap limited to
+  // 0.002 m/s cannot follow more than 0.04, so the specimen presses against it.
+  const auto run = [](double cap_limit)
+  {
+    Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/tests/data/quick_box.toml");
+    p.set("test.servo_max_velocity", cap_limit);
+    p.set("test.snapshot_displacements", std::vector<double>{});
+    p.set("solver.threads", std::int64_t(1));
+    return DirectShearProtocol(p).run();
+  };
+  const RunResult held = run(0.05);
+  EXPECT_EQ(held.info.warnings.find("did not hold"), std::string::npos) << held.info.warnings;
+  const RunResult pressed = run(0.002);
+  const std::string& w = pressed.info.warnings;
+  EXPECT_NE(w.find("the servo did not hold sigma_n in shear"), std::string::npos) << w;
+  EXPECT_NE(w.find("test.servo_max_velocity = 0.002 m/s"), std::string::npos) << w;
+  EXPECT_NE(w.find("steeper than 0.04 mm per mm"), std::string::npos) << w;
+}
+
 TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)
 {
   auto positions_after = [](unsigned threads, std::int64_t seed)

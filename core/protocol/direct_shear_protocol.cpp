@@ -286,6 +286,34 @@ void DirectShearProtocol::announce() const
       info.density_scale));
 }
 
+void DirectShearProtocol::check_servo_held()
+{
+  // The report flags the same 5 %: a curve sheared at another normal stress is no test at the
+  // one asked for. The usual cause is the cap's speed limit: a dilating specimen needs the cap to
+  // rise at the shear velocity times the dilation rate.
+  const double target = parameters_.real("test.normal_stress");
+  const CurvePoint* worst = nullptr;
+  double departure = 0.0;
+  for (const CurvePoint& c : result_.curve)
+    if (c.stage == int(Stage::Shear) && std::abs(c.normal_stress - target) / target > departure)
+    {
+      departure = std::abs(c.normal_stress - target) / target;
+      worst = &c;
+    }
+  if (!worst || departure <= 0.05)
+    return;
+  const double shear = parameters_.real("test.shear_velocity"), cap = parameters_.real("test.servo_max_velocity");
+  warn(fmt::format("the servo did not hold sigma_n in shear: {:.4g} kPa at {:.2f} mm, {:.0f} % from the target {:.4g} "
+                   "kPa{}",
+                   worst->normal_stress / 1e3, 1e3 * worst->shear_displacement, 100.0 * departure, target / 1e3,
+                   shear >= 0.5 * cap
+                     ? fmt::format("; the cap rises no faster than test.servo_max_velocity = {:g} m/s, so at "
+                                   "test.shear_velocity = {:g} m/s it cannot follow a dilation steeper than {:.2f} mm "
+                                   "per mm: shear slower or raise the limit",
+                                   cap, shear, cap / shear)
+                     : ""));
+}
+
 void DirectShearProtocol::warn(const std::string& text)
 {
   std::string& kept = result_.info.warnings;
@@ -776,6 +804,7 @@ void DirectShearProtocol::leave_stage()
     case Stage::Shear:
       ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::LowerBox, Vec3::Zero());
       ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::UpperBox, Vec3::Zero());
+      check_servo_held();
       break;
   }
   progress_.stage_entered = false;

@@ -101,6 +101,8 @@ private:
   void enter_stage();
   void run_chunk();
   void leave_stage();
+  /// Warns where the recorded shear strayed from the target normal stress by more than 5 %.
+  void check_servo_held();
   [[nodiscard]] bool stage_done() const;
   /// A preparation step count at this run's pace (progress_.protocol_pace).
   [[nodiscard]] std::int64_t paced(std::int64_t steps) const;
