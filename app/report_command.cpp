@@ -312,11 +312,12 @@ int report(const ReportOptions& o)
   page << "<h2>Claims of the reference study</h2>\n";
   const std::string scales = scales_text(scatter.scales);
   page << fmt::format("<p>Replicate scatter (pooled standard deviation over the packing seeds of the calibration cases, "
-                      "{} groups of one normal stress and grain scale, grains at {}): peak tau/sigma_n {:.3f}, residual {:.3f}, displacement at the peak {:.2f} mm, "
-                      "contraction {:.3f} mm, final dilation {:.3f} mm. A difference between two single runs counts "
-                      "beyond 2&radic;2 of these.</p>\n",
-                      scatter.replicate_groups, scales.empty() ? "no scale: no replicates" : scales, scatter.peak, scatter.residual, 1e3 * scatter.peak_displacement,
-                      1e3 * scatter.contraction, 1e3 * scatter.dilation);
+                      "{} groups of one normal stress and grain scale, grains at {}): peak tau/sigma_n {:.3f}, "
+                      "residual {:.3f}, displacement at the peak {:.2f} mm, contraction {:.3f} mm, final dilation "
+                      "{:.3f} mm. A difference between two single runs counts beyond 2&radic;2 of these.</p>\n",
+                      scatter.replicate_groups, scales.empty() ? "no scale: no replicates" : scales, scatter.peak,
+                      scatter.residual, 1e3 * scatter.peak_displacement, 1e3 * scatter.contraction,
+                      1e3 * scatter.dilation);
   page << "<table><tr><th>claim</th><th class=l>statement</th><th>verdict</th><th class=l>criterion and findings</th></tr>\n";
   for (const ClaimVerdict& v : claims)
   {
@@ -370,7 +371,8 @@ int report(const ReportOptions& o)
     for (const SpeedComparison& s : speeds)
       page << fmt::format("<tr><td>{:g}{}</td><td>{:g} against {:g}</td><td>{} against {}</td><td>{:+.3f}</td><td>{:.3f}</td>"
                           "<td>{:+.3f}</td><td>{:.3f}</td><td>{:+.3f}</td><td>{:.3f}</td><td>{}</td></tr>\n",
-                          s.normal_stress / 1e3, s.grain_scale == 1.0 ? "" : fmt::format(" (x{:g})", s.grain_scale), s.check_velocity, s.calibration_velocity, s.check_cases, s.calibration_cases,
+                          s.normal_stress / 1e3, s.grain_scale == 1.0 ? "" : fmt::format(" (x{:g})", s.grain_scale),
+                          s.check_velocity, s.calibration_velocity, s.check_cases, s.calibration_cases,
                           s.peak_difference, s.peak_limit, s.residual_difference, s.residual_limit,
                           1e3 * s.dilation_difference, 1e3 * s.dilation_limit,
                           s.peak_limit > 0.0 ? (s.within() ? "yes" : "no") : "no scatter yet");
