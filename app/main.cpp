@@ -1,8 +1,11 @@
 // shearbox: DEM simulation of the direct shear test of sand, from the command line.
 #include "commands.hpp"
+#include "io/hdf5_errors.hpp"
 
 #include <fmt/format.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 int main(int argc, char** argv)
@@ -43,6 +46,11 @@ int main(int argc, char** argv)
     fmt::print(stderr, "error: {} (an internal error of shearbox; please report it with the command that "
                        "caused it)\n", e.what());
     return shearbox::app::internal_error;
+  }
+  if (shearbox::hdf5::library_may_not_close())
+  {
+    std::fflush(nullptr);
+    std::_Exit(exit_code);
   }
   return exit_code;
 }

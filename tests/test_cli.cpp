@@ -410,6 +410,27 @@ TEST(CliInfo, MissingFileIsRefusedClearly)
   EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
 }
 
+TEST(CliInfo, AFileWithABadChecksumIsRefusedWithoutTheLibrarysNoiseAtExit)
+{
+  // One bit of an object header's checksum flipped: HDF5 1.10 refuses the file, then loops
+  // closing itself at exit ("infinite loop closing library" and a screenful of letters).
+  const TempDir dir;
+  const fs::path damaged = dir / "damaged.h5";
+  fs::copy_file(fs::path(SHEARBOX_SOURCE_DIR) / "tests" / "data" / "demo_results.h5", damaged);
+  {
+    std::fstream f(damaged, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(122);
+    const char byte = static_cast<char>(f.get());
+    f.seekp(122);
+    f.put(static_cast<char>(byte ^ 0x04));
+  }
+  const Outcome o = run_shearbox(dir.path(), { "info", "damaged.h5" });
+  EXPECT_EQ(o.exit_code, 3) << shown(o);
+  EXPECT_TRUE(mentions(o.err, { "damaged.h5", "checksum" })) << o.err;
+  EXPECT_EQ(o.err.find("infinite loop"), std::string::npos) << "library noise:\n" << o.err;
+  EXPECT_EQ(o.err.find("HDF5-DIAG"), std::string::npos) << "library noise:\n" << o.err;
+}
+
 TEST(CliInfo, DirectoryIsRefusedClearly)
 {
   const TempDir dir;

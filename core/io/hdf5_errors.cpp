@@ -1,5 +1,7 @@
 #include "io/hdf5_errors.hpp"
 
+#include <atomic>
+
 namespace shearbox::hdf5
 {
 namespace
@@ -20,6 +22,7 @@ std::recursive_mutex& hdf5_lock()
 }
 
 thread_local std::string innermost_reason; // of the last error in this thread's scope
+std::atomic<bool> damaged_file_seen{false};
 
 herr_t keep_innermost(unsigned depth, const H5E_error2_t* error, void* /*client*/)
 {
@@ -54,8 +57,13 @@ QuietHdf5::~QuietHdf5()
   H5Eset_auto2(H5E_DEFAULT, old_function_, old_data_);
 }
 
+bool library_may_not_close() { return damaged_file_seen; }
+
 std::string describe(const H5::Exception& error)
 {
+  // A metadata checksum error (a damaged file) is where HDF5 1.10 keeps blocks it cannot free.
+  if (innermost_reason.find("checksum") != std::string::npos)
+    damaged_file_seen = true;
   if (!innermost_reason.empty())
     return innermost_reason;
   return error.getFuncName() + ": " + error.getDetailMsg();

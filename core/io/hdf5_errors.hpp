@@ -34,6 +34,12 @@ private:
   void* old_data_ = nullptr;
 };
 
+/// True once a file failed with a metadata checksum error (a damaged file). HDF5 1.10 then keeps
+/// blocks it cannot free, and its own closing at exit loops and prints "infinite loop closing
+/// library" and a screenful of letters after the clear error shearbox gave: the command line ends
+/// without that closing then (every file is closed by then anyway).
+bool library_may_not_close();
+
 /// The innermost reason HDF5 gave for `error` in this thread's QuietHdf5 scope, or else the
 /// failed call and the exception's message.
 std::string describe(const H5::Exception& error);
