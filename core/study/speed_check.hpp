@@ -26,7 +26,8 @@ struct SpeedComparison
 };
 
 /// One comparison per normal stress, grain scale and speed of the speed cases at which the
-/// calibration has complete cases, lowest first. The calibration cases taken are those on the check's packing
-/// seeds where there are any (a paired comparison), else all of that stress.
+/// calibration has complete cases, lowest first. The calibration cases taken are those on the
+/// check's packing seeds where there are any (a paired comparison), else all of that stress and
+/// scale.
 std::vector<SpeedComparison> compare_speeds(const std::vector<CaseResult>& cases, const Scatter& scatter);
 } // namespace shearbox
