@@ -22,7 +22,6 @@
 #include <filesystem>
 #include <memory>
 
-
 namespace shearbox::app
 {
 namespace

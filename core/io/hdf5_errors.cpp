@@ -35,6 +35,9 @@ herr_t record_error(hid_t stack, void* /*client*/)
 {
   innermost_reason.clear();
   H5Ewalk2(stack, H5E_WALK_UPWARD, keep_innermost, nullptr);
+  // A metadata checksum error (a damaged file) is where HDF5 1.10 keeps blocks it cannot free.
+  if (innermost_reason.find("checksum") != std::string::npos)
+    damaged_file_seen = true;
   return 0;
 }
 } // namespace
@@ -61,9 +64,6 @@ bool library_may_not_close() { return damaged_file_seen; }
 
 std::string describe(const H5::Exception& error)
 {
-  // A metadata checksum error (a damaged file) is where HDF5 1.10 keeps blocks it cannot free.
-  if (innermost_reason.find("checksum") != std::string::npos)
-    damaged_file_seen = true;
   if (!innermost_reason.empty())
     return innermost_reason;
   return error.getFuncName() + ": " + error.getDetailMsg();
