@@ -179,6 +179,36 @@ TEST(Claims, SeedsAreReplicatesOnlyAtOneGrainScaleAndASweepIsJudgedByItsOwnScale
   EXPECT_EQ(small_steps(x3).verdict, "does not hold") << "judged by the x3 replicates";
 }
 
+TEST(Claims, AClaimJudgedOnUpScaledGrainsSaysItIsAProxyInItsCriterion)
+{
+  const auto criteria_at = [](double calibration_scale, double sweep_scale)
+  {
+    std::vector<CaseResult> cases = calibration();
+    for (CaseResult& c : cases)
+      c.parameters.set("specimen.scale", calibration_scale);
+    for (const double mu_r : {0.1, 0.9})
+    {
+      Made m;
+      m.figure = "8b";
+      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r}, {"specimen.scale", sweep_scale}};
+      cases.push_back(made(m));
+    }
+    return judge_claims(cases, lab);
+  };
+  const std::string proxy = "Judged here on grains up-scaled x3, where the reference's are real size: a proxy";
+  const auto x3 = criteria_at(3.0, 3.0);
+  for (const int k : {1, 2, 3, 5})
+    EXPECT_TRUE(mentions_text(claim(x3, k).criterion, proxy)) << k << ": " << claim(x3, k).criterion;
+  EXPECT_FALSE(mentions_text(claim(x3, 4).criterion, "Judged here")) << "no figure 8a cases: nothing judged";
+  EXPECT_FALSE(mentions_text(claim(x3, 8).criterion, "Judged here")) << "claim 8 is the up-scaling itself";
+  const auto mixed = criteria_at(3.0, 1.0);
+  EXPECT_TRUE(mentions_text(claim(mixed, 1).criterion, proxy));
+  EXPECT_FALSE(mentions_text(claim(mixed, 5).criterion, "Judged here")) << "a real-size sweep is no proxy";
+  const auto x1 = criteria_at(1.0, 1.0);
+  for (const ClaimVerdict& v : x1)
+    EXPECT_FALSE(mentions_text(v.criterion, "Judged here")) << v.claim;
+}
+
 TEST(Claims, TheSpeedCheckPairsEachFastCaseWithTheCalibrationCaseOfItsStressAndPacking)
 {
   std::vector<CaseResult> cases = calibration(0.77);

@@ -179,6 +179,18 @@ std::vector<double> scales_of(const std::vector<const CaseResult*>& g)
   return out;
 }
 
+/// What a claim's criterion adds where its cases are up-scaled (nothing at real size, or without
+/// cases): their verdict is a proxy for the reference's, which the up-scaling can turn.
+std::string proxy_text(const std::vector<const CaseResult*>& g)
+{
+  const std::vector<double> scales = scales_of(g);
+  if (scales.empty() || scales == std::vector<double>{1.0})
+    return {};
+  return fmt::format(" Judged here on grains up-scaled {}, where the reference's are real size: a proxy, since "
+                     "up-scaled grains are stiffer, stronger and scatter more, and can turn the verdict.",
+                     scales_text(scales));
+}
+
 /// The limits a figure's cases are judged by: the replicate scatter of the calibration cases at
 /// their grain scale, where there are such replicates; else that of every scale, with a note that
 /// says so (the scatter, and so what counts as a trend, depends on the grain scale). Cases at two
@@ -827,10 +839,24 @@ std::vector<ClaimVerdict> judge_claims(const std::vector<CaseResult>& cases, con
   const Scatter s = replicate_scatter(cases);
   const auto snapshots = calibration_snapshots(cases);
   std::vector<const RunResult*> runs;
+  std::vector<const CaseResult*> with_snapshots;
   for (const auto& [c, r] : snapshots)
-    runs.push_back(&r);
-  return {claim_1_2(1, cases, lab, s), claim_1_2(2, cases, lab, s), claim_3(cases, s), claim_4(cases, s),
-          claim_5(cases, s),           claim_6(cases, s),           claim_7(cases, s), claim_8(cases, s),
-          judge_force_chains(runs),    claim_10(snapshots)};
+    runs.push_back(&r), with_snapshots.push_back(c);
+  std::vector<ClaimVerdict> verdicts = {
+    claim_1_2(1, cases, lab, s), claim_1_2(2, cases, lab, s), claim_3(cases, s), claim_4(cases, s),
+    claim_5(cases, s),           claim_6(cases, s),           claim_7(cases, s), claim_8(cases, s),
+    judge_force_chains(runs),    claim_10(snapshots)};
+  // The cases each claim is judged on, to say where they are a proxy (claim 8 is the up-scaling itself).
+  std::vector<const CaseResult*> sweeps_9 = figure(cases, "9a");
+  for (const CaseResult* c : figure(cases, "9b"))
+    sweeps_9.push_back(c);
+  const std::map<int, std::vector<const CaseResult*>> judged_on = {
+    {1, figure(cases, "5")}, {2, figure(cases, "5")}, {3, figure(cases, "5")}, {4, figure(cases, "8a")},
+    {5, figure(cases, "8b")}, {6, sweeps_9},          {7, figure(cases, "10")}, {9, with_snapshots},
+    {10, with_snapshots}};
+  for (ClaimVerdict& v : verdicts)
+    if (const auto it = judged_on.find(v.claim); it != judged_on.end())
+      v.criterion += proxy_text(it->second);
+  return verdicts;
 }
 } // namespace shearbox
