@@ -15,7 +15,9 @@
 #include "util/error.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -105,12 +107,20 @@ int run_study_command(const StudyOptions& o)
 {
   StudySpec spec;
   std::vector<StudyCase> cases;
+  // A suspicious value (a unit slip, a cap too slow for the shear) and the cases that have it.
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> warnings;
   try
   {
     spec = load_study(o.file);
     cases = expand_cases(spec);
     for (const StudyCase& c : cases) // every case's configuration is checked before any runs
-      (void)case_parameters(c);
+      for (const std::string& w : case_parameters(c).unit_warnings())
+      {
+        auto it = std::find_if(warnings.begin(), warnings.end(), [&](const auto& x) { return x.first == w; });
+        if (it == warnings.end())
+          it = warnings.insert(warnings.end(), {w, {}});
+        it->second.push_back(c.index);
+      }
   }
   catch (...)
   {
@@ -140,6 +150,12 @@ int run_study_command(const StudyOptions& o)
   }
 
   const Ranks ranks;
+  if (ranks.rank == 0)
+    for (const auto& [w, which] : warnings)
+      fmt::print(stderr, "warning: {} ({})\n", w,
+                 which.size() == cases.size() ? std::string("every case")
+                 : which.size() == 1          ? fmt::format("case {} {}", which.front(), cases[which.front()].name)
+                                              : fmt::format("cases {}", fmt::join(which, ", ")));
   std::vector<std::size_t> mine;
   for (const StudyCase& c : cases)
     if (c.index % std::size_t(ranks.size) == std::size_t(ranks.rank) &&
@@ -231,20 +247,8 @@ int run_study_command(const StudyOptions& o)
   if (ranks.rank == 0)
   {
     lock.emplace(out / "study.lock", !o.only.empty());
-    if (lock->state() == FolderLock::State::cannot_open)
-    {
-      fmt::print(stderr, "error: cannot write into {}: {}\n", out.string(), lock->why());
+    if (lock->refuses(out, "study"))
       locked = file_error;
-    }
-    else if (lock->state() == FolderLock::State::busy)
-    {
-      fmt::print(stderr, "error: another shearbox study is running into {} (it holds {}); wait for it to end, or give "
-                         "another --out\n", out.string(), lock->file().string());
-      locked = file_error;
-    }
-    else if (lock->state() == FolderLock::State::unsupported)
-      fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second study into it\n",
-                 lock->file().string(), lock->why());
   }
   if (ranks.worst(locked) != ok) // every rank stops, not only rank 0
     return file_error;

@@ -395,6 +395,21 @@ TEST(UnitWarnings, ABoxOfAHandfulOfGrainsIsFlagged)
   EXPECT_EQ(p.unit_warnings(), std::vector<std::string>{}); // about 530
 }
 
+TEST(UnitWarnings, ACapTooSlowToFollowTheDilationIsFlagged)
+{
+  Parameters p;
+  p.set("test.shear_velocity", 0.1); // the default cap limit, 0.05 m/s: half the shear speed
+  const std::vector<std::string> warnings = p.unit_warnings();
+  ASSERT_EQ(warnings.size(), 1U);
+  EXPECT_TRUE(mentions(warnings[0], { "test.servo_max_velocity = 0.05", "no steeper than 0.50 mm per mm",
+                                      "raise the limit to 0.07 m/s" })) << warnings[0];
+  p.set("test.servo_max_velocity", 0.07);
+  EXPECT_EQ(p.unit_warnings(), std::vector<std::string>{});
+  p.set("test.shear_velocity", 0.05); // paper_full's speed, the cap's default limit
+  p.set("test.servo_max_velocity", 0.05);
+  EXPECT_EQ(p.unit_warnings(), std::vector<std::string>{});
+}
+
 // ---------------------------------------------------------------------------------------------
 // Cross-parameter checks of validate()
 

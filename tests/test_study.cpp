@@ -129,6 +129,29 @@ TEST(StudyFile, AGatheringRunsItsStudiesOneAfterTheOther)
   EXPECT_EQ(expand_cases(load_study(single))[0].name, "one/base");
 }
 
+TEST(StudyFile, EveryShippedStudyAndLessonExpandsToValidCasesThatWarnOfNothing)
+{
+  int files = 0;
+  for (const char* folder : {"resources/studies", "resources/lessons"})
+    for (const auto& entry : fs::directory_iterator(fs::path(SHEARBOX_SOURCE_DIR) / folder))
+    {
+      if (entry.path().extension() != ".toml")
+        continue;
+      ++files;
+      SCOPED_TRACE(entry.path().string());
+      std::vector<StudyCase> cases;
+      ASSERT_NO_THROW(cases = expand_cases(load_study(entry.path())));
+      EXPECT_FALSE(cases.empty());
+      for (const StudyCase& c : cases)
+      {
+        Parameters p;
+        ASSERT_NO_THROW(p = case_parameters(c)) << c.name;
+        EXPECT_EQ(p.unit_warnings(), std::vector<std::string>{}) << c.name;
+      }
+    }
+  EXPECT_GE(files, 20) << "the reference study's files and the lessons";
+}
+
 TEST(StudyFile, MistakesAreNamedWithTheirLine)
 {
   const TempDir dir;
@@ -275,7 +298,7 @@ TEST(StudyCli, OneStudyAtATimeIntoAFolder)
   ASSERT_EQ(::flock(held, LOCK_EX | LOCK_NB), 0);
   const Outcome second = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
   EXPECT_EQ(second.exit_code, 3) << shown(second);
-  EXPECT_TRUE(mentions(second.err, {"another shearbox study is running into out"})) << shown(second);
+  EXPECT_TRUE(mentions(second.err, {"another shearbox study is writing into out"})) << shown(second);
   EXPECT_FALSE(fs::exists(dir / "out/cases")) << "nothing was run";
   ::close(held);
   // The tasks of a batch array share the folder: a --case run beside another goes on.
@@ -406,6 +429,23 @@ TEST(StudyCli, AFailingCaseIsReportedAndTheOthersRun)
   const Outcome again = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out"});
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_TRUE(mentions(again.err, {"2/3 complete, 1 failed; 0 running"}));
+}
+
+TEST(StudyCli, ASuspiciousValueInACaseIsWarnedAboutBeforeAnyCaseRuns)
+{
+  const TempDir dir;
+  write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\n[[case]]\nname = \"slow_cap\"\n"
+                                                     "test.servo_max_velocity = 0.02\n[[case]]\nname = \"also\"\n"
+                                                     "test.servo_max_velocity = 0.02\n"));
+  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "0"});
+  EXPECT_EQ(o.exit_code, 0) << shown(o);
+  EXPECT_TRUE(mentions(o.err, {"warning: test.servo_max_velocity = 0.02 m/s lets the cap follow a dilation no steeper "
+                               "than 0.40 mm per mm", "(cases 1, 2)", "case 0 s/a: complete"}))
+    << o.err;
+  EXPECT_LT(o.err.find("warning: test.servo"), o.err.find("case 0 s/a: complete")) << "warned before it ran";
+  write(dir, "t.toml", study_text("t", short_cases + "[[case]]\nname = \"a\"\ntest.servo_max_velocity = 0.02\n"));
+  const Outcome one = run_shearbox(dir.path(), {"study", "t.toml", "--out", "out_t", "--list"});
+  EXPECT_EQ(one.err.find("warning"), std::string::npos) << "--list runs nothing and warns of nothing";
 }
 
 TEST(StudyCli, ACaseThatWarnedSaysSoInTheIndexTheSummaryTheResultsAndTheReport)

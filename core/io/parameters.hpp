@@ -75,7 +75,9 @@ public:
   /// Throws ConfigError with the first violation.
   void validate() const;
 
-  /// Values outside their typical range, each as a sentence ("test.normal_stress = 160 Pa is ...").
+  /// Values outside their typical range, each as a sentence ("test.normal_stress = 160 Pa is ..."),
+  /// and usual values that make no sand test together (a box of a handful of grains, a cap too slow
+  /// to follow the dilation).
   [[nodiscard]] std::vector<std::string> unit_warnings() const;
 
 private:
