@@ -1,5 +1,7 @@
 #include "folder_lock.hpp"
 
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cstring>
 
@@ -26,6 +28,27 @@ FolderLock::FolderLock(std::filesystem::path file, bool shared) : file_(std::mov
     state_ = State::unsupported;
     why_ = std::strerror(errno);
   }
+}
+
+bool FolderLock::refuses(const std::filesystem::path& folder, const char* command) const
+{
+  switch (state_)
+  {
+  case State::cannot_open:
+    fmt::print(stderr, "error: cannot write into {}: {}\n", folder.string(), why_);
+    return true;
+  case State::busy:
+    fmt::print(stderr, "error: another shearbox {} is writing into {} (it holds {}); wait for it to end, or give "
+                       "another --out\n", command, folder.string(), file_.string());
+    return true;
+  case State::unsupported:
+    fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second {} into it\n", file_.string(),
+               why_, command);
+    return false;
+  case State::held:
+    return false;
+  }
+  return true;
 }
 
 FolderLock::~FolderLock()

@@ -26,6 +26,10 @@ public:
   /// The system's reason, for unsupported and cannot_open.
   [[nodiscard]] const std::string& why() const { return why_; }
   [[nodiscard]] const std::filesystem::path& file() const { return file_; }
+  /// Says on stderr what stands in the way of writing into `folder` (an error where it cannot be
+  /// written or another `shearbox <command>` holds it, a warning where nothing can be locked) and
+  /// whether the command must stop.
+  [[nodiscard]] bool refuses(const std::filesystem::path& folder, const char* command) const;
   /// Removes the file when the lock goes, where no other process may hold it (held or
   /// unsupported): a folder that should keep only its results.
   void remove_at_end() { remove_ = state_ == State::held || state_ == State::unsupported; }

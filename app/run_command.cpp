@@ -151,20 +151,8 @@ int run_test(const RunOptions& o)
   // two runs started at once would both pass the check above and one result would be lost.
   FolderLock lock(dir / "run.lock", false);
   lock.remove_at_end(); // the folder keeps only the results
-  if (lock.state() == FolderLock::State::cannot_open)
-  {
-    fmt::print(stderr, "error: cannot write into {}: {}\n", dir.string(), lock.why());
+  if (lock.refuses(dir, "run"))
     return file_error;
-  }
-  if (lock.state() == FolderLock::State::busy)
-  {
-    fmt::print(stderr, "error: another shearbox run is writing into {} (it holds {}); wait for it, or give another "
-                       "--out\n", dir.string(), lock.file().string());
-    return file_error;
-  }
-  if (lock.state() == FolderLock::State::unsupported)
-    fmt::print(stderr, "warning: {} cannot be locked here ({}): nothing stops a second run into it\n",
-               lock.file().string(), lock.why());
   if (const std::string why = refuse_existing(files, o); !why.empty()) // again: one may have ended meanwhile
   {
     fmt::print(stderr, "error: {}\n", why);
