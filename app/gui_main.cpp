@@ -7,6 +7,7 @@
 #include "gui/specimen_view.hpp"
 #include "gui/synthetic_snapshot.hpp"
 
+#include "io/hdf5_errors.hpp"
 #include "io/results_file.hpp"
 
 #include <QApplication>
@@ -88,9 +89,8 @@ int bench(int frames, QSize size)
     }
   return 0;
 }
-} // namespace
 
-int main(int argc, char** argv)
+int run_app(int argc, char** argv)
 {
   // Without a display Qt aborts with a message about platform plugins; say what to do instead.
   const auto unset = [](const char* name) { return !std::getenv(name) || !*std::getenv(name); };
@@ -137,9 +137,13 @@ int main(int argc, char** argv)
   gui::MainWindow window;
   window.show();
   const QStringList files = parser.positionalArguments();
-  if (!files.isEmpty() && !window.open_file(files.first().toStdString(), parser.isSet(quit_after)).isEmpty() &&
-      parser.isSet(quit_after))
-    return 1;
+  if (!files.isEmpty())
+    if (const QString error = window.open_file(files.first().toStdString(), parser.isSet(quit_after));
+        !error.isEmpty() && parser.isSet(quit_after)) // scripted: no dialog to read it in
+    {
+      std::fprintf(stderr, "error: %s\n", qPrintable(error));
+      return 1;
+    }
   if (parser.isSet(threads))
     window.parameter_form().set_text("solver.threads", parser.value(threads));
   for (const QString& assignment : parser.values(set))
@@ -205,4 +209,19 @@ int main(int argc, char** argv)
                      });
   const int code = QApplication::exec();
   return status ? status : code;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const int code = run_app(argc, argv); // the window and the application are gone by now
+  // After a file with a damaged checksum HDF5 1.10 cannot close itself: at exit it loops and
+  // prints a screenful. Everything is written and closed, so end without its closing, as the
+  // command line does.
+  if (hdf5::library_may_not_close())
+  {
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
+  return code;
 }

@@ -17,7 +17,7 @@ foreach(test_function
     controllerRunsToCompletionAndReplays windowContinuesARunFromItsCheckpoint
     formRefusesInvalidParameter formShowsAndTakesTheUnitsPeopleThinkIn windowShowsLiveRun
     draggingTheViewDrawsChainsAsLinesAndCylindersWhenItStops lessonRunsItsCasesOneAfterAnotherAndShowsEach windowShowsAGapDiagnosis
-    executableRunsDemoAndTakesScreenshot)
+    executableRefusesADamagedFileWithoutTheLibrarysNoiseAtExit executableRunsDemoAndTakesScreenshot)
   if(XVFB_RUN)
     add_test(NAME gui.${test_function}
       COMMAND ${XVFB_RUN} -a -s "-screen 0 1600x1000x24" $<TARGET_FILE:shearbox_gui_tests> ${test_function})

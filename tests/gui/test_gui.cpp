@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 using namespace shearbox;
 using gui::RunState;
@@ -542,6 +543,30 @@ private slots:
     std::ofstream(dir.filePath("broken.json").toStdString()) << "{ not json";
     QVERIFY(window.open_file(dir.filePath("broken.json").toStdString(), true).contains("not JSON"));
     QCOMPARE(panel.effect_count(), 2);
+  }
+
+  void executableRefusesADamagedFileWithoutTheLibrarysNoiseAtExit()
+  {
+    // One bit of an object header's checksum flipped: HDF5 1.10 refuses the file, then loops
+    // closing itself at exit ("infinite loop closing library" and a screenful of letters).
+    QTemporaryDir dir;
+    const std::string damaged = dir.filePath("damaged.h5").toStdString();
+    std::filesystem::copy_file(std::filesystem::path(SHEARBOX_SOURCE_DIR) / "tests/data/demo_results.h5", damaged);
+    {
+      std::fstream f(damaged, std::ios::in | std::ios::out | std::ios::binary);
+      f.seekg(122);
+      const char byte = static_cast<char>(f.get());
+      f.seekp(122);
+      f.put(static_cast<char>(byte ^ 0x04));
+    }
+    QProcess app;
+    app.setProcessChannelMode(QProcess::MergedChannels);
+    app.start(SHEARBOX_GUI_BINARY, {QString::fromStdString(damaged), "--quit-after", "2"});
+    QVERIFY(app.waitForFinished(patience(30000)));
+    const QString out = QString::fromLocal8Bit(app.readAll());
+    QCOMPARE(app.exitCode(), 1);
+    QVERIFY2(out.contains("damaged.h5") && out.contains("checksum"), qPrintable(out));
+    QVERIFY2(!out.contains("infinite loop") && !out.contains("HDF5-DIAG"), qPrintable(out));
   }
 
   void executableRunsDemoAndTakesScreenshot()
