@@ -636,6 +636,28 @@ TEST(GapLab, TakesWhatTheLabKnowsInTheParametersOwnTypesAndCsvInAnyCase)
     EXPECT_TRUE(std::holds_alternative<double>(value)) << key;
 }
 
+TEST(GapLab, AQuotedNoteWithACommaIsOneField)
+{
+  const TempDir dir;
+  write(dir / "lab/b.csv", lab_csv(80));
+  // A spreadsheet's note column: quoted where it holds a comma or a quote, in any column.
+  std::string text = "\"note\",shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa,\n";
+  for (int k = 0; k <= 50; ++k)
+    text += fmt::format("{},{},{},{},40,\n", k == 7 ? "\"pause, reload \"\"B\"\"\"" : k == 8 ? " \"\" " : "ok", 0.1 * k,
+                        32.0 * std::min(1.0, k / 10.0), 0.02 * k);
+  write(dir / "lab/a.csv", text);
+  const LabDataset lab = read_lab_dataset(dir / "lab");
+  ASSERT_EQ(lab.tests.size(), 2u);
+  const LabTest& a = lab.tests[0].normal_stress < lab.tests[1].normal_stress ? lab.tests[0] : lab.tests[1];
+  ASSERT_EQ(a.shear_displacement.size(), 51u);
+  EXPECT_NEAR(a.shear_stress[7], 22.4e3, 1e-6);
+  EXPECT_NEAR(a.shear_displacement[8], 0.8e-3, 1e-12);
+  // An unquoted comma inside a value still splits it, and is named.
+  write(dir / "lab/a.csv", "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n"
+                           "0,0,0,40\n0.1,1,5,0.01,40\n");
+  EXPECT_TRUE(mentions(read_error(dir / "lab"), {"a.csv:3: 5 values, the header has 4 columns"})) << read_error(dir / "lab");
+}
+
 TEST(GapLab, AnEnvelopePointMayLackItsResidual)
 {
   const TempDir dir;
@@ -748,6 +770,31 @@ TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
   EXPECT_TRUE(mentions(toml_error, {"dataset.toml: box.length = 60 m", "millimetres"})) << toml_error;
   EXPECT_TRUE(mentions(toml_error, {"dataset.toml: test.shear_velocity = 5 m/s", "faster than any shear box"}))
     << toml_error;
+  // A logger that went on recording the unloading: the rows that do not shear are left out, said.
+  write(dir / "tail/ok.csv", lab_csv(160));
+  write(dir / "tail/unloading.csv", edited_lab_csv(40, [](int k, double& u, double& t, double&, double& s) {
+    if (k > 40)
+      u = 4.0, t *= (50 - k) / 10.0, s *= (50 - k) / 10.0; }));
+  const LabDataset tail = read_lab_dataset(dir / "tail");
+  const LabTest& unloading = tail.tests[0].normal_stress < tail.tests[1].normal_stress ? tail.tests[0] : tail.tests[1];
+  EXPECT_EQ(unloading.shear_displacement.size(), 41u) << "rows 0 to 40 shear, to 4 mm";
+  EXPECT_DOUBLE_EQ(unloading.normal_stress, 40e3) << "the unloading does not pull the median down";
+  ASSERT_EQ(tail.notes.size(), 1u);
+  EXPECT_TRUE(mentions(tail.notes[0], {"unloading.csv: the last 10 rows (lines 43 to 52) do not shear", "stays at 4 mm",
+                                       "they are not used"})) << tail.notes[0];
+  write(dir / "tail/unloading.csv", edited_lab_csv(40, [](int k, double& u, double&, double&, double&) {
+    if (k > 40)
+      u = 4.0 - 0.1 * (k - 40); })); // sheared back: refused, not cut off
+  EXPECT_TRUE(mentions(read_error(dir / "tail"), {"unloading.csv:43: the shear displacement goes back"}))
+    << read_error(dir / "tail");
+  // Slips the lengths' own check lets through: a gap in millimetres, a density in g/cm^3.
+  write(dir / "good/dataset.toml", "[box]\ngap = 0.5\n[material]\ndensity = 2.65\n");
+  const std::string range_error = read_error(dir / "good");
+  EXPECT_TRUE(mentions(range_error, {"dataset.toml: box.gap = 0.5 m is outside the usual range [0, 0.01]", "millimetres"}))
+    << range_error;
+  EXPECT_TRUE(mentions(range_error, {"dataset.toml: material.density = 2.65 kg/m^3 is outside", "g/cm^3"})) << range_error;
+  write(dir / "good/dataset.toml", "[box]\ngap = 0.5e-3\n[material]\ndensity = 2650\n");
+  EXPECT_NO_THROW((void)read_lab_dataset(dir / "good"));
 }
 
 TEST(GapLab, AnEnvelopeThatNoSandGivesIsNamed)

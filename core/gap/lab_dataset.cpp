@@ -140,29 +140,61 @@ bool check_curve(const fs::path& file, const LabTable& table, std::size_t iu, st
   return problems.list.size() == before;
 }
 
-void read_curve_file(const fs::path& file, const LabTable& table, LabDataset& lab, Problems& problems)
+/// The rows of a test that shear: those after the displacement reached its end (a logger that
+/// went on recording the unloading, or a hold) carry no curve and would weigh on the residual.
+/// Two or more such rows are left out, with a note that says so.
+LabTable shearing_rows(const fs::path& file, const LabTable& table, std::size_t iu, std::size_t itau, LabDataset& lab)
+{
+  double u_end = -std::numeric_limits<double>::infinity();
+  for (const auto& row : table.rows)
+    u_end = std::max(u_end, row[iu]);
+  std::size_t reached = 0; // the first row at the end displacement (to a tenth of a micrometre)
+  while (reached + 1 < table.rows.size() && table.rows[reached][iu] < u_end - 1e-4)
+    ++reached;
+  const std::size_t after = table.rows.size() - reached - 1;
+  const auto stays = [&](const std::vector<double>& row) { return row[iu] >= u_end - 1e-4; };
+  if (after < 2 || !std::all_of(table.rows.begin() + std::ptrdiff_t(reached), table.rows.end(), stays))
+    return table; // a displacement that goes back after its end is refused below, not cut off
+  lab.notes.push_back(fmt::format("{}: the last {} rows (lines {} to {}) do not shear: the displacement stays at "
+                                  "{:.4g} mm while the shear stress goes from {:.4g} to {:.4g} kPa (unloading, or a "
+                                  "hold); they are not used",
+                                  file.string(), after, table.line[reached + 1], table.line.back(), u_end,
+                                  table.rows[reached][itau], table.rows.back()[itau]));
+  LabTable kept = table;
+  kept.rows.resize(reached + 1);
+  kept.line.resize(reached + 1);
+  return kept;
+}
+
+void read_curve_file(const fs::path& file, const LabTable& all_rows, LabDataset& lab, Problems& problems)
 {
   std::vector<std::string> missing;
   for (const char* c : {column_u, column_tau, column_v, column_sigma})
-    if (!table.column.count(c))
+    if (!all_rows.column.count(c))
       missing.push_back(c);
   if (!missing.empty())
   {
     problems.add(fmt::format("{}: no column {} (a lab test has {}, {}, {} and {}; an envelope file has "
                              "normal_stress_kPa and peak_shear_stress_kPa; this file's header: {})",
                              file.string(), fmt::join(missing, ", "), column_u, column_tau, column_v, column_sigma,
-                             header_text(table)));
+                             header_text(all_rows)));
     return;
   }
+  if (all_rows.rows.size() < 5)
+  {
+    problems.add(fmt::format("{}: {} data rows; a curve needs at least 5", file.string(), all_rows.rows.size()));
+    return;
+  }
+  if (!all_filled(file, all_rows, {column_u, column_tau, column_v, column_sigma}, problems))
+    return;
+  const std::size_t iu = all_rows.column.at(column_u), itau = all_rows.column.at(column_tau),
+                    iv = all_rows.column.at(column_v), isigma = all_rows.column.at(column_sigma);
+  const LabTable table = shearing_rows(file, all_rows, iu, itau, lab);
   if (table.rows.size() < 5)
   {
-    problems.add(fmt::format("{}: {} data rows; a curve needs at least 5", file.string(), table.rows.size()));
+    problems.add(fmt::format("{}: {} rows shear; a curve needs at least 5", file.string(), table.rows.size()));
     return;
   }
-  if (!all_filled(file, table, {column_u, column_tau, column_v, column_sigma}, problems))
-    return;
-  const std::size_t iu = table.column.at(column_u), itau = table.column.at(column_tau),
-                    iv = table.column.at(column_v), isigma = table.column.at(column_sigma);
   std::vector<double> sigmas;
   for (const auto& row : table.rows)
     sigmas.push_back(row[isigma]);
@@ -322,6 +354,14 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
           problems.add(fmt::format("{}: test.shear_velocity = {:g} m/s is faster than any shear box and than the "
                                    "model can shear quasi-statically; it is in m/s (1 mm/min is 1.7e-5)",
                                    file.string(), *length));
+        else if (const ParameterSpec* spec = find_parameter(key);
+                 length && *length != 0.0 && (*length < spec->typical_min || *length > spec->typical_max))
+          // What `shearbox run` only warns of, the lab's own value, is refused: a unit slip here
+          // would silently become the model's (a gap of 0.5 m, a density of 2.65 kg/m^3).
+          problems.add(fmt::format("{}: {} = {:g} {} is outside the usual range [{:g}, {:g}]: {}", file.string(), key,
+                                   *length, spec->unit, spec->typical_min, spec->typical_max,
+                                   spec->unit_hint.empty() ? std::string("is it in the configuration's units?")
+                                                           : spec->unit_hint));
         else
           lab.known.emplace_back(key, std::move(checked));
       }

@@ -16,16 +16,41 @@ namespace shearbox
 {
 namespace
 {
+/// The fields of one CSV line, trimmed, as std::getline splits it (no field after a last comma).
+/// A field in double quotes may hold commas and doubled quotes ("pause, reload"), as spreadsheets
+/// write a note.
 std::vector<std::string> split_csv(const std::string& line)
 {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\x1A'; };
   std::vector<std::string> fields;
-  std::stringstream stream(line);
-  std::string field;
-  while (std::getline(stream, field, ','))
+  const std::size_t n = line.size();
+  for (std::size_t k = 0; k < n; ++k) // one field and the comma after it
   {
-    const auto first = field.find_first_not_of(" \t\r\"\x1A");
-    const auto last = field.find_last_not_of(" \t\r\"\x1A");
-    fields.push_back(first == std::string::npos ? "" : field.substr(first, last - first + 1));
+    while (k < n && blank(line[k]))
+      ++k;
+    std::string field;
+    if (k < n && line[k] == '"')
+    {
+      for (++k; k < n; ++k)
+        if (line[k] != '"')
+          field += line[k];
+        else if (k + 1 < n && line[k + 1] == '"')
+          field += '"', ++k;
+        else
+          break;
+      while (k < n && line[k] != ',') // the closing quote, and blanks after it
+        ++k;
+    }
+    else
+    {
+      const std::size_t comma = std::min(line.find(',', k), n);
+      std::size_t last = comma;
+      while (last > k && blank(line[last - 1]))
+        --last;
+      field = line.substr(k, last - k);
+      k = comma;
+    }
+    fields.push_back(std::move(field));
   }
   return fields;
 }
