@@ -793,6 +793,12 @@ TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
   EXPECT_TRUE(mentions(range_error, {"dataset.toml: box.gap = 0.5 m is outside the usual range [0, 0.01]", "millimetres"}))
     << range_error;
   EXPECT_TRUE(mentions(range_error, {"dataset.toml: material.density = 2.65 kg/m^3 is outside", "g/cm^3"})) << range_error;
+  write(dir / "good/dataset.toml", "[specimen]\ndiameter_min = 2e-3\ndiameter_max = 1e-3\n");
+  write(dir / "good/gauges.csv", "shear_displacement_mm\n1\n");
+  const std::string both = read_error(dir / "good");
+  EXPECT_TRUE(mentions(both, {"dataset.toml: specimen.diameter_min = 0.002 m is larger than specimen.diameter_max",
+                              "gauges.csv: no column"})) << "named together: " << both;
+  write(dir / "good/gauges.csv", lab_csv(120));
   write(dir / "good/dataset.toml", "[box]\ngap = 0.5e-3\n[material]\ndensity = 2650\n");
   EXPECT_NO_THROW((void)read_lab_dataset(dir / "good"));
 }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <optional>
 #include <limits>
 #include <set>
 
@@ -371,6 +372,19 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
       }
     }
   }
+  // The one rule between its keys a lab can break, named with the rest (the model's own check
+  // would come only once everything else is right).
+  const auto known = [&](const char* key) -> std::optional<double>
+  {
+    for (const auto& [k, v] : lab.known)
+      if (k == key && std::holds_alternative<double>(v))
+        return std::get<double>(v);
+    return std::nullopt;
+  };
+  if (const auto d_min = known("specimen.diameter_min"), d_max = known("specimen.diameter_max");
+      d_min && d_max && *d_min > *d_max)
+    problems.add(fmt::format("{}: specimen.diameter_min = {:g} m is larger than specimen.diameter_max = {:g} m",
+                             file.string(), *d_min, *d_max));
 }
 } // namespace
 
