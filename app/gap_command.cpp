@@ -354,19 +354,25 @@ std::vector<std::string> foreign_files(const fs::path& out, const fs::path& cach
 int gap(const GapCommandOptions& c)
 {
   const fs::path out = c.out;
-  if (fs::exists(out / "gap.json") && !c.overwrite && !c.prepare)
+  // --prepare writes nothing into --out, but says now what the diagnosis after it would refuse,
+  // rather than after the signature study has run on a cluster.
+  const char* const level = c.prepare ? "warning" : "error";
+  const char* const then = c.prepare ? "; the diagnosis after this preparation will refuse it:" : ";";
+  if (fs::exists(out / "gap.json") && !c.overwrite)
   {
-    fmt::print(stderr, "error: {} already holds a diagnosis (gap.json); give --overwrite to replace it (its runs are kept "
-                       "and reused)\n", out.string());
-    return file_error;
+    fmt::print(stderr, "{}: {} already holds a diagnosis (gap.json){} give --overwrite to replace it (its runs are kept "
+                       "and reused)\n", level, out.string(), then);
+    if (!c.prepare)
+      return file_error;
   }
   const fs::path cache = c.cache.empty() ? default_gap_cache() : fs::path(c.cache);
-  if (const auto foreign = foreign_files(out, cache); !foreign.empty() && !c.overwrite && !c.prepare)
+  if (const auto foreign = foreign_files(out, cache); !foreign.empty() && !c.overwrite)
   {
-    fmt::print(stderr, "error: {} holds files that are not a diagnosis ({}); give a new or empty --out, or "
+    fmt::print(stderr, "{}: {} holds files that are not a diagnosis ({}){} give a new or empty --out, or "
                        "--overwrite to write the diagnosis beside them (files of its names are replaced)\n",
-               out.string(), fmt::join(foreign, ", "));
-    return file_error;
+               level, out.string(), fmt::join(foreign, ", "), then);
+    if (!c.prepare)
+      return file_error;
   }
   GapOptions o;
   o.lab = c.lab;

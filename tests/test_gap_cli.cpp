@@ -256,6 +256,13 @@ TEST(GapCli, AnOutFolderHoldingSomethingElseIsNotWrittenOver)
   EXPECT_TRUE(mentions(o.err, {"holds files that are not a diagnosis (index.html)", "--overwrite"})) << shown(o);
   EXPECT_EQ(read_file(dir / "d/index.html"), "someone's report");
   EXPECT_FALSE(fs::exists(dir / "cache")) << "nothing was prepared";
+  // A preparation writes nothing there, but says now what the diagnosis after it will refuse.
+  const Outcome prepared = run_shearbox(dir.path(), {"gap", "lab", "--out", "d", "--cache", "cache", "--prepare", "-q"});
+  EXPECT_EQ(prepared.exit_code, 0) << shown(prepared);
+  EXPECT_TRUE(mentions(prepared.err, {"warning: d holds files that are not a diagnosis (index.html); the diagnosis after "
+                                      "this preparation will refuse it: give a new or empty --out"}))
+    << shown(prepared);
+  EXPECT_EQ(read_file(dir / "d/index.html"), "someone's report");
   // What a diagnosis itself leaves in its folder, stopped or failed, is no reason to refuse it.
   fs::create_directories(dir / "e/rerun");
   fs::create_directories(dir / "e/cache");
