@@ -655,7 +655,14 @@ TEST(GapLab, AQuotedNoteWithACommaIsOneField)
   // An unquoted comma inside a value still splits it, and is named.
   write(dir / "lab/a.csv", "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n"
                            "0,0,0,40\n0.1,1,5,0.01,40\n");
-  EXPECT_TRUE(mentions(read_error(dir / "lab"), {"a.csv:3: 5 values, the header has 4 columns"})) << read_error(dir / "lab");
+  EXPECT_TRUE(mentions(read_error(dir / "lab"), {"a.csv:3: 5 values, the header has 4 columns (a comma inside a value"}))
+    << read_error(dir / "lab");
+  // A spreadsheet's row of units under the header.
+  write(dir / "lab/a.csv", "shear_displacement_mm,shear_stress_kPa,vertical_displacement_mm,normal_stress_kPa\n"
+                           "mm,kPa,mm,kPa\n0,0,0,40\n");
+  EXPECT_TRUE(mentions(read_error(dir / "lab"), {"a.csv:2: column shear_displacement_mm: 'mm' is not a finite number (a "
+                                                 "row of units under the header?"}))
+    << read_error(dir / "lab");
 }
 
 TEST(GapLab, AnEnvelopePointMayLackItsResidual)

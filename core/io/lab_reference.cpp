@@ -125,7 +125,8 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
     while (filled > 0 && fields[filled - 1].empty())
       --filled;
     if (filled > table.header.size())
-      throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns", path.string(), line_number,
+      throw ConfigError(fmt::format("{}:{}: {} values, the header has {} columns (a comma inside a value, as in a "
+                                    "note? put that value in double quotes)", path.string(), line_number,
                                     filled, table.header.size()));
     std::vector<double> row(table.header.size(), std::nan(""));
     for (std::size_t k = 0; k < table.header.size(); ++k)
@@ -141,8 +142,20 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
       }
       const auto value = parse_finite_number(cell);
       if (!value)
-        throw ConfigError(fmt::format("{}:{}: column {}: '{}' is not a finite number", path.string(), line_number,
-                                      table.header[k], cell));
+      {
+        // A units row under the header ("mm, kPa, ...") is what a spreadsheet export often adds.
+        std::string lower;
+        for (unsigned char c : cell)
+          lower += static_cast<char>(std::tolower(c));
+        const bool words = std::any_of(lower.begin(), lower.end(), [](unsigned char c) { return std::isalpha(c); }) &&
+                           lower.find("nan") == std::string::npos && lower.find("inf") == std::string::npos;
+        throw ConfigError(fmt::format("{}:{}: column {}: '{}' is not a finite number{}", path.string(), line_number,
+                                      table.header[k], cell,
+                                      table.rows.empty() && words
+                                        ? " (a row of units under the header? the units are in the column names; "
+                                          "remove that row)"
+                                        : ""));
+      }
       row[k] = *value;
     }
     table.rows.push_back(std::move(row));
