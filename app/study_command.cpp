@@ -116,6 +116,8 @@ int run_study_command(const StudyOptions& o)
     for (const StudyCase& c : cases) // every case's configuration is checked before any runs
       for (const std::string& w : case_parameters(c).unit_warnings())
       {
+        if (!o.only.empty() && std::find(o.only.begin(), o.only.end(), c.index) == o.only.end())
+          continue; // a batch task warns of its own cases
         auto it = std::find_if(warnings.begin(), warnings.end(), [&](const auto& x) { return x.first == w; });
         if (it == warnings.end())
           it = warnings.insert(warnings.end(), {w, {}});

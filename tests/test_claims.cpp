@@ -186,20 +186,33 @@ TEST(Claims, AClaimJudgedOnUpScaledGrainsSaysItIsAProxyInItsCriterion)
     std::vector<CaseResult> cases = calibration();
     for (CaseResult& c : cases)
       c.parameters.set("specimen.scale", calibration_scale);
-    for (const double mu_r : {0.1, 0.9})
+    const auto add = [&](const std::string& figure, Overrides set, const std::string& name = "")
     {
       Made m;
-      m.figure = "8b";
-      m.set = {{"material.friction", 0.6}, {"material.rolling_friction", mu_r}, {"specimen.scale", sweep_scale}};
+      m.figure = figure;
+      m.case_name = name;
+      m.set = std::move(set);
+      m.set.emplace_back("specimen.scale", sweep_scale);
       cases.push_back(made(m));
+    };
+    for (const double x : {0.1, 0.9})
+    {
+      add("8b", {{"material.friction", 0.6}, {"material.rolling_friction", x}});
+      add("9a", {{"material.friction", x}, {"material.rolling_friction", 0.2}});
+      add("9b", {{"material.friction", x}, {"material.rolling_friction", 0.6}});
     }
+    for (const char* name : {"dense", "medium", "loose"})
+      add("10", {}, name);
     return judge_claims(cases, lab);
   };
   const std::string proxy = "Judged here on grains up-scaled x3, where the reference's are real size: a proxy";
   const auto x3 = criteria_at(3.0, 3.0);
-  for (const int k : {1, 2, 3, 5})
+  for (const int k : {1, 2, 3, 5, 6, 7})
+  {
+    EXPECT_NE(claim(x3, k).verdict, "not run") << k;
     EXPECT_TRUE(mentions_text(claim(x3, k).criterion, proxy)) << k << ": " << claim(x3, k).criterion;
-  EXPECT_FALSE(mentions_text(claim(x3, 4).criterion, "Judged here")) << "no figure 8a cases: nothing judged";
+  }
+  EXPECT_FALSE(mentions_text(claim(x3, 4).criterion, "Judged here")) << "no figure 8a cases: not run, no proxy";
   EXPECT_FALSE(mentions_text(claim(x3, 8).criterion, "Judged here")) << "claim 8 is the up-scaling itself";
   const auto mixed = criteria_at(3.0, 1.0);
   EXPECT_TRUE(mentions_text(claim(mixed, 1).criterion, proxy));

@@ -141,30 +141,34 @@ bool check_curve(const fs::path& file, const LabTable& table, std::size_t iu, st
   return problems.list.size() == before;
 }
 
-/// The rows of a test that shear: those after the displacement reached its end (a logger that
-/// went on recording the unloading, or a hold) carry no curve and would weigh on the residual.
-/// Two or more such rows are left out, with a note that says so.
-LabTable shearing_rows(const fs::path& file, const LabTable& table, std::size_t iu, std::size_t itau, LabDataset& lab)
+/// The rows of a test that shear, and a note where some at its end do not: rows after the
+/// displacement reached its end (a logger that went on recording the unloading, or a hold) carry
+/// no curve and would weigh on the residual. Two or more such rows are left out. A displacement
+/// that hardly moves (a unit slip) or goes back after its end is left to the checks that name it.
+std::pair<LabTable, std::string> shearing_rows(const fs::path& file, const LabTable& table, std::size_t iu,
+                                               std::size_t itau)
 {
-  double u_end = -std::numeric_limits<double>::infinity();
+  double u_start = std::numeric_limits<double>::infinity(), u_end = -u_start;
   for (const auto& row : table.rows)
-    u_end = std::max(u_end, row[iu]);
-  std::size_t reached = 0; // the first row at the end displacement (to a tenth of a micrometre)
-  while (reached + 1 < table.rows.size() && table.rows[reached][iu] < u_end - 1e-4)
+    u_start = std::min(u_start, row[iu]), u_end = std::max(u_end, row[iu]);
+  const double tolerance = 1e-4 * (u_end - u_start); // a logger's last digit
+  std::size_t reached = 0; // the first row at the end displacement
+  while (reached + 1 < table.rows.size() && table.rows[reached][iu] < u_end - tolerance)
     ++reached;
   const std::size_t after = table.rows.size() - reached - 1;
-  const auto stays = [&](const std::vector<double>& row) { return row[iu] >= u_end - 1e-4; };
-  if (after < 2 || !std::all_of(table.rows.begin() + std::ptrdiff_t(reached), table.rows.end(), stays))
-    return table; // a displacement that goes back after its end is refused below, not cut off
-  lab.notes.push_back(fmt::format("{}: the last {} rows (lines {} to {}) do not shear: the displacement stays at "
-                                  "{:.4g} mm while the shear stress goes from {:.4g} to {:.4g} kPa (unloading, or a "
-                                  "hold); they are not used",
-                                  file.string(), after, table.line[reached + 1], table.line.back(), u_end,
-                                  table.rows[reached][itau], table.rows.back()[itau]));
+  const auto stays = [&](const std::vector<double>& row) { return row[iu] >= u_end - tolerance; };
+  if (after < 2 || u_end - u_start < 0.1 ||
+      !std::all_of(table.rows.begin() + std::ptrdiff_t(reached), table.rows.end(), stays))
+    return {table, {}};
+  std::string note = fmt::format("{}: the last {} rows (lines {} to {}) do not shear: the displacement stays at "
+                                 "{:.4g} mm while the shear stress goes from {:.4g} to {:.4g} kPa (the test had "
+                                 "stopped: a hold, or the unloading); they are not used",
+                                 file.string(), after, table.line[reached + 1], table.line.back(), u_end,
+                                 table.rows[reached][itau], table.rows.back()[itau]);
   LabTable kept = table;
   kept.rows.resize(reached + 1);
   kept.line.resize(reached + 1);
-  return kept;
+  return {std::move(kept), std::move(note)};
 }
 
 void read_curve_file(const fs::path& file, const LabTable& all_rows, LabDataset& lab, Problems& problems)
@@ -190,10 +194,10 @@ void read_curve_file(const fs::path& file, const LabTable& all_rows, LabDataset&
     return;
   const std::size_t iu = all_rows.column.at(column_u), itau = all_rows.column.at(column_tau),
                     iv = all_rows.column.at(column_v), isigma = all_rows.column.at(column_sigma);
-  const LabTable table = shearing_rows(file, all_rows, iu, itau, lab);
+  const auto [table, cut_note] = shearing_rows(file, all_rows, iu, itau);
   if (table.rows.size() < 5)
   {
-    problems.add(fmt::format("{}: {} rows shear; a curve needs at least 5", file.string(), table.rows.size()));
+    problems.add(fmt::format("{}: {} of its rows shear; a curve needs at least 5", file.string(), table.rows.size()));
     return;
   }
   std::vector<double> sigmas;
@@ -247,6 +251,8 @@ void read_curve_file(const fs::path& file, const LabTable& all_rows, LabDataset&
                                     file.string(), v_end));
   test.normal_stress = 1e3 * sigma;
   lab.tests.push_back(std::move(test));
+  if (!cut_note.empty())
+    lab.notes.push_back(cut_note);
 }
 
 void read_envelope_file(const fs::path& file, const LabTable& table, LabDataset& lab, Problems& problems)
@@ -356,13 +362,20 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
                                    "model can shear quasi-statically; it is in m/s (1 mm/min is 1.7e-5)",
                                    file.string(), *length));
         else if (const ParameterSpec* spec = find_parameter(key);
-                 length && *length != 0.0 && (*length < spec->typical_min || *length > spec->typical_max))
+                 length && *length != 0.0 && key != "test.shear_velocity" && // a slow lab is no slip
+                 (*length < spec->typical_min || *length > spec->typical_max))
+        {
           // What `shearbox run` only warns of, the lab's own value, is refused: a unit slip here
-          // would silently become the model's (a gap of 0.5 m, a density of 2.65 kg/m^3).
+          // would silently become the model's (a gap of 0.5 m, a density of 2.65 kg/m^3). The
+          // table's hints name the slip behind a value too large (mm for m), density's the one
+          // behind a value too small (g/cm^3 for kg/m^3).
+          const bool hint_fits = key == "material.density" ? *length < spec->typical_min : *length > spec->typical_max;
           problems.add(fmt::format("{}: {} = {:g} {} is outside the usual range [{:g}, {:g}]: {}", file.string(), key,
                                    *length, spec->unit, spec->typical_min, spec->typical_max,
-                                   spec->unit_hint.empty() ? std::string("is it in the configuration's units?")
-                                                           : spec->unit_hint));
+                                   hint_fits && !spec->unit_hint.empty()
+                                     ? spec->unit_hint
+                                     : std::string("is it in the configuration's units (SI)?")));
+        }
         else
           lab.known.emplace_back(key, std::move(checked));
       }

@@ -18,39 +18,36 @@ namespace
 {
 /// The fields of one CSV line, trimmed, as std::getline splits it (no field after a last comma).
 /// A field in double quotes may hold commas and doubled quotes ("pause, reload"), as spreadsheets
-/// write a note.
+/// write a note; what follows its closing quote is kept. A line break inside
+/// quotes is not joined: a row ends with its line.
 std::vector<std::string> split_csv(const std::string& line)
 {
   const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\x1A'; };
+  const auto trim = [&](std::string f)
+  {
+    std::size_t first = 0, last = f.size();
+    while (first < last && blank(f[first]))
+      ++first;
+    while (last > first && blank(f[last - 1]))
+      --last;
+    return f.substr(first, last - first);
+  };
   std::vector<std::string> fields;
   const std::size_t n = line.size();
   for (std::size_t k = 0; k < n; ++k) // one field and the comma after it
   {
-    while (k < n && blank(line[k]))
-      ++k;
     std::string field;
-    if (k < n && line[k] == '"')
-    {
-      for (++k; k < n; ++k)
-        if (line[k] != '"')
-          field += line[k];
-        else if (k + 1 < n && line[k + 1] == '"')
-          field += '"', ++k;
-        else
-          break;
-      while (k < n && line[k] != ',') // the closing quote, and blanks after it
-        ++k;
-    }
-    else
-    {
-      const std::size_t comma = std::min(line.find(',', k), n);
-      std::size_t last = comma;
-      while (last > k && blank(line[last - 1]))
-        --last;
-      field = line.substr(k, last - k);
-      k = comma;
-    }
-    fields.push_back(std::move(field));
+    bool opened = false; // quotes open a field only at its start (blanks aside), as in Python's csv
+    for (bool quoted = false; k < n && (quoted || line[k] != ','); ++k)
+      if (line[k] == '"' && quoted && k + 1 < n && line[k + 1] == '"')
+        field += '"', ++k;
+      else if (line[k] == '"' && quoted)
+        quoted = false;
+      else if (line[k] == '"' && !opened && trim(field).empty())
+        field.clear(), quoted = opened = true;
+      else
+        field += line[k];
+    fields.push_back(trim(std::move(field)));
   }
   return fields;
 }

@@ -179,12 +179,13 @@ std::vector<double> scales_of(const std::vector<const CaseResult*>& g)
   return out;
 }
 
-/// What a claim's criterion adds where its cases are up-scaled (nothing at real size, or without
-/// cases): their verdict is a proxy for the reference's, which the up-scaling can turn.
+/// What a claim's criterion adds where its cases are all up-scaled (nothing where one is at real
+/// size or there are none): their verdict is a proxy for the reference's, which the up-scaling
+/// can turn.
 std::string proxy_text(const std::vector<const CaseResult*>& g)
 {
   const std::vector<double> scales = scales_of(g);
-  if (scales.empty() || scales == std::vector<double>{1.0})
+  if (scales.empty() || scales.front() <= 1.0)
     return {};
   return fmt::format(" Judged here on grains up-scaled {}, where the reference's are real size: a proxy, since "
                      "up-scaled grains are stiffer, stronger and scatter more, and can turn the verdict.",
@@ -855,7 +856,7 @@ std::vector<ClaimVerdict> judge_claims(const std::vector<CaseResult>& cases, con
     {5, figure(cases, "8b")}, {6, sweeps_9},          {7, figure(cases, "10")}, {9, with_snapshots},
     {10, with_snapshots}};
   for (ClaimVerdict& v : verdicts)
-    if (const auto it = judged_on.find(v.claim); it != judged_on.end())
+    if (const auto it = judged_on.find(v.claim); it != judged_on.end() && v.verdict != "not run")
       v.criterion += proxy_text(it->second);
   return verdicts;
 }
