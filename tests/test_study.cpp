@@ -437,12 +437,15 @@ TEST(StudyCli, ASuspiciousValueInACaseIsWarnedAboutBeforeAnyCaseRuns)
   write(dir, "s.toml", study_text("s", short_cases + "[[case]]\nname = \"a\"\n[[case]]\nname = \"slow_cap\"\n"
                                                      "test.servo_max_velocity = 0.02\n[[case]]\nname = \"also\"\n"
                                                      "test.servo_max_velocity = 0.02\n"));
-  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "0"});
+  const Outcome o = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "1,2"});
   EXPECT_EQ(o.exit_code, 0) << shown(o);
   EXPECT_TRUE(mentions(o.err, {"warning: test.servo_max_velocity = 0.02 m/s lets the cap follow a dilation no steeper "
-                               "than 0.40 mm per mm", "(cases 1, 2)", "case 0 s/a: complete"}))
+                               "than 0.40 mm per mm", "(cases 1, 2)", "case 1 s/slow_cap: complete"}))
     << o.err;
-  EXPECT_LT(o.err.find("warning: test.servo"), o.err.find("case 0 s/a: complete")) << "warned before it ran";
+  EXPECT_LT(o.err.find("warning: test.servo"), o.err.find("case 1 s/slow_cap: complete")) << "warned before it ran";
+  const Outcome own = run_shearbox(dir.path(), {"study", "s.toml", "--out", "out", "--case", "0"});
+  EXPECT_EQ(own.exit_code, 0) << shown(own);
+  EXPECT_EQ(own.err.find("warning"), std::string::npos) << "a batch task warns of its own cases: " << own.err;
   write(dir, "t.toml", study_text("t", short_cases + "[[case]]\nname = \"a\"\ntest.servo_max_velocity = 0.02\n"));
   const Outcome one = run_shearbox(dir.path(), {"study", "t.toml", "--out", "out_t", "--list"});
   EXPECT_EQ(one.err.find("warning"), std::string::npos) << "--list runs nothing and warns of nothing";
