@@ -610,9 +610,16 @@ TEST(GapLab, ReadsAFolderOfTestsAndItsDatasetFile)
   EXPECT_DOUBLE_EQ(lab.tests[0].normal_stress, 40e3);
   EXPECT_DOUBLE_EQ(lab.tests[0].shear_displacement.back(), 5e-3);
   EXPECT_DOUBLE_EQ(lab.uncertainty.shear_stress, 2e3);
+  EXPECT_TRUE(lab.notes.empty()) << lab.notes.front();
   ASSERT_EQ(lab.known.size(), 2u);
   for (const fs::path& f : lab.files_read)
     EXPECT_EQ(f.filename().string().find("answer"), std::string::npos) << f << " was read";
+  // An uncertainty in pascals (2000 "kPa") would make every gap vanish: said.
+  write(dir / "lab/dataset.toml", "[uncertainty]\nshear_stress_kPa = 2000\n");
+  const LabDataset vague = read_lab_dataset(dir / "lab");
+  ASSERT_EQ(vague.notes.size(), 1u);
+  EXPECT_TRUE(mentions(vague.notes[0], {"uncertainty of a shear stress reading (2000 kPa)", "smallest peak (32 kPa)"}))
+    << vague.notes[0];
 }
 
 TEST(GapLab, ReadsAnEnvelopeFile)
