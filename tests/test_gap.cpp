@@ -788,14 +788,15 @@ TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
   write(dir / "tail/ok.csv", lab_csv(160));
   // Recorded for longer than it sheared, so that the unloading rows would move the median too.
   write(dir / "tail/unloading.csv", edited_lab_csv(40, [](int k, double& u, double& t, double&, double& s) {
+    u = std::min(0.2 * k, 4.0); // 4 mm in 20 rows, then 30 more at 4 mm
     if (k > 20)
-      u = 2.0, t *= (50 - k) / 30.0, s *= (50 - k) / 30.0; }));
+      t *= (50 - k) / 30.0, s *= (50 - k) / 30.0; }));
   const LabDataset tail = read_lab_dataset(dir / "tail");
   const LabTest& unloading = tail.tests[0].normal_stress < tail.tests[1].normal_stress ? tail.tests[0] : tail.tests[1];
-  EXPECT_EQ(unloading.shear_displacement.size(), 21u) << "rows 0 to 20 shear, to 2 mm";
+  EXPECT_EQ(unloading.shear_displacement.size(), 21u) << "rows 0 to 20 shear, to 4 mm";
   EXPECT_DOUBLE_EQ(unloading.normal_stress, 40e3) << "the unloading does not pull the median down";
   ASSERT_EQ(tail.notes.size(), 1u);
-  EXPECT_TRUE(mentions(tail.notes[0], {"unloading.csv: the last 30 rows (lines 23 to 52) do not shear", "stays at 2 mm",
+  EXPECT_TRUE(mentions(tail.notes[0], {"unloading.csv: the last 30 rows (lines 23 to 52) do not shear", "stays at 4 mm",
                                        "they are not used"})) << tail.notes[0];
   // A test that was refused says nothing of its rows; one that hardly moves is named for its unit.
   write(dir / "tail/metres.csv", edited_lab_csv(80, [](int k, double& u, double&, double&, double&) {
@@ -804,6 +805,12 @@ TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
   EXPECT_TRUE(mentions(metres, {"metres.csv: the shear displacement moves only", "looks like metres"})) << metres;
   EXPECT_FALSE(mentions(metres, {"do not shear"})) << metres;
   fs::remove(dir / "tail/metres.csv");
+  // A 12 mm test written in centimetres reads 1.2 "mm": past the refusal, said in a note.
+  write(dir / "cm/ok.csv", lab_csv(160));
+  write(dir / "cm/twelve.csv", edited_lab_csv(40, [](int, double& u, double&, double&, double&) { u *= 1.2 / 5.0; }));
+  const LabDataset cm = read_lab_dataset(dir / "cm");
+  ASSERT_EQ(cm.notes.size(), 1u);
+  EXPECT_TRUE(mentions(cm.notes[0], {"twelve.csv: the test shears only 1.2 mm", "centimetres?"})) << cm.notes[0];
   write(dir / "tail/unloading.csv", edited_lab_csv(40, [](int k, double& u, double&, double&, double&) {
     if (k > 40)
       u = 4.0 - 0.1 * (k - 40); })); // sheared back: refused, not cut off

@@ -207,6 +207,11 @@ void read_curve_file(const fs::path& file, const LabTable& all_rows, LabDataset&
   const double sigma = median(sigmas);
   if (!check_curve(file, table, iu, itau, iv, sigma, problems))
     return;
+  // Beyond the 0.9 mm that check_curve refuses, a test this short is more likely centimetres (a
+  // 12 mm test reads 1.2) than a test stopped before its residual: said, not refused.
+  if (const double run = table.rows.back()[iu] - table.rows.front()[iu]; run < 3.0)
+    lab.notes.push_back(fmt::format("{}: the test shears only {:.3g} mm, short of most direct shear tests (5-12 mm): "
+                                    "is shear_displacement_mm in centimetres?", file.string(), run));
   // One file is one test at one normal stress: two stresses in one file (a step in the sorted
   // values with a fifth of the rows or more on each side) are not averaged. A ramp to the load
   // at the start is less than a fifth; a load held over a shrinking area drifts without a step.
