@@ -376,6 +376,25 @@ TEST(UnitWarnings, EachSuspiciousValueIsReportedOnceAndTypicalValuesAreNot)
   EXPECT_TRUE(mentions(warnings[1], { "test.snapshot_displacements", "millimetres" }));
 }
 
+TEST(UnitWarnings, AHintIsGivenOnlyOnTheSideOfTheRangeItExplains)
+{
+  Parameters p;
+  p.set("specimen.diameter_min", 1e-6); // too small: no "looks like millimetres"
+  p.set("specimen.diameter_max", 2e-6);
+  p.set("box.length", 0.001); // not a grain-count slip: typical, and the box still holds spheres
+  std::vector<std::string> warnings = p.unit_warnings();
+  ASSERT_GE(warnings.size(), 1U);
+  EXPECT_TRUE(mentions(warnings[0], { "specimen.diameter_min", "unusual value" })) << warnings[0];
+  EXPECT_FALSE(mentions(warnings[0], { "millimetres" })) << warnings[0];
+  Parameters q;
+  q.set("material.density", 2.6); // too small: the g/cm^3 hint is written for that side
+  q.set("test.normal_stress", 1e9); // too large: the kPa hint is not
+  warnings = q.unit_warnings();
+  ASSERT_EQ(warnings.size(), 2U);
+  EXPECT_TRUE(mentions(warnings[0], { "material.density", "g/cm^3" })) << warnings[0];
+  EXPECT_TRUE(mentions(warnings[1], { "test.normal_stress", "unusual value" })) << warnings[1];
+}
+
 TEST(UnitWarnings, ABoxOfAHandfulOfGrainsIsFlagged)
 {
   Parameters p;

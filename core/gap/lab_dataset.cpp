@@ -371,15 +371,11 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
                  (*length < spec->typical_min || *length > spec->typical_max))
         {
           // What `shearbox run` only warns of, the lab's own value, is refused: a unit slip here
-          // would silently become the model's (a gap of 0.5 m, a density of 2.65 kg/m^3). The
-          // table's hints name the slip behind a value too large (mm for m), density's the one
-          // behind a value too small (g/cm^3 for kg/m^3).
-          const bool hint_fits = key == "material.density" ? *length < spec->typical_min : *length > spec->typical_max;
+          // would silently become the model's (a gap of 0.5 m, a density of 2.65 kg/m^3).
+          const std::string slip = unit_slip_hint(*spec, *length);
           problems.add(fmt::format("{}: {} = {:g} {} is outside the usual range [{:g}, {:g}]: {}", file.string(), key,
                                    *length, spec->unit, spec->typical_min, spec->typical_max,
-                                   hint_fits && !spec->unit_hint.empty()
-                                     ? spec->unit_hint
-                                     : std::string("is it in the configuration's units (SI)?")));
+                                   slip.empty() ? std::string("is it in the configuration's units (SI)?") : slip));
         }
         else
           lab.known.emplace_back(key, std::move(checked));

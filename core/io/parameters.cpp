@@ -48,6 +48,7 @@ std::vector<ParameterSpec> make_table()
   t.push_back(real("material.emod", 2e9, "Pa",
                    "Effective modulus E* of the deformability method: k_n = pi r^2 E* / L", 1.0, inf,
                    1e6, 1e12, "looks like GPa or MPa: the modulus is in pascals (2 GPa = 2e9)"));
+  t.back().hint_below = true;
   t.push_back(real("material.stiffness_ratio", 1.0, "-", "Normal-to-shear stiffness ratio k_n/k_s",
                    1e-3, 1e3, 0.5, 5.0));
   t.push_back(real("material.friction", 0.3, "-", "Particle-particle Coulomb friction coefficient mu",
@@ -65,6 +66,7 @@ std::vector<ParameterSpec> make_table()
                    0.0, 100.0, 0.0, 2.0));
   t.push_back(real("material.density", 2600.0, "kg/m^3", "Particle density", 1.0, inf, 100.0,
                    25000.0, "looks like g/cm^3: density is in kg/m^3 (2.6 g/cm^3 = 2600)"));
+  t.back().hint_below = true;
   t.push_back(real("material.local_damping", 0.5, "-",
                    "PFC local damping alpha: F_d = -alpha abs(F) sign(v) on each degree of freedom",
                    0.0, 0.99));
@@ -200,6 +202,7 @@ std::vector<ParameterSpec> make_table()
   // --- test protocol ---
   t.push_back(real("test.normal_stress", 160e3, "Pa", "Target normal stress of the servo-controlled cap",
                    1.0, inf, 1e3, 1e8, "looks like kPa: stresses are in pascals (160 kPa = 160e3)"));
+  t.back().hint_below = true;
   t.push_back(real("test.shear_velocity", 0.01, "m/s", "Lower box velocity in +x during shear", 1e-9,
                    inf, 1e-6, 1.0, "looks like mm/s: velocities are in m/s (10 mm/s = 0.01)"));
   t.push_back(real("test.shear_displacement", 0.008, "m", "Shear the lower box this far", 0.0, inf,
@@ -591,6 +594,12 @@ void Parameters::validate() const
                                     d, shear));
 }
 
+std::string unit_slip_hint(const ParameterSpec& spec, double x)
+{
+  const bool below = x < spec.typical_min, above = x > spec.typical_max;
+  return (spec.hint_below ? below : above) ? spec.unit_hint : std::string();
+}
+
 std::vector<std::string> Parameters::unit_warnings() const
 {
   std::vector<std::string> warnings;
@@ -607,8 +616,8 @@ std::vector<std::string> Parameters::unit_warnings() const
     for (double x : xs)
       if (x != 0.0 && (x < spec.typical_min || x > spec.typical_max))
       {
-        const std::string hint =
-          spec.unit_hint.empty() ? std::string("unusual value") : spec.unit_hint;
+        const std::string slip = unit_slip_hint(spec, x);
+        const std::string hint = slip.empty() ? std::string("unusual value") : slip;
         warnings.push_back(fmt::format("{} = {} {} is outside the usual range [{}, {}]: {}", spec.key,
                                        x, spec.unit, spec.typical_min, spec.typical_max, hint));
         grains_warned = grains_warned || spec.key.rfind("box.", 0) == 0 || spec.key == "specimen.scale" ||

@@ -37,8 +37,13 @@ struct ParameterSpec
   double typical_min = -1e300;   ///< outside [typical_min, typical_max] a unit warning is issued
   double typical_max = 1e300;
   std::vector<std::string> choices; ///< allowed values of a Text parameter
-  std::string unit_hint;         ///< what a value outside the typical range probably means
+  std::string unit_hint;         ///< what a value outside the typical range probably means...
+  bool hint_below = false;       ///< ... below it (kPa for Pa), not above it (mm for m)
 };
+
+/// The spec's unit hint where it explains `x` (on the side of the typical range it is written
+/// for), else empty.
+std::string unit_slip_hint(const ParameterSpec& spec, double x);
 
 /// Every parameter shearbox knows, in documentation order.
 const std::vector<ParameterSpec>& parameter_table();
