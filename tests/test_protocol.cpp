@@ -2,12 +2,16 @@
 // stress, runs are reproducible from the seed and independent of the thread count, and bad
 // time steps are refused with the stiffness that limits them.
 #include "io/config.hpp"
+#include "measure/curve_summary.hpp"
 #include "parallel/thread_pool.hpp"
 #include "protocol/direct_shear_protocol.hpp"
 #include "protocol/specimen_generator.hpp"
 #include "util/error.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
+#include <fmt/format.h>
 
 using namespace shearbox;
 
@@ -114,6 +118,35 @@ TEST(DirectShearProtocol, AServoThatCannotFollowTheDilationIsWarnedAbout)
   EXPECT_NE(w.find("the servo did not hold sigma_n in shear"), std::string::npos) << w;
   EXPECT_NE(w.find("test.servo_max_velocity = 0.002 m/s"), std::string::npos) << w;
   EXPECT_NE(w.find("steeper than 0.04 mm per mm"), std::string::npos) << w;
+}
+
+TEST(DirectShearProtocol, APorosityFarFromItsValueWithoutControlIsSaid)
+{
+  struct Messages : RunObserver
+  {
+    std::string all;
+    void on_message(const std::string& text) override { all += text + "\n"; }
+  };
+  const auto run = [](double porosity, Messages& m)
+  {
+    Parameters p = load_config(std::string(SHEARBOX_SOURCE_DIR) + "/tests/data/quick_box.toml");
+    p.set("specimen.porosity", porosity);
+    p.set("test.shear_displacement", 2e-4);
+    p.set("test.snapshot_displacements", std::vector<double>{});
+    p.set("solver.threads", std::int64_t(1));
+    return DirectShearProtocol(p, &m).run();
+  };
+  Messages far;
+  const RunResult first = run(0.36, far);
+  const double reached = summarize_curve(first.curve).initial_porosity;
+  ASSERT_GT(reached, 0.38) << "the quick box packs looser than 0.36 at its generation friction";
+  EXPECT_NE(far.all.find(fmt::format("porosity {:.4f} at shear, where specimen.porosity = 0.36", reached)), std::string::npos)
+    << far.all;
+  EXPECT_NE(far.all.find("porosity_control"), std::string::npos) << far.all;
+  EXPECT_EQ(first.info.warnings.find("porosity"), std::string::npos) << "said, not warned: " << first.info.warnings;
+  Messages near;
+  (void)run(std::round(reached * 100.0) / 100.0, near); // asked about what it packs to
+  EXPECT_EQ(near.all.find("at shear, where specimen.porosity"), std::string::npos) << near.all;
 }
 
 TEST(DirectShearProtocol, SameSeedSameResultForAnyThreadCount)

@@ -111,7 +111,9 @@ std::vector<ParameterSpec> make_table()
                    law_names(LawSlot::Cohesion)));
   // --- specimen ---
   t.push_back(real("specimen.porosity", 0.41, "-",
-                   "Target porosity of the generated specimen in the closed box", 0.33, 0.6));
+                   "Porosity of the specimen in the closed box: it sets the number of grains, and "
+                   "specimen.porosity_control = friction prepares the specimen to it (with 'none' "
+                   "specimen.generation_friction sets how densely the grains pack)", 0.33, 0.6));
   t.push_back(real("specimen.diameter_min", 1.2e-3, "m", "Smallest particle diameter (before scale)",
                    1e-7, inf, 1e-5, 0.05, looks_mm));
   t.push_back(real("specimen.diameter_max", 2.15e-3, "m", "Largest particle diameter (before scale)",

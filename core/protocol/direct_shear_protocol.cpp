@@ -800,6 +800,16 @@ void DirectShearProtocol::leave_stage()
           "{:.4g} kPa); shearing anyway",
           progress_.stage_steps, cap_stress() / 1e3, servo_.target / 1e3));
       record();
+      // Without porosity control specimen.porosity only sizes the grain count: the packing is as
+      // dense as the generation friction makes it. Said (not warned: the porosity studies pack
+      // their specimens so on purpose), since a reader of the configuration would expect it.
+      if (const double n = porosity(), asked = parameters_.real("specimen.porosity");
+          parameters_.text("specimen.porosity_control") == "none" && std::abs(n - asked) > 0.02 && observer_)
+        observer_->on_message(fmt::format(
+          "porosity {:.4f} at shear, where specimen.porosity = {:g}: without specimen.porosity_control that "
+          "value sets only the number of grains, and specimen.generation_friction sets how densely they pack "
+          "(porosity_control = \"friction\" prepares the specimen to it)",
+          n, asked));
       break;
     case Stage::Shear:
       ShearBox::set_assembly_velocity(sim.walls(), WallAssembly::LowerBox, Vec3::Zero());
