@@ -360,8 +360,8 @@ int gap(const GapCommandOptions& c)
   const char* const then = c.prepare ? "; the diagnosis after this preparation will refuse it:" : ";";
   if (fs::exists(out / "gap.json") && !c.overwrite)
   {
-    fmt::print(stderr, "{}: {} already holds a diagnosis (gap.json){} give --overwrite to replace it (its runs are kept "
-                       "and reused)\n", level, out.string(), then);
+    fmt::print(stderr, "{}: {} already holds a diagnosis (gap.json){} give --overwrite to replace it (its "
+                       "runs are kept and reused)\n", level, out.string(), then);
     if (!c.prepare)
       return file_error;
   }

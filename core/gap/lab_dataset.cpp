@@ -11,8 +11,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <optional>
 #include <limits>
+#include <optional>
 #include <set>
 
 namespace shearbox
@@ -513,12 +513,13 @@ LabDataset read_lab_dataset(const fs::path& source)
   // A stated uncertainty as large as the stresses themselves makes every difference "no gap".
   double smallest_peak = std::numeric_limits<double>::infinity();
   for (const LabTest& t : lab.tests)
-    smallest_peak = std::min(smallest_peak, t.has_curve ? *std::max_element(t.shear_stress.begin(), t.shear_stress.end())
-                                                        : t.peak_shear_stress);
+    smallest_peak = std::min(smallest_peak, t.has_curve
+                                              ? *std::max_element(t.shear_stress.begin(), t.shear_stress.end())
+                                              : t.peak_shear_stress);
   if (lab.uncertainty.shear_stress > 0.2 * smallest_peak)
-    lab.notes.push_back(fmt::format("The stated uncertainty of a shear stress reading ({:.4g} kPa) is more than a fifth "
-                                    "of the smallest peak ({:.4g} kPa): no difference in stress will count as a gap "
-                                    "(is [uncertainty] shear_stress_kPa in kPa?)",
+    lab.notes.push_back(fmt::format("The stated uncertainty of a shear stress reading ({:.4g} kPa) is more "
+                                    "than a fifth of the smallest peak ({:.4g} kPa): no difference in stress "
+                                    "will count as a gap (is [uncertainty] shear_stress_kPa in kPa?)",
                                     lab.uncertainty.shear_stress / 1e3, smallest_peak / 1e3));
   return lab;
 }

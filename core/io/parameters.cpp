@@ -217,7 +217,8 @@ std::vector<ParameterSpec> make_table()
                    "Servo gain factor: cap velocity = factor * A * stress error / (sum k_n * dt), at 0.5 x "
                    "the undamped critical step (scaled at another step to the same physical rate)",
                    1e-3, 1.0));
-  t.push_back(real("test.servo_max_velocity", 0.05, "m/s", "Largest cap speed the servo may use: the cap follows a dilation of at most "
+  t.push_back(real("test.servo_max_velocity", 0.05, "m/s",
+                   "Largest cap speed the servo may use: the cap follows a dilation of at most "
                    "this / test.shear_velocity mm per mm of shear (a config warns below 0.7)",
                    1e-9, inf, 1e-5, 10.0));
   t.push_back(integer("test.servo_integral_steps", 200,
@@ -638,9 +639,10 @@ std::vector<std::string> Parameters::unit_warnings() const
   // follow lets sigma_n climb (2.3 x the target at 0.1 m/s with the limit 0.05).
   if (const double shear = real("test.shear_velocity"), cap = real("test.servo_max_velocity");
       shear > 0.0 && cap > 0.0 && cap < 0.7 * shear)
-    warnings.push_back(fmt::format("test.servo_max_velocity = {:g} m/s lets the cap follow a dilation no steeper than "
-                                   "{:.2f} mm per mm at test.shear_velocity = {:g} m/s, and dense specimens dilate at up "
-                                   "to about 0.6: sigma_n would rise above its target; raise the limit to {:g} m/s or more",
+    warnings.push_back(fmt::format("test.servo_max_velocity = {:g} m/s lets the cap follow a dilation no "
+                                   "steeper than {:.2f} mm per mm at test.shear_velocity = {:g} m/s, and "
+                                   "dense specimens dilate at up to about 0.6: sigma_n would rise above its "
+                                   "target; raise the limit to {:g} m/s or more",
                                    cap, cap / shear, shear, 0.7 * shear));
   return warnings;
 }

@@ -563,9 +563,10 @@ ClaimVerdict claim_6(const std::vector<CaseResult>& cases, const Scatter& all)
     gb.insert(gb.end(), runs.begin(), runs.end());
   const double pa = mean_of(ga, peak_at), pb = mean_of(gb, peak_at);
   const double sooner = means(s.peak_displacement, ga.size(), gb.size());
-  j.part(pa - pb > sooner, fmt::format("mean displacement at the peak {:.2f} mm at mu_r 0.6 against {:.2f} mm at mu_r 0.2 "
-                                       "(sooner by more than {:.2f} mm counts)",
-                                       1e3 * pb, 1e3 * pa, 1e3 * sooner));
+  j.part(pa - pb > sooner,
+         fmt::format("mean displacement at the peak {:.2f} mm at mu_r 0.6 against {:.2f} mm at mu_r 0.2 (sooner "
+                     "by more than {:.2f} mm counts)",
+                     1e3 * pb, 1e3 * pa, 1e3 * sooner));
   j.evidence("peak_displacement_mm_mu_r_0.2", 1e3 * pa);
   j.evidence("peak_displacement_mm_mu_r_0.6", 1e3 * pb);
   j.note(limits.note);
