@@ -23,9 +23,6 @@ public:
   FolderLock& operator=(const FolderLock&) = delete;
 
   [[nodiscard]] State state() const { return state_; }
-  /// The system's reason, for unsupported and cannot_open.
-  [[nodiscard]] const std::string& why() const { return why_; }
-  [[nodiscard]] const std::filesystem::path& file() const { return file_; }
   /// Says on stderr what stands in the way of writing into `folder` (an error where it cannot be
   /// written or another `shearbox <command>` holds it, a warning where nothing can be locked) and
   /// whether the command must stop.

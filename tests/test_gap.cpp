@@ -817,11 +817,13 @@ TEST(GapLab, UnitAndSignSlipsThatWouldChangeTheModelAreNamed)
   EXPECT_TRUE(mentions(read_error(dir / "tail"), {"unloading.csv:43: the shear displacement goes back"}))
     << read_error(dir / "tail");
   // Slips the lengths' own check lets through: a gap in millimetres, a density in g/cm^3.
-  write(dir / "good/dataset.toml", "[box]\ngap = 0.5\n[material]\ndensity = 2.65\n");
+  write(dir / "good/dataset.toml", "[box]\ngap = 0.5\n[material]\ndensity = 2.65\n[specimen]\ndiameter_min = 1.2\n");
   const std::string range_error = read_error(dir / "good");
   EXPECT_TRUE(mentions(range_error, {"dataset.toml: box.gap = 0.5 m is outside the usual range [0, 0.01]", "millimetres"}))
     << range_error;
   EXPECT_TRUE(mentions(range_error, {"dataset.toml: material.density = 2.65 kg/m^3 is outside", "g/cm^3"})) << range_error;
+  EXPECT_TRUE(mentions(range_error, {"dataset.toml: specimen.diameter_min = 1.2 m is outside", "millimetres"}))
+    << range_error;
   write(dir / "good/dataset.toml", "[specimen]\ndiameter_min = 2e-3\ndiameter_max = 1e-3\n");
   write(dir / "good/gauges.csv", "shear_displacement_mm\n1\n");
   const std::string both = read_error(dir / "good");

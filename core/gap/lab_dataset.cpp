@@ -358,8 +358,9 @@ void read_dataset_toml(const fs::path& file, LabDataset& lab, Problems& problems
       {
         ParameterValue checked = checked_parameter(file.string(), value, key);
         const double* length = std::get_if<double>(&checked);
-        const bool is_length = key.rfind("box.", 0) == 0 || key.rfind("specimen.diameter", 0) == 0;
-        if (length && is_length && *length > (key.rfind("box.", 0) == 0 ? 1.0 : 0.1))
+        // A box over a metre is refused here, tighter than the table's usual range (2 m); the
+        // diameters' range (50 mm) is already tighter than any bound of this kind.
+        if (length && key.rfind("box.", 0) == 0 && *length > 1.0)
           problems.add(fmt::format("{}: {} = {:g} m — this looks like millimetres; dataset.toml is in the "
                                    "configuration's units (metres)", file.string(), key, *length));
         else if (length && key == "test.shear_velocity" && *length > 0.2)

@@ -140,9 +140,7 @@ LabTable read_lab_table(const std::filesystem::path& path, const std::set<std::s
       if (!value)
       {
         // A units row under the header ("mm, kPa, ...") is what a spreadsheet export often adds.
-        std::string lower;
-        for (unsigned char c : cell)
-          lower += static_cast<char>(std::tolower(c));
+        const std::string lower = lowercase(cell);
         const bool words = std::any_of(lower.begin(), lower.end(), [](unsigned char c) { return std::isalpha(c); }) &&
                            lower.find("nan") == std::string::npos && lower.find("inf") == std::string::npos;
         throw ConfigError(fmt::format("{}:{}: column {}: '{}' is not a finite number{}", path.string(), line_number,

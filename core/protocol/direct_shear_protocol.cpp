@@ -289,8 +289,8 @@ void DirectShearProtocol::announce() const
 void DirectShearProtocol::check_servo_held()
 {
   // 5 %, the report's bound too (there about the run's mean): a curve sheared at another normal
-  // stress is no test at the one asked for. The usual cause is the cap's speed limit: a dilating specimen needs the cap to
-  // rise at the shear velocity times the dilation rate.
+  // stress is no test at the one asked for. The usual cause is the cap's speed limit: a dilating
+  // specimen needs the cap to rise at the shear velocity times the dilation rate.
   const double target = parameters_.real("test.normal_stress");
   const CurvePoint* worst = nullptr;
   double departure = 0.0;

@@ -854,9 +854,10 @@ std::vector<ClaimVerdict> judge_claims(const std::vector<CaseResult>& cases, con
   std::vector<const CaseResult*> sweeps_9 = figure(cases, "9a");
   for (const CaseResult* c : figure(cases, "9b"))
     sweeps_9.push_back(c);
+  const std::vector<const CaseResult*> calibration = figure(cases, "5");
   const std::map<int, std::vector<const CaseResult*>> judged_on = {
-    {1, figure(cases, "5")}, {2, figure(cases, "5")}, {3, figure(cases, "5")}, {4, figure(cases, "8a")},
-    {5, figure(cases, "8b")}, {6, sweeps_9},          {7, figure(cases, "10")}, {9, with_snapshots},
+    {1, calibration},         {2, calibration}, {3, calibration},          {4, figure(cases, "8a")},
+    {5, figure(cases, "8b")}, {6, sweeps_9},    {7, figure(cases, "10")}, {9, with_snapshots},
     {10, with_snapshots}};
   for (ClaimVerdict& v : verdicts)
     if (const auto it = judged_on.find(v.claim); it != judged_on.end() && v.verdict != "not run")
