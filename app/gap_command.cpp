@@ -439,6 +439,9 @@ int gap(const GapCommandOptions& c)
     fmt::print(stderr, "\n");
   if (c.prepare)
   {
+    std::error_code error;
+    if (out_is_new && fs::is_empty(out, error)) // made only to know it can be; the diagnosis writes it
+      fs::remove(out, error);
     for (const auto& n : g.notes) // what the model takes of the lab, before anything runs
       fmt::print(stderr, "note: {}\n", n);
     fmt::print("{}\n", g.signature_dir.string());

@@ -851,6 +851,24 @@ TEST(GapLab, AnEnvelopeThatNoSandGivesIsNamed)
   EXPECT_EQ(read_error(dir / "ok.csv"), "(no error)");
 }
 
+TEST(GapLab, AStressRatioNoSandGivesIsNoted)
+{
+  // Within what is refused (0.05 to 5 times), a peak of 2.25 times the normal stress is noted.
+  const TempDir dir;
+  write(dir / "lab/ok.csv", lab_csv(160));
+  write(dir / "lab/strong.csv", edited_lab_csv(40, [](int, double&, double& tau, double&, double&) { tau *= 2.8; }));
+  const LabDataset lab = read_lab_dataset(dir / "lab");
+  ASSERT_EQ(lab.notes.size(), 1u);
+  EXPECT_TRUE(mentions(lab.notes[0], {"strong.csv: the peak shear stress is 2.24 times the normal stress (89.6 against "
+                                      "40 kPa)", "are both columns in kPa?"})) << lab.notes[0];
+  write(dir / "e.csv", "normal_stress_kPa,peak_shear_stress_kPa\n40,36\n80,6\n");
+  const LabDataset envelope = read_lab_dataset(dir / "e.csv");
+  ASSERT_EQ(envelope.notes.size(), 1u);
+  EXPECT_TRUE(mentions(envelope.notes[0], {"e.csv: the peak shear stress is 0.075 times"})) << envelope.notes[0];
+  write(dir / "e.csv", "normal_stress_kPa,peak_shear_stress_kPa\n40,36\n80,64\n");
+  EXPECT_TRUE(read_lab_dataset(dir / "e.csv").notes.empty()) << "a sand's ratios say nothing";
+}
+
 TEST(GapCandidates, TheShippedFileHasTheNullCandidateAndKnownEffects)
 {
   const auto candidates = load_candidates(default_candidates_path());

@@ -215,6 +215,11 @@ TEST(GapCli, WhatTheLabKnowsIsTakenWithinWhatTheModelCanRun)
   EXPECT_TRUE(std::regex_search(run, std::regex("\ngeneration_porosity = 0\\.62 "))) << "grown looser than 0.52";
   EXPECT_TRUE(std::regex_search(run, std::regex("\nshear_velocity = 0\\.05 "))) << "the model's own speed";
   EXPECT_TRUE(mentions(run, {"test.normal_stress = [1000000.0, 2000000.0]"})) << run;
+  // Faster than the model the model follows the lab; faster than a shear box runs, a slip is asked about.
+  const std::string fast = prepare("[test]\nshear_velocity = 0.1\n");
+  EXPECT_TRUE(std::regex_search(fast, std::regex("\nshear_velocity = 0\\.1 "))) << fast;
+  EXPECT_TRUE(mentions(fast, {"note: The lab sheared at 0.1 m/s (6000 mm/min), faster than the model's 0.05 m/s: the "
+                              "model shears at the lab's speed; a lab's shear box runs at 10 mm/min at most"})) << fast;
   // An integer where the parameter is a real number (it aborted the program once).
   EXPECT_FALSE(prepare("[specimen]\nscale = 3\n").empty());
   // Each stress is its tests' mean to three digits: 6.25 kPa stays 6.25, replicates at 12.4 and
@@ -273,4 +278,8 @@ TEST(GapCli, AnOutFolderHoldingSomethingElseIsNotWrittenOver)
   fs::remove(dir / "d/index.html");
   const Outcome empty = run_shearbox(dir.path(), {"gap", "lab", "--out", "d", "--cache", "cache", "--prepare", "-q"});
   EXPECT_EQ(empty.exit_code, 0) << shown(empty);
+  // A new --out is made only to learn that it can be, and left to the diagnosis to write.
+  const Outcome fresh = run_shearbox(dir.path(), {"gap", "lab", "--out", "fresh", "--cache", "cache", "--prepare", "-q"});
+  EXPECT_EQ(fresh.exit_code, 0) << shown(fresh);
+  EXPECT_FALSE(fs::exists(dir / "fresh")) << "no empty folder left behind";
 }

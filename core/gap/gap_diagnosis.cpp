@@ -607,6 +607,17 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
                                     std::get<double>(value), model.real("test.shear_velocity")));
       continue;
     }
+    if (key == "test.shear_velocity" && std::get<double>(value) > model.real("test.shear_velocity"))
+    {
+      // Faster than the model's own speed the model follows the lab (a simulation's data); beyond
+      // what a shear box runs (at most some 10 mm/min) a unit slip is the likelier reading.
+      const double speed = std::get<double>(value);
+      g.notes.push_back(fmt::format("The lab sheared at {:g} m/s ({:.4g} mm/min), faster than the model's {:g} m/s: "
+                                    "the model shears at the lab's speed{}.", speed, 6e4 * speed,
+                                    model.real("test.shear_velocity"),
+                                    speed > 1e-3 ? "; a lab's shear box runs at 10 mm/min at most, so if this is "
+                                                   "in mm/s or mm/min, give it in m/s" : ""));
+    }
     if (key == "specimen.porosity")
     {
       model.set("specimen.porosity_control", std::string("friction"));

@@ -517,6 +517,18 @@ LabDataset read_lab_dataset(const fs::path& source)
     smallest_peak = std::min(smallest_peak, t.has_curve
                                               ? *std::max_element(t.shear_stress.begin(), t.shear_stress.end())
                                               : t.peak_shear_stress);
+  // A stress ratio no sand gives is most often two columns in different units (MPa beside kPa):
+  // said, not refused, since a cemented or a very loose material can still be diagnosed.
+  for (const LabTest& t : lab.tests)
+  {
+    const double peak = t.has_curve ? *std::max_element(t.shear_stress.begin(), t.shear_stress.end())
+                                    : t.peak_shear_stress;
+    const double ratio = peak / t.normal_stress;
+    if (ratio > 1.8 || ratio < 0.1)
+      lab.notes.push_back(fmt::format("{}: the peak shear stress is {:.3g} times the normal stress ({:.4g} against "
+                                      "{:.4g} kPa), where a sand peaks at about 0.4 to 1.2 times it: are both columns in kPa?",
+                                      t.file.string(), ratio, peak / 1e3, t.normal_stress / 1e3));
+  }
   if (lab.uncertainty.shear_stress > 0.2 * smallest_peak)
     lab.notes.push_back(fmt::format("The stated uncertainty of a shear stress reading ({:.4g} kPa) is more "
                                     "than a fifth of the smallest peak ({:.4g} kPa): no difference in stress "
