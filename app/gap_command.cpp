@@ -197,6 +197,11 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
   row("grains", std::isfinite(g.lab_grain) ? fmt::format("model {:.2f} mm mean, lab {:.2f} mm", 1e3 * g.model_grain, 1e3 * g.lab_grain)
                                            : fmt::format("model {:.2f} mm mean, lab not given", 1e3 * g.model_grain));
   row("shear compared", fmt::format("{:g} mm", 1e3 * g.shear_distance));
+  row("packings' features", g.packing_correlation.shrinkage < 1.0
+                              ? fmt::format("correlated at one stress, as the model's {} packings x stresses give them "
+                                            "(shrunk {:.0f} % towards independence)", g.packing_correlation.samples,
+                                            100.0 * g.packing_correlation.shrinkage)
+                              : std::string("taken as independent (too few packings to measure how they go together)"));
   row("replicates", fmt::format("{} packing seeds for the model as it is; each probe on the first {}, compared seed by "
                                 "seed{}", g.seeds, g.probe_seeds,
                                 g.signature_noise_measured ? "" : " (the probes' own scatter not measured: taken as two "

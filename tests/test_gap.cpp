@@ -23,6 +23,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <memory>
 #include <random>
 #include <regex>
 #include <variant>
@@ -289,6 +290,93 @@ TEST(GapFit, TheDevianceWeighsAResidualAgainstBothUncertainties)
   const double s2 = 1e-4, v = 3e-4;
   EXPECT_NEAR(gap_chi2({&a}, {1.0}, o), 0.09 / (s2 + v) + std::log(1.0 + v / s2), 1e-9);
   EXPECT_NEAR(gap_chi2({&a}, {0.0}, o), 0.25 / s2, 1e-9) << "the model as it is: the plain chi2";
+}
+
+TEST(GapFit, APackingsCommonDepartureCountsOnceWhereItsFeaturesAreCorrelated)
+{
+  // Peak and residual (features 1 and 4) correlated 0.8 between packings, the dilation rate (6)
+  // 0.5 with the peak: a lab one sigma above the model on both ratios is one strong packing,
+  // one above on the peak and one below on the residual is not.
+  const std::size_t nf = feature_specs().size();
+  auto correlated = std::make_shared<PackingCorrelation>();
+  correlated->matrix = Eigen::MatrixXd::Identity(Eigen::Index(nf), Eigen::Index(nf));
+  correlated->matrix(1, 4) = correlated->matrix(4, 1) = 0.8;
+  correlated->matrix(1, 6) = correlated->matrix(6, 1) = 0.5;
+  const auto observe = [&](double peak, double residual) {
+    std::vector<Observation> o{{0, 1, 1.0 + peak, 1.0, 0.1}, {0, 4, 1.0 + residual, 1.0, 0.1}};
+    for (Observation& x : o)
+      x.correlation = correlated;
+    return o;
+  };
+  EXPECT_NEAR(gap_chi2({}, {}, observe(0.1, 0.1)), 2.0 / 1.8, 1e-9) << "(1, 1) R^-1 (1, 1)";
+  EXPECT_NEAR(gap_chi2({}, {}, observe(0.1, -0.1)), 2.0 / 0.2, 1e-9) << "against the packings' grain";
+  std::vector<Observation> independent = observe(0.1, 0.1);
+  for (Observation& x : independent)
+    x.correlation = nullptr;
+  EXPECT_NEAR(gap_chi2({}, {}, independent), 2.0, 1e-9);
+  // Half of each variance is reading noise, which packings do not share: the correlation is halved.
+  std::vector<Observation> read = observe(0.1, 0.1);
+  for (Observation& x : read)
+    x.reading_variance = 0.5 * 0.01;
+  EXPECT_NEAR(gap_chi2({}, {}, read), 2.0 / 1.4, 1e-9);
+  // Another stress is another draw; each curve's part is its features alone. At stress 0 the
+  // peak +1 sigma and the dilation rate +2: (1 + 4 - 2 x 0.5 x 2) / (1 - 0.25) = 4.
+  const std::vector<Observation> two{{0, 1, 1.1, 1.0, 0.1, 0.0, 0.0, correlated},
+                                     {0, 6, 1.2, 1.0, 0.1, 0.0, 0.0, correlated},
+                                     {1, 1, 1.1, 1.0, 0.1, 0.0, 0.0, correlated}};
+  double stress = 0.0, dilation = 0.0;
+  EXPECT_NEAR(gap_chi2({}, {}, two, &stress, &dilation), 4.0 + 1.0, 1e-9);
+  EXPECT_NEAR(stress, 1.0 + 1.0, 1e-9);
+  EXPECT_NEAR(dilation, 4.0, 1e-9) << "the dilation rate alone at 0 kPa: (0.2 / 0.1)^2";
+  // With an identity correlation the deviance is the plain one, the signature's variance and the
+  // scatter excess included.
+  SignatureAxis a = uncertain_axis("a", 0.2, 0.1, 3e-4);
+  a.scatter_excess = {FeatureValues(nf, 0.0), FeatureValues(nf, 4e-4), FeatureValues(nf, 1e-3)};
+  std::vector<Observation> plain{{0, 1, 1.5, 1.0, 0.01, 1.5, 2e-5}, {0, 4, 0.9, 1.0, 0.02, 1.5, 1e-4}};
+  std::vector<Observation> identity = plain;
+  auto none = std::make_shared<PackingCorrelation>();
+  none->matrix = Eigen::MatrixXd::Identity(Eigen::Index(nf), Eigen::Index(nf));
+  for (Observation& x : identity)
+    x.correlation = none;
+  for (double theta : {0.0, 0.3, 1.0, 1.7})
+    EXPECT_NEAR(gap_chi2({&a}, {theta}, identity), gap_chi2({&a}, {theta}, plain), 1e-9) << theta;
+}
+
+TEST(GapFit, ThePackingsCorrelationIsMeasuredAndShrunkByItsSamples)
+{
+  // Packings whose residual follows their peak (0.9) and whose other features are their own.
+  const std::size_t nf = feature_specs().size();
+  const auto draw = [&](std::size_t seeds) {
+    std::mt19937 random(7);
+    std::normal_distribution<double> normal;
+    std::vector<std::vector<FeatureValues>> by(3);
+    std::vector<FeatureValues> mean(3, FeatureValues(nf, 0.0));
+    for (std::size_t i = 0; i < 3; ++i)
+    {
+      for (std::size_t s = 0; s < seeds; ++s)
+      {
+        FeatureValues f(nf);
+        for (double& x : f)
+          x = normal(random);
+        f[4] = 0.9 * f[1] + std::sqrt(1.0 - 0.81) * f[4];
+        by[i].push_back(f);
+        for (std::size_t k = 0; k < nf; ++k)
+          mean[i][k] += f[k] / double(seeds);
+      }
+    }
+    return packing_correlation(by, mean, FeatureValues(nf, 1.0));
+  };
+  const PackingCorrelation many = draw(100), few = draw(3), one = draw(1);
+  EXPECT_EQ(many.samples, 300u);
+  EXPECT_LT(many.shrinkage, 0.3);
+  EXPECT_NEAR(many.matrix(1, 4) / (1.0 - many.shrinkage), 0.9, 0.05) << "measured, then shrunk";
+  EXPECT_LT(std::abs(many.matrix(1, 6)), 0.2) << "unrelated features";
+  EXPECT_DOUBLE_EQ(many.matrix(3, 1), 0.0) << "softening is not fitted: left out";
+  EXPECT_DOUBLE_EQ(many.matrix(3, 3), 1.0);
+  EXPECT_GT(few.shrinkage, many.shrinkage) << "nine samples: more of the identity";
+  EXPECT_EQ(one.samples, 3u);
+  EXPECT_DOUBLE_EQ(one.shrinkage, 1.0) << "three samples: nothing measured";
+  EXPECT_TRUE(one.matrix.isIdentity());
 }
 
 TEST(GapFit, ALabWithAnEffectIsJudgedByTheScatterOfTheModelWithIt)

@@ -19,6 +19,7 @@
 #include <cstdlib>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 
 namespace shearbox
@@ -809,12 +810,20 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     }
     scatter[k] = std::max(scatter[k], resolution(k));
   }
-  const auto sigma_of = [&](std::size_t i, std::size_t k, double model_runs) {
+  const auto reading_variance_of = [&](std::size_t i, std::size_t k) {
     const double n_lab = double(std::max<std::size_t>(lab_at[i].size(), 1));
     const double lab_part = lab_sigma(k, lab_features[i], g.stresses[i], range[i], g.lab.uncertainty);
-    return std::sqrt(packing_variance_factor[k] * scatter[k] * scatter[k] * (1.0 / n_lab + 1.0 / model_runs) +
-                     lab_part * lab_part / n_lab);
+    return lab_part * lab_part / n_lab;
   };
+  const auto sigma_of = [&](std::size_t i, std::size_t k, double model_runs) {
+    const double n_lab = double(std::max<std::size_t>(lab_at[i].size(), 1));
+    return std::sqrt(packing_variance_factor[k] * scatter[k] * scatter[k] * (1.0 / n_lab + 1.0 / model_runs) +
+                     reading_variance_of(i, k));
+  };
+  // A packing's departures on the features at one stress go together (docs/gap.md).
+  const auto correlation =
+    std::make_shared<const PackingCorrelation>(packing_correlation(baseline_by_seed, model_mean, scatter));
+  g.packing_correlation = *correlation;
 
   // The verdict is fitted to every stress (the more stresses, the better an effect's dependence on
   // the normal stress tells it from a re-fit); its magnitude is fitted again without the held-out
@@ -834,7 +843,8 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       if (!specs[k].fitted)
         continue;
       const double n_lab = double(std::max<std::size_t>(lab_at[i].size(), 1));
-      observations.push_back({i, k, f.lab, f.sim, f.sigma, packing_variance_factor[k] / n_lab});
+      observations.push_back({i, k, f.lab, f.sim, f.sigma, packing_variance_factor[k] / n_lab,
+                              reading_variance_of(i, k), correlation});
       if (!g.held_out[i])
         check_observations.push_back(observations.back());
     }
@@ -908,8 +918,10 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
     {
       // Only what the lab has (peak points give one or two features a stress): the margin is for
       // the lab's own problem, not a richer one.
-      const std::vector<Observation> own = only_where_the_lab_is(
+      std::vector<Observation> own = only_where_the_lab_is(
         own_packing_observations(baseline_by_seed, k, scatter, packing_variance_factor), observations);
+      for (Observation& x : own) // a packing of the model, read without noise
+        x.correlation = correlation;
       if (own.empty())
         continue;
       // What the verdict's rule would name at no margin at all, and by how much it leads.

@@ -185,6 +185,7 @@ struct GapDiagnosis
   std::string verdict_at_usual_margin;    ///< the effect (or recalibration) the margin of 6 alone names
   std::vector<SignatureAxis> signature;   ///< each candidate parameter's measured changes
   FeatureValues scatter;                  ///< the model's replicate scatter of each feature (pooled)
+  PackingCorrelation packing_correlation; ///< how a packing's features depart together at one stress
   /// The signature axes' run_sd come from the probes' own spread over seeds (else from the scatter).
   bool signature_noise_measured = false;
   std::string verdict;                    ///< an effect, a pair "a+b", "recalibration" or "none"

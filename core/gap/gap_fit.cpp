@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <stdexcept>
 
 namespace shearbox
 {
@@ -84,14 +85,78 @@ FeatureValues SignatureAxis::scatter_excess_at(double x, std::size_t stress) con
   return out;
 }
 
+namespace
+{
+/// One observation's residual and variances at theta: what both deviances are made of.
+struct Residual
+{
+  double r = 0.0;         ///< lab - model - change(theta)
+  double sigma2 = 1.0;    ///< its variance at the model's value (reading and packing)
+  double signature = 0.0; ///< v(theta): the predicted change's own variance, independent
+  double excess = 0.0;    ///< w e(theta): how much more the lab's packing scatters at theta
+};
+
+/// At most one observation per feature at a stress: the blocks live on the stack (the fit
+/// evaluates the deviance some 10^5 times a candidate).
+constexpr int block_max = 16;
+using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, block_max, block_max>;
+using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, block_max, 1>;
+
+/// The Gaussian deviance of the observations `block` (one stress) whose packing parts are
+/// correlated: r' S^-1 r + ln det S - ln det S0.
+double correlated_deviance(const std::vector<Observation>& observations, const std::vector<Residual>& res,
+                           const std::vector<std::size_t>& block)
+{
+  if (block.size() > std::size_t(block_max))
+    throw std::logic_error("more observations at one stress than there are features");
+  const Eigen::MatrixXd& rho = observations[block.front()].correlation->matrix;
+  const auto m = Eigen::Index(block.size());
+  BlockMatrix with(m, m), without(m, m);
+  BlockVector r(m), pack(m), pack0(m);
+  bool widened = false; // a(theta) > 0 somewhere: S differs from S0
+  for (Eigen::Index p = 0; p < m; ++p)
+  {
+    const Residual& x = res[block[std::size_t(p)]];
+    r[p] = x.r;
+    pack0[p] = std::max(0.0, x.sigma2 - observations[block[std::size_t(p)]].reading_variance);
+    pack[p] = pack0[p] + x.excess;
+    widened = widened || x.signature > 0.0 || x.excess > 0.0;
+  }
+  for (Eigen::Index p = 0; p < m; ++p)
+  {
+    const Residual& x = res[block[std::size_t(p)]];
+    with(p, p) = x.sigma2 + x.signature + x.excess;
+    without(p, p) = x.sigma2;
+    for (Eigen::Index q = 0; q < p; ++q)
+    {
+      const double c = rho(Eigen::Index(observations[block[std::size_t(p)]].feature),
+                           Eigen::Index(observations[block[std::size_t(q)]].feature));
+      with(p, q) = with(q, p) = c * std::sqrt(pack[p] * pack[q]);
+      without(p, q) = without(q, p) = c * std::sqrt(pack0[p] * pack0[q]);
+    }
+  }
+  const Eigen::LLT<BlockMatrix> s(with);
+  if (s.info() != Eigen::Success) // cannot happen for a shrunk correlation
+    return std::numeric_limits<double>::infinity();
+  const double chi2 = s.matrixL().solve(r).squaredNorm();
+  if (!widened)
+    return chi2;
+  const Eigen::LLT<BlockMatrix> s0(without);
+  if (s0.info() != Eigen::Success)
+    return std::numeric_limits<double>::infinity();
+  return chi2 + 2.0 * (s.matrixLLT().diagonal().array().log().sum() - s0.matrixLLT().diagonal().array().log().sum());
+}
+} // namespace
+
 double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector<double>& theta,
                 const std::vector<Observation>& observations, double* stress_part, double* dilation_part)
 {
   const auto& specs = feature_specs();
-  double total = 0.0;
   // Changes and their variances per stress, computed once per stress for all its observations.
   std::vector<FeatureValues> change, variance, excess;
   std::vector<bool> have;
+  std::vector<Residual> res;
+  res.reserve(observations.size());
   for (const Observation& o : observations)
   {
     if (o.stress >= change.size())
@@ -124,17 +189,48 @@ double gap_chi2(const std::vector<const SignatureAxis*>& axes, const std::vector
     double d = change[o.stress][o.feature];
     if (!std::isfinite(d))
       d = 0.0; // a probe that did not give this feature: no change measured, none predicted
-    const double r = o.lab - o.model - d;
     const double v = std::isfinite(variance[o.stress][o.feature]) ? variance[o.stress][o.feature] : 0.0;
     const double e = std::isfinite(excess[o.stress][o.feature]) ? excess[o.stress][o.feature] : 0.0;
-    const double a = v + o.packing_weight * e;
-    const double s2 = o.sigma * o.sigma;
-    const double term = r * r / (s2 + a) + std::log1p(a / s2);
-    total += term;
-    if (specs[o.feature].curve == FeatureCurve::Stress && stress_part)
-      *stress_part += term;
-    if (specs[o.feature].curve == FeatureCurve::Dilation && dilation_part)
-      *dilation_part += term;
+    res.push_back({o.lab - o.model - d, o.sigma * o.sigma, v, o.packing_weight * e});
+  }
+
+  if (observations.empty() || !observations.front().correlation)
+  {
+    double total = 0.0;
+    for (std::size_t j = 0; j < observations.size(); ++j)
+    {
+      const Residual& x = res[j];
+      const double a = x.signature + x.excess;
+      const double term = x.r * x.r / (x.sigma2 + a) + std::log1p(a / x.sigma2);
+      total += term;
+      const FeatureCurve curve = specs[observations[j].feature].curve;
+      if (curve == FeatureCurve::Stress && stress_part)
+        *stress_part += term;
+      if (curve == FeatureCurve::Dilation && dilation_part)
+        *dilation_part += term;
+    }
+    return total;
+  }
+
+  // One draw per stress; each curve's part is that curve's features alone at each stress (their
+  // marginal), so the parts need not add up to the whole.
+  double total = 0.0;
+  for (std::size_t stress = 0; stress < change.size(); ++stress)
+  {
+    std::vector<std::size_t> all, stress_curve, dilation_curve;
+    for (std::size_t j = 0; j < observations.size(); ++j)
+      if (observations[j].stress == stress)
+      {
+        all.push_back(j);
+        (specs[observations[j].feature].curve == FeatureCurve::Stress ? stress_curve : dilation_curve).push_back(j);
+      }
+    if (all.empty())
+      continue;
+    total += correlated_deviance(observations, res, all);
+    if (stress_part && !stress_curve.empty())
+      *stress_part += correlated_deviance(observations, res, stress_curve);
+    if (dilation_part && !dilation_curve.empty())
+      *dilation_part += correlated_deviance(observations, res, dilation_curve);
   }
   return total;
 }

@@ -11,8 +11,13 @@
 // (the plain chi2 where the signature is exact and packings scatter alike everywhere; the log term
 // keeps a fit from seeking out the most uncertain stretch of an axis) over the bounded box (a grid,
 // then a shrinking pattern search) and scores the result by the Bayesian information criterion
-// BIC = chi2 + k ln n (k parameters, n observations).
+// BIC = chi2 + k ln n (k parameters, n observations). Where the observations carry the packings'
+// correlation, the features at one stress are one Gaussian draw: chi2 = r' S^-1 r + ln det S -
+// ln det S0, S the covariance with a(theta), S0 without (the same deviance when S is diagonal).
 #include "gap/curve_features.hpp"
+#include "gap/packing_correlation.hpp"
+
+#include <memory>
 
 #include <string>
 #include <vector>
@@ -55,6 +60,11 @@ struct Observation
   /// factor over the lab's tests): the lab is a packing of the model at the fitted parameters, so
   /// where the signature shows packings scatter more than at the model's value, so may the lab.
   double packing_weight = 0.0;
+  /// The part of sigma^2 that is the lab's reading noise, independent from feature to feature;
+  /// the rest is packing scatter (the lab's and the model mean's), correlated between the
+  /// features at one stress by `correlation` (none: independent, the plain deviance).
+  double reading_variance = 0.0;
+  std::shared_ptr<const PackingCorrelation> correlation = nullptr;
 };
 
 struct CandidateFit

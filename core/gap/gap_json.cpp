@@ -127,6 +127,23 @@ std::string gap_json(const GapDiagnosis& g)
   toml::table scatter;
   for (std::size_t k = 0; k < g.scatter.size(); ++k)
     put(scatter, feature_specs()[k].name, g.scatter[k]);
+  toml::table correlation{{"shrinkage", g.packing_correlation.shrinkage},
+                          {"samples", std::int64_t(g.packing_correlation.samples)}};
+  {
+    toml::table matrix;
+    const Eigen::MatrixXd& m = g.packing_correlation.matrix;
+    for (std::size_t a = 0; a < feature_specs().size() && Eigen::Index(a) < m.rows(); ++a)
+    {
+      if (!feature_specs()[a].fitted)
+        continue;
+      toml::table row;
+      for (std::size_t b = 0; b < feature_specs().size() && Eigen::Index(b) < m.cols(); ++b)
+        if (feature_specs()[b].fitted)
+          put(row, feature_specs()[b].name, m(Eigen::Index(a), Eigen::Index(b)));
+      matrix.insert(feature_specs()[a].name, std::move(row));
+    }
+    correlation.insert("matrix", std::move(matrix));
+  }
   toml::array own_packings;
   for (const OwnPackingDraw& d : g.own_packing_draws)
   {
@@ -156,8 +173,10 @@ std::string gap_json(const GapDiagnosis& g)
     {"check_fitted_stresses_kPa", stresses_kpa(g, 1)},
     {"held_out_stresses_kPa", stresses_kpa(g, 2)},
     {"criterion", fmt::format("BIC = chi2 + k ln n over the fitted features at every normal stress (chi2 with the "
-                              "signature's own variance v and the lab packing's scatter excess e at the fitted values: sum "
-                              "of r^2/(sigma^2+a) + ln(1+a/sigma^2), a = v + f e / n_lab); recalibration is the best by BIC "
+                              "signature's own variance v and the lab packing's scatter excess e at the fitted values, the "
+                              "packing parts of the features at one stress correlated by packing_correlation: r' S^-1 r + "
+                              "ln det S - ln det S0, which is the sum of r^2/(sigma^2+a) + ln(1+a/sigma^2), a = v + f e / "
+                              "n_lab, where they are not); recalibration is the best by BIC "
                               "of re-fitting mu, mu_r or both; an effect is diagnosed when its BIC is below that of "
                               "recalibration by the verdict_margin ({:g}, or more where one of the model's own seeds "
                               "diagnosed as the lab favoured an effect by more: own_packing_draws) and it fits neither "
@@ -174,6 +193,7 @@ std::string gap_json(const GapDiagnosis& g)
     {"effects", std::move(effects)},
     {"signature", std::move(signature)},
     {"replicate_scatter", std::move(scatter)},
+    {"packing_correlation", std::move(correlation)},
     {"verdict", g.verdict},
     {"verdict_text", g.verdict_text},
     {"unexplained", std::move(unexplained)},
