@@ -96,8 +96,8 @@ struct Residual
   double excess = 0.0;    ///< w e(theta): how much more the lab's packing scatters at theta
 };
 
-/// At most one observation per feature at a stress: the blocks live on the stack (the fit
-/// evaluates the deviance some 10^5 times a candidate).
+/// At most one observation per feature at a stress: the blocks live on the stack (a fit
+/// evaluates the deviance thousands of times).
 constexpr int block_max = 16;
 using BlockMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, block_max, block_max>;
 using BlockVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, block_max, 1>;

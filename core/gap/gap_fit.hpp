@@ -18,7 +18,6 @@
 #include "gap/packing_correlation.hpp"
 
 #include <memory>
-
 #include <string>
 #include <vector>
 

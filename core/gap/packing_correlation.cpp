@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace shearbox
 {
@@ -27,7 +28,8 @@ PackingCorrelation packing_correlation(const std::vector<std::vector<FeatureValu
       for (std::size_t a = 0; a < fitted.size(); ++a)
       {
         const std::size_t k = fitted[a];
-        const double d = k < seed.size() ? (seed[k] - mean[i][k]) / scatter[k] : NAN;
+        const double d = k < seed.size() ? (seed[k] - mean[i][k]) / scatter[k]
+                                          : std::numeric_limits<double>::quiet_NaN();
         complete = complete && std::isfinite(d);
         x[Eigen::Index(a)] = d;
       }
