@@ -198,8 +198,8 @@ std::string report_page(const GapDiagnosis& g, const std::vector<Figure>& figure
                                            : fmt::format("model {:.2f} mm mean, lab not given", 1e3 * g.model_grain));
   row("shear compared", fmt::format("{:g} mm", 1e3 * g.shear_distance));
   row("packings' features", g.packing_correlation.shrinkage < 1.0
-                              ? fmt::format("correlated at one stress, as the model's {} packings x stresses give them "
-                                            "(shrunk {:.0f} % towards independence)", g.packing_correlation.samples,
+                              ? fmt::format("correlated at one stress, as measured on the model's own runs ({} of them; "
+                                            "shrunk {:.0f} % towards independence)", g.packing_correlation.samples,
                                             100.0 * g.packing_correlation.shrinkage)
                               : std::string("taken as independent (too few packings to measure how they go together)"));
   row("replicates", fmt::format("{} packing seeds for the model as it is; each probe on the first {}, compared seed by "
