@@ -342,6 +342,19 @@ TEST(GapFit, APackingsCommonDepartureCountsOnceWhereItsFeaturesAreCorrelated)
     EXPECT_NEAR(gap_chi2({&a}, {theta}, identity), gap_chi2({&a}, {theta}, plain), 1e-9) << theta;
 }
 
+TEST(GapVerdict, AFitThatLeavesTheLabFarFromTheModelSaysNoCandidateExplainsIt)
+{
+  CandidateFit close;
+  close.chi2 = 56.3; // LIGGGHTS' rough walls re-fitted (bench/gap_blind/README.md, seventh look): 2.1 a feature
+  close.observations = 27;
+  EXPECT_EQ(beyond_the_candidates(close, 2), "");
+  CandidateFit far = close;
+  far.chi2 = 3096.4; // its loose specimen, every value at a bound
+  const std::string said = beyond_the_candidates(far, 12);
+  EXPECT_TRUE(mentions(said, {"no candidate explains the lab", "chi2 = 3096 over 27 features (12 of them beyond 2 sigma",
+                              "the direction of the gap, not its cause"})) << said;
+}
+
 TEST(GapFit, ThePackingsCorrelationIsMeasuredAndShrunkByItsSamples)
 {
   // Packings whose residual follows their peak (0.9) and whose other features are their own.

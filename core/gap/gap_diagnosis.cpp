@@ -385,6 +385,18 @@ fs::path default_gap_cache()
   return fs::temp_directory_path() / "shearbox-gap";
 }
 
+std::string beyond_the_candidates(const CandidateFit& fit, std::size_t unexplained)
+{
+  const double per_feature = fit.chi2 / double(std::max<std::size_t>(fit.observations, 1));
+  if (per_feature <= 4.0)
+    return {};
+  return fmt::format(" But no candidate explains the lab: the best fit still leaves chi2 = {:.0f} over {} features "
+                     "({} of them beyond 2 sigma, listed as unexplained), where a lab the model and its candidates "
+                     "can make leaves about one a feature. Read the verdict as the direction of the gap, not its "
+                     "cause: the lab's material or preparation is beyond what the candidates cover.",
+                     fit.chi2, fit.observations, unexplained);
+}
+
 std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vector<const SignatureAxis*>& axes)
 {
   std::vector<std::string> notes;
@@ -996,6 +1008,13 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
         g.unexplained.push_back(fmt::format("{} at {} kPa ({:.1f} sigma after the fit)", specs[ob.feature].name,
                                             g.stresses[ob.stress] / 1e3, std::sqrt(chi)));
     }
+  }
+
+  if (g.verdict != "none")
+  {
+    const std::string beyond = beyond_the_candidates(verdict_effect.fit, g.unexplained.size());
+    g.beyond_candidates = !beyond.empty();
+    g.verdict_text += beyond;
   }
 
   // How far it shrinks: the held-out stresses, before and after, same packing seed.

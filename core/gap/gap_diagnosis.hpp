@@ -147,6 +147,11 @@ double verdict_margin(const std::vector<OwnPackingDraw>& draws);
 /// estimate), or else beyond the axis' probes (there the signature is extrapolated).
 std::vector<std::string> notes_on_range(const CandidateFit& fit, const std::vector<const SignatureAxis*>& axes);
 
+/// What a verdict's text adds when its fit leaves the lab far from the model (chi2 above 4 a
+/// feature: the typical residual beyond 2 sigma), `unexplained` features beyond 2 sigma: the
+/// best of the candidates, not an explanation. Empty where the fit is close.
+std::string beyond_the_candidates(const CandidateFit& fit, std::size_t unexplained);
+
 /// tau = c + sigma_n tan(phi), least squares through the per-stress means (NaN with fewer than two).
 struct Envelope
 {
@@ -190,6 +195,9 @@ struct GapDiagnosis
   bool signature_noise_measured = false;
   std::string verdict;                    ///< an effect, a pair "a+b", "recalibration" or "none"
   std::string verdict_text;               ///< the verdict in a sentence
+  /// The verdict's fit leaves the lab far from the model (beyond_the_candidates): no candidate
+  /// explains it, and the verdict is the direction of the gap rather than its cause.
+  bool beyond_candidates = false;
   std::vector<std::string> unexplained;   ///< features still significant after the best fit
   CandidateFit check_fit;                 ///< the verdict fitted without the held-out stresses (what is re-run)
   bool reran = false;

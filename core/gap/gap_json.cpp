@@ -196,6 +196,7 @@ std::string gap_json(const GapDiagnosis& g)
     {"packing_correlation", std::move(correlation)},
     {"verdict", g.verdict},
     {"verdict_text", g.verdict_text},
+    {"beyond_candidates", g.beyond_candidates},
     {"unexplained", std::move(unexplained)},
     {"reran", g.reran},
     {"held_out_before", per_stress(g, g.held_out_before, true)},
