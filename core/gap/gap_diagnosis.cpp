@@ -611,25 +611,24 @@ GapDiagnosis diagnose_gap(const GapOptions& o)
       lab_grain_known = true;
       continue;
     }
-    if (key == "test.shear_velocity" && std::get<double>(value) < model.real("test.shear_velocity"))
+    if (key == "test.shear_velocity")
     {
-      // A lab test is quasi-static and so is the model at its own speed; at the lab's (a millimetre
-      // a minute is 600 times slower than 0.01 m/s) no simulation would end.
-      g.notes.push_back(fmt::format("The lab sheared at {:g} m/s; the model shears at its own {:g} m/s, which is "
-                                    "quasi-static too (`shearbox info` prints its inertial number).",
-                                    std::get<double>(value), model.real("test.shear_velocity")));
-      continue;
-    }
-    if (key == "test.shear_velocity" && std::get<double>(value) > model.real("test.shear_velocity"))
-    {
+      const double speed = std::get<double>(value), own = model.real("test.shear_velocity");
+      if (speed < own)
+      {
+        // A lab test is quasi-static and so is the model at its own speed; at the lab's (a
+        // millimetre a minute is 600 times slower than 0.01 m/s) no simulation would end.
+        g.notes.push_back(fmt::format("The lab sheared at {:g} m/s; the model shears at its own {:g} m/s, which is "
+                                      "quasi-static too (`shearbox info` prints its inertial number).", speed, own));
+        continue;
+      }
       // Faster than the model's own speed the model follows the lab (a simulation's data); beyond
       // what a shear box runs (at most some 10 mm/min) a unit slip is the likelier reading.
-      const double speed = std::get<double>(value);
-      g.notes.push_back(fmt::format("The lab sheared at {:g} m/s ({:.4g} mm/min), faster than the model's {:g} m/s: "
-                                    "the model shears at the lab's speed{}.", speed, 6e4 * speed,
-                                    model.real("test.shear_velocity"),
-                                    speed > 1e-3 ? "; a lab's shear box runs at 10 mm/min at most, so if this is "
-                                                   "in mm/s or mm/min, give it in m/s" : ""));
+      if (speed > own)
+        g.notes.push_back(fmt::format("The lab sheared at {:g} m/s ({:.4g} mm/min), faster than the model's {:g} m/s: "
+                                      "the model shears at the lab's speed{}.", speed, 6e4 * speed, own,
+                                      speed > 1e-3 ? "; a lab's shear box runs at 10 mm/min at most, so if this is "
+                                                     "in mm/s or mm/min, give it in m/s" : ""));
     }
     if (key == "specimen.porosity")
     {

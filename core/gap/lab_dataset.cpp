@@ -514,15 +514,12 @@ LabDataset read_lab_dataset(const fs::path& source)
   // A stated uncertainty as large as the stresses themselves makes every difference "no gap".
   double smallest_peak = std::numeric_limits<double>::infinity();
   for (const LabTest& t : lab.tests)
-    smallest_peak = std::min(smallest_peak, t.has_curve
-                                              ? *std::max_element(t.shear_stress.begin(), t.shear_stress.end())
-                                              : t.peak_shear_stress);
-  // A stress ratio no sand gives is most often two columns in different units (MPa beside kPa):
-  // said, not refused, since a cemented or a very loose material can still be diagnosed.
-  for (const LabTest& t : lab.tests)
   {
     const double peak = t.has_curve ? *std::max_element(t.shear_stress.begin(), t.shear_stress.end())
                                     : t.peak_shear_stress;
+    smallest_peak = std::min(smallest_peak, peak);
+    // A stress ratio no sand gives is most often two columns in different units (MPa beside kPa):
+    // said, not refused, since a cemented or a very loose material can still be diagnosed.
     const double ratio = peak / t.normal_stress;
     if (ratio > 1.8 || ratio < 0.1)
       lab.notes.push_back(fmt::format("{}: the peak shear stress is {:.3g} times the normal stress ({:.4g} against "

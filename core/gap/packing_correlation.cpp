@@ -47,21 +47,17 @@ PackingCorrelation packing_correlation(const std::vector<std::vector<FeatureValu
   sd = (sd / double(n)).cwiseSqrt();
   if (sd.minCoeff() <= 0.0)
     return out;
+  for (Eigen::VectorXd& x : rows)
+    x = x.cwiseQuotient(sd);
   // Schaefer & Strimmer: w_kij = x_ki x_kj, r_ij = mean_k w_kij, Var(r_ij) from the spread of
   // the w_kij, and lambda = sum Var(r_ij) / sum r_ij^2 over i != j, clamped to [0, 1].
   Eigen::MatrixXd r = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
-  for (const Eigen::VectorXd& x : rows)
-  {
-    const Eigen::VectorXd z = x.cwiseQuotient(sd);
+  for (const Eigen::VectorXd& z : rows)
     r += z * z.transpose();
-  }
   r /= double(n);
   Eigen::MatrixXd spread = Eigen::MatrixXd::Zero(Eigen::Index(m), Eigen::Index(m));
-  for (const Eigen::VectorXd& x : rows)
-  {
-    const Eigen::VectorXd z = x.cwiseQuotient(sd);
+  for (const Eigen::VectorXd& z : rows)
     spread += (z * z.transpose() - r).cwiseAbs2();
-  }
   const Eigen::MatrixXd variance = spread * (double(n) / std::pow(double(n - 1), 3));
   double sum_variance = 0.0, sum_square = 0.0;
   for (Eigen::Index a = 0; a < Eigen::Index(m); ++a)
